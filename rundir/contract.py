@@ -1,0 +1,226 @@
+"""The run-directory contract: what every engine (ours, LIGGGHTS, YADE, a user's own) writes.
+
+A run directory holds
+
+    run.json              provenance and status (RUN_JSON_FIELDS)
+    scene.yaml            the resolved scene the run used
+    base_contacts.csv     one row per particle-base contact at the final state (BASE_CONTACT_COLUMNS)
+    particles.csv         final particle states (PARTICLE_COLUMNS)
+    timeseries.csv        optional: kinetic energy and particle counts in time (TIMESERIES_COLUMNS)
+    snapshots/NNNNN.csv   optional: particle states at output instants (SNAPSHOT_COLUMNS), with
+                          snapshots/index.csv (snapshot, t_s)
+
+All quantities SI, units in the column names.  Coordinates: x along the base (0 under the funnel
+outlet), z up from the base surface, y out of plane; omega_y_rad_s is the y component of the
+angular velocity in the right-handed (x, y, z) frame.  Forces in base_contacts.csv are those the
+particle exerts on the base: fn_N > 0 pushes the base down, ft_N is the x component.
+
+A run is written into a sibling temporary directory and renamed into place when complete, so a
+reader never sees half a run.  A failed run still gets a run directory whose run.json has
+status "failed" and the reason (and any diagnostics); readers refuse it.
+"""
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+CONTRACT_VERSION = 1
+
+BASE_CONTACT_COLUMNS = {
+    "particle_id": "particle id (1-based, as in particles.csv)",
+    "x_m": "contact point position along the base [m]",
+    "fn_N": "normal force of the particle on the base, positive pushing down [N]",
+    "ft_N": "tangential (x) force of the particle on the base [N]",
+    "radius_m": "particle radius [m]",
+}
+
+PARTICLE_COLUMNS = {
+    "id": "particle id (1-based)",
+    "x_m": "centre x [m]",
+    "z_m": "centre z [m]",
+    "radius_m": "radius [m]",
+    "mass_kg": "mass [kg]",
+    "vx_m_s": "velocity x [m/s]",
+    "vz_m_s": "velocity z [m/s]",
+    "omega_y_rad_s": "angular velocity about y [rad/s]",
+}
+
+TIMESERIES_COLUMNS = {
+    "t_s": "simulated time [s]",
+    "kinetic_energy_J": "total translational plus rotational kinetic energy [J]",
+    "n_in_funnel": "particles above the funnel outlet and between its plates",
+    "n_lost": "particles that left the domain (fell off the base)",
+}
+
+SNAPSHOT_COLUMNS = {k: PARTICLE_COLUMNS[k] for k in
+                    ("id", "x_m", "z_m", "radius_m", "vx_m_s", "vz_m_s", "omega_y_rad_s")}
+
+RUN_JSON_FIELDS = {
+    "contract_version": "integer version of this contract",
+    "engine": "{name, version}",
+    "status": "ok | failed",
+    "reason": "why a run failed (null when ok)",
+    "diagnostics": "engine-specific failure details, e.g. {step, particle_ids}",
+    "scene_name": "scene name",
+    "scene_sha256": "sha256 of the resolved scene (scene.load.scene_hash)",
+    "seed": "seed of the initial particles",
+    "dt_s": "timestep [s]",
+    "steps": "timesteps run",
+    "simulated_time_s": "simulated time [s]",
+    "wall_time_s": "wall-clock time of the engine run [s]",
+    "n_particles": "particles in the scene",
+    "n_lost": "particles that left the domain",
+    "ns_per_particle_step": "wall_time_s * 1e9 / (steps * n_particles)",
+    "deck_sha256": "sha256 of the rendered deck for deck-driven engines, else null",
+    "git_revision": "this project's git revision (with -dirty when modified)",
+    "created_utc": "ISO time the run finished",
+}
+
+
+class RunDirError(RuntimeError):
+    """A run directory that breaks the contract or records a failed run."""
+
+
+def git_revision():
+    root = Path(__file__).resolve().parent.parent
+    try:
+        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return rev + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return None
+
+
+def _check_columns(df, columns, what):
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise RunDirError(f"{what} lacks columns {missing}")
+
+
+def staging_dir(final_dir):
+    """A fresh temporary sibling of final_dir to write a run into."""
+    final_dir = Path(final_dir)
+    tmp = final_dir.parent / f".{final_dir.name}.partial-{os.getpid()}"
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    return tmp
+
+
+def commit_dir(tmp_dir, final_dir):
+    """Atomically replace final_dir by the finished tmp_dir."""
+    final_dir = Path(final_dir)
+    if final_dir.exists():
+        shutil.rmtree(final_dir)
+    os.replace(tmp_dir, final_dir)
+
+
+def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=None,
+              snapshots=None):
+    """Write a complete run directory atomically.
+
+    run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
+    wall_time_s; the rest of RUN_JSON_FIELDS is filled here.  particles, base_contacts,
+    timeseries: DataFrames with the contract's columns.  snapshots: list of (t_s, DataFrame).
+    """
+    from scene.load import scene_hash
+
+    _check_columns(particles, PARTICLE_COLUMNS, "particles table")
+    _check_columns(base_contacts, BASE_CONTACT_COLUMNS, "base contacts table")
+    tmp = staging_dir(out_dir)
+    try:
+        (tmp / "scene.yaml").write_text(yaml.safe_dump(scene, sort_keys=False))
+        particles[list(PARTICLE_COLUMNS)].to_csv(tmp / "particles.csv", index=False)
+        base_contacts[list(BASE_CONTACT_COLUMNS)].to_csv(tmp / "base_contacts.csv", index=False)
+        if timeseries is not None:
+            _check_columns(timeseries, TIMESERIES_COLUMNS, "time series")
+            timeseries[list(TIMESERIES_COLUMNS)].to_csv(tmp / "timeseries.csv", index=False)
+        if snapshots:
+            snap_dir = tmp / "snapshots"
+            snap_dir.mkdir()
+            rows = []
+            for k, (t, df) in enumerate(snapshots):
+                _check_columns(df, SNAPSHOT_COLUMNS, "snapshot")
+                df[list(SNAPSHOT_COLUMNS)].to_csv(snap_dir / f"{k:05d}.csv", index=False)
+                rows.append({"snapshot": k, "t_s": t})
+            pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
+        info = complete_run_info(run_info, scene, n_particles=len(particles))
+        (tmp / "run.json").write_text(json.dumps(info, indent=2, sort_keys=False) + "\n")
+        commit_dir(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return Path(out_dir)
+
+
+def complete_run_info(run_info, scene, n_particles):
+    from scene.load import scene_hash
+    import datetime
+
+    info = {k: None for k in RUN_JSON_FIELDS}
+    info.update(run_info)
+    info["contract_version"] = CONTRACT_VERSION
+    info["scene_name"] = scene["name"]
+    info["scene_sha256"] = scene_hash(scene)
+    info["n_particles"] = n_particles
+    steps, wall = info.get("steps") or 0, info.get("wall_time_s")
+    if steps and wall is not None and n_particles:
+        info["ns_per_particle_step"] = wall * 1e9 / (steps * n_particles)
+    info.setdefault("git_revision", None)
+    if info["git_revision"] is None:
+        info["git_revision"] = git_revision()
+    info["created_utc"] = datetime.datetime.now(datetime.timezone.utc).isoformat(
+        timespec="seconds")
+    return info
+
+
+def write_failed_run(out_dir, run_info, scene, reason, diagnostics=None):
+    """A run directory that records a failure: run.json (status failed) and the scene only."""
+    tmp = staging_dir(out_dir)
+    (tmp / "scene.yaml").write_text(yaml.safe_dump(scene, sort_keys=False))
+    info = complete_run_info(dict(run_info, status="failed", reason=reason,
+                                  diagnostics=diagnostics), scene,
+                             n_particles=scene["particles"]["count"])
+    (tmp / "run.json").write_text(json.dumps(info, indent=2) + "\n")
+    commit_dir(tmp, out_dir)
+    return Path(out_dir)
+
+
+def read_run_info(run_dir):
+    p = Path(run_dir) / "run.json"
+    if not p.is_file():
+        raise RunDirError(f"{run_dir} is not a run directory (no run.json)")
+    return json.loads(p.read_text())
+
+
+def read_run(run_dir, require_ok=True):
+    """Load a run directory: {info, scene, particles, base_contacts, timeseries (or None)}."""
+    run_dir = Path(run_dir)
+    info = read_run_info(run_dir)
+    if require_ok and info.get("status") != "ok":
+        raise RunDirError(f"run {run_dir} failed: {info.get('reason')}")
+    scene = yaml.safe_load((run_dir / "scene.yaml").read_text())
+    particles = pd.read_csv(run_dir / "particles.csv")
+    base = pd.read_csv(run_dir / "base_contacts.csv")
+    _check_columns(particles, PARTICLE_COLUMNS, f"{run_dir}/particles.csv")
+    _check_columns(base, BASE_CONTACT_COLUMNS, f"{run_dir}/base_contacts.csv")
+    ts_path = run_dir / "timeseries.csv"
+    ts = pd.read_csv(ts_path) if ts_path.is_file() else None
+    return {"info": info, "scene": scene, "particles": particles, "base_contacts": base,
+            "timeseries": ts, "dir": run_dir}
+
+
+def read_snapshots(run_dir):
+    """[(t_s, DataFrame)] of a run's snapshots, [] when it has none."""
+    idx = Path(run_dir) / "snapshots" / "index.csv"
+    if not idx.is_file():
+        return []
+    index = pd.read_csv(idx)
+    return [(row.t_s, pd.read_csv(Path(run_dir) / "snapshots" / f"{int(row.snapshot):05d}.csv"))
+            for row in index.itertuples()]

@@ -1,0 +1,85 @@
+"""Run one pile: scene file -> engine -> run directory.
+
+    python -m rundir.launch --engine ours --scene config/scenes/smoke_mono.yaml --seed 3 \
+        --out runs/smoke/ours/seed3 [--set particles.count=200 ...]
+
+The scene is loaded and validated first; a bad scene stops here with the field named and nothing
+written (exit 2).  An engine failure leaves a run directory whose run.json says status "failed"
+and why (exit 1).  Engines are adapters with one function, run(scene, out_dir, quiet), that write
+the contract of rundir.contract or raise EngineFailure.
+"""
+import argparse
+import importlib
+import sys
+
+from rundir.contract import write_failed_run
+from scene.load import SceneError, load_scene, parse_override
+
+ADAPTERS = {
+    "ours": "engine.adapter",
+    "liggghts": "decks.liggghts.adapter",
+    "yade": "decks.yade.adapter",
+}
+
+
+class EngineFailure(RuntimeError):
+    """An engine run that did not produce a valid pile; carries what run.json should record."""
+
+    def __init__(self, reason, diagnostics=None, run_info=None):
+        super().__init__(reason)
+        self.reason = reason
+        self.diagnostics = diagnostics
+        self.run_info = run_info or {}
+
+
+def adapter(engine):
+    if engine not in ADAPTERS:
+        raise SceneError(f"unknown engine '{engine}' (known: {', '.join(ADAPTERS)})")
+    return importlib.import_module(ADAPTERS[engine])
+
+
+def launch(engine, scene, out_dir, quiet=False):
+    """Run a validated scene on an engine; returns the run directory or raises EngineFailure
+    after recording the failure in out_dir."""
+    mod = adapter(engine)
+    try:
+        return mod.run(scene, out_dir, quiet=quiet)
+    except EngineFailure as exc:
+        info = dict(engine={"name": engine, "version": getattr(mod, "engine_version", lambda: None)()},
+                    seed=scene["seed"], dt_s=scene["numerics"]["dt_s"])
+        info.update(exc.run_info)
+        write_failed_run(out_dir, info, scene, exc.reason, exc.diagnostics)
+        raise
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="Run one pile scene on one engine.")
+    ap.add_argument("--engine", required=True, choices=sorted(ADAPTERS))
+    ap.add_argument("--scene", required=True)
+    ap.add_argument("--seed", type=int)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="override a scene field, e.g. particles.count=300")
+    ap.add_argument("--quiet", action="store_true", help="no progress display")
+    args = ap.parse_args(argv)
+    try:
+        overrides = dict(parse_override(s) for s in args.set)
+        if args.seed is not None:
+            overrides["seed"] = args.seed
+        scene = load_scene(args.scene, overrides)
+        adapter(args.engine)
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        launch(args.engine, scene, args.out, quiet=args.quiet)
+    except EngineFailure as exc:
+        print(f"error: {args.engine} run failed: {exc.reason} (recorded in {args.out}/run.json)",
+              file=sys.stderr)
+        return 1
+    print(f"run written to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,123 @@
+"""Quantities derived from a scene: masses, contact times, damping ratios, timestep bounds.
+
+Mass is always the sphere mass m = rho pi d^3 / 6 (the paper's stiffness and damping are 3D
+units, N/m and kg/s).  The moment of inertia is I = kappa m r^2 with kappa = 2/5 (sphere) or
+1/2 (disc).
+
+Timestep bound.  Every engine here integrates with the velocity evaluated half a step behind the
+force (LIGGGHTS' and YADE's leapfrog, and ours).  For x'' = -w^2 x - 2 zeta w x' that scheme is
+stable when  w^2 dt^2 + 4 zeta w dt < 4,  i.e.
+
+    dt < (2 / w) (sqrt(1 + zeta^2) - zeta),
+
+which is 2/w for an undamped spring and tends to 2 m_eff / c for a strong dashpot.
+"""
+import math
+
+INERTIA_FACTOR = {"sphere": 0.4, "disc": 0.5}
+
+
+def sphere_mass_kg(diameter_m, density_kg_m3):
+    return density_kg_m3 * math.pi * diameter_m ** 3 / 6.0
+
+
+def diameter_range_m(scene):
+    d = scene["particles"]["diameter"]
+    if d["distribution"] == "mono":
+        return d["value_m"], d["value_m"]
+    return d["min_m"], d["max_m"]
+
+
+def mean_diameter_m(scene):
+    lo, hi = diameter_range_m(scene)
+    return 0.5 * (lo + hi)
+
+
+def damping_ratio(c_kg_s, k_N_m, m_eff_kg):
+    return c_kg_s / (2.0 * math.sqrt(k_N_m * m_eff_kg))
+
+
+def contact_time_s(k_N_m, m_eff_kg):
+    """Undamped linear-spring contact duration pi sqrt(m_eff / k)."""
+    return math.pi * math.sqrt(m_eff_kg / k_N_m)
+
+
+def damped_contact_time_s(k_N_m, c_kg_s, m_eff_kg):
+    """Duration of a linear spring-dashpot contact (unclipped), infinite when overdamped."""
+    w0 = math.sqrt(k_N_m / m_eff_kg)
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    if zeta >= 1.0:
+        return math.inf
+    return math.pi / (w0 * math.sqrt(1.0 - zeta ** 2))
+
+
+def restitution_coefficient(k_N_m, c_kg_s, m_eff_kg):
+    """Normal restitution of the unclipped linear spring-dashpot: exp(-zeta pi / sqrt(1-zeta^2))."""
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    if zeta >= 1.0:
+        return 0.0
+    return math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta ** 2))
+
+
+def damping_for_restitution_kg_s(e, k_N_m, m_eff_kg):
+    """Dashpot coefficient giving restitution e for effective mass m_eff (inverse of the above)."""
+    if not 0.0 < e <= 1.0:
+        raise ValueError(f"restitution must be in (0, 1], got {e}")
+    ln_e = math.log(e)
+    zeta = -ln_e / math.sqrt(math.pi ** 2 + ln_e ** 2)
+    return 2.0 * zeta * math.sqrt(k_N_m * m_eff_kg)
+
+
+def leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
+    """Largest stable dt of a spring-dashpot under half-step-lagged velocity (module docstring)."""
+    w = math.sqrt(k_N_m / m_eff_kg)
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    return 2.0 / w * (math.sqrt(1.0 + zeta ** 2) - zeta)
+
+
+def stability_bounds_s(scene):
+    """Timestep bound of every contact mode, for the lightest particle (the tightest case).
+
+    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair) and m (wall).  Tangential modes
+    include the rotational compliance: a contact point of a particle with I = kappa m r^2 moves
+    as a mass m kappa / (1 + kappa).
+    """
+    p = scene["particles"]
+    d_min, _ = diameter_range_m(scene)
+    m = sphere_mass_kg(d_min, p["density_kg_m3"])
+    kappa = INERTIA_FACTOR[p["inertia"]]
+    m_tangential = m * kappa / (1.0 + kappa)
+    pp, pw = scene["contact"]["particle_particle"], scene["contact"]["particle_wall"]
+    bounds = {
+        "particle-particle normal": leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"], m / 2.0),
+        "particle-wall normal": leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m),
+    }
+    if pp["kt_N_m"] > 0:
+        bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
+            pp["kt_N_m"], pp["ct_kg_s"], m_tangential / 2.0)
+    if pw["kt_N_m"] > 0:
+        bounds["particle-wall tangential"] = leapfrog_dt_bound_s(
+            pw["kt_N_m"], pw["ct_kg_s"], m_tangential)
+    return bounds
+
+
+def summary(scene):
+    """A dict of the derived numbers worth printing next to a run."""
+    p = scene["particles"]
+    d = mean_diameter_m(scene)
+    m = sphere_mass_kg(d, p["density_kg_m3"])
+    pp, pw = scene["contact"]["particle_particle"], scene["contact"]["particle_wall"]
+    bounds = stability_bounds_s(scene)
+    return {
+        "mean_diameter_m": d,
+        "mean_mass_kg": m,
+        "contact_time_pp_s": contact_time_s(pp["kn_N_m"], m / 2.0),
+        "contact_time_pw_s": contact_time_s(pw["kn_N_m"], m),
+        "damping_ratio_pp": damping_ratio(pp["cn_kg_s"], pp["kn_N_m"], m / 2.0),
+        "damping_ratio_pw": damping_ratio(pw["cn_kg_s"], pw["kn_N_m"], m),
+        "restitution_pp": restitution_coefficient(pp["kn_N_m"], pp["cn_kg_s"], m / 2.0),
+        "restitution_pw": restitution_coefficient(pw["kn_N_m"], pw["cn_kg_s"], m),
+        "weight_overlap_fraction": m * scene["gravity_m_s2"] / (pw["kn_N_m"] * d),
+        "dt_bound_s": min(bounds.values()),
+        "dt_bound_mode": min(bounds, key=bounds.get),
+    }

@@ -1,0 +1,149 @@
+"""Load, override, validate and hash a scene file.  Every check runs before any engine starts.
+
+    python -m scene.load config/scenes/smoke_mono.yaml [--set particles.count=300 ...]
+
+prints the resolved scene and its derived numbers, or the first problem, naming the field.
+"""
+import argparse
+import copy
+import hashlib
+import json
+import sys
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from scene.derived import diameter_range_m, stability_bounds_s, summary
+from scene.schema import SCENE_SCHEMA
+
+
+class SceneError(ValueError):
+    """A scene file that cannot be run; the message names the field."""
+
+
+def _field(path):
+    return ".".join(str(p) for p in path) or "<scene>"
+
+
+def apply_overrides(scene, overrides):
+    """Set dotted keys, e.g. {"particles.count": 300}; a key must already exist in the schema."""
+    scene = copy.deepcopy(scene)
+    for key, value in (overrides or {}).items():
+        node = scene
+        parts = key.split(".")
+        for p in parts[:-1]:
+            if not isinstance(node.get(p), dict):
+                raise SceneError(f"override {key}: '{p}' is not a section of the scene")
+            node = node[p]
+        node[parts[-1]] = value
+    return scene
+
+
+def parse_override(text):
+    """'a.b=value' -> ('a.b', value) with value parsed as YAML (numbers, booleans, strings)."""
+    if "=" not in text:
+        raise SceneError(f"override '{text}' must look like section.field=value")
+    key, raw = text.split("=", 1)
+    return key.strip(), yaml.safe_load(raw)
+
+
+def check_schema(scene):
+    validator = jsonschema.Draft202012Validator(SCENE_SCHEMA)
+    errors = sorted(validator.iter_errors(scene), key=lambda e: list(e.absolute_path))
+    if errors:
+        e = errors[0]
+        field = _field(e.absolute_path)
+        if e.validator == "required":
+            missing = [r for r in e.validator_value if r not in e.instance]
+            field = _field(list(e.absolute_path) + missing[:1])
+            raise SceneError(f"scene field {field} is missing")
+        if e.validator == "oneOf" and isinstance(e.instance, dict):
+            raise SceneError(f"scene field {field} must be {{distribution: mono, value_m}} or "
+                             f"{{distribution: uniform, min_m, max_m}}, got {e.instance}")
+        raise SceneError(f"scene field {field}: {e.message}")
+
+
+def check_physics(scene):
+    lo, hi = diameter_range_m(scene)
+    if lo > hi:
+        raise SceneError(f"scene field particles.diameter: min_m {lo} exceeds max_m {hi}")
+    c = scene["construction"]
+    if c["method"] == "funnel":
+        if "funnel_rise_speed_m_s" not in c:
+            raise SceneError("scene field construction.funnel_rise_speed_m_s is missing "
+                             "(needed by method funnel)")
+        from geometry.pile import funnel_capacity
+        cap = funnel_capacity(scene)
+        n = scene["particles"]["count"]
+        if cap < n:
+            raise SceneError(
+                f"scene field particles.count: the funnel holds at most {cap} particles of "
+                f"diameter {hi:.3g} m (geometry.funnel_height_m = "
+                f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
+    else:
+        for k in ("rain_width_m", "rain_height_m"):
+            if k not in c:
+                raise SceneError(f"scene field construction.{k} is missing (needed by method rain)")
+    if scene["geometry"]["slab_thickness_m"] < hi:
+        raise SceneError(f"scene field geometry.slab_thickness_m ({scene['geometry']['slab_thickness_m']}"
+                         f" m) is thinner than the largest particle ({hi} m)")
+    e = scene["end"]
+    if e["min_time_s"] >= e["max_time_s"]:
+        raise SceneError(f"scene field end.min_time_s ({e['min_time_s']} s) must be below "
+                         f"end.max_time_s ({e['max_time_s']} s)")
+    dt = scene["numerics"]["dt_s"]
+    bounds = stability_bounds_s(scene)
+    mode = min(bounds, key=bounds.get)
+    if dt >= bounds[mode]:
+        raise SceneError(
+            f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
+            f"{bounds[mode]:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
+            f"use dt below it")
+    if scene["numerics"]["output_interval_s"] < dt:
+        raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
+
+
+def validate(scene):
+    check_schema(scene)
+    check_physics(scene)
+    return scene
+
+
+def load_scene(path, overrides=None):
+    """Read a YAML scene, apply dotted overrides, validate; raise SceneError naming the field."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"scene file {path} does not exist")
+    try:
+        scene = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise SceneError(f"scene file {path} is not valid YAML: {exc}") from None
+    if not isinstance(scene, dict):
+        raise SceneError(f"scene file {path} must hold a mapping of sections")
+    return validate(apply_overrides(scene, overrides))
+
+
+def scene_hash(scene):
+    """sha256 of the canonical JSON of the resolved scene (seed included)."""
+    blob = json.dumps(scene, sort_keys=True, separators=(",", ":")).encode()
+    return hashlib.sha256(blob).hexdigest()
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scene")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    args = ap.parse_args(argv)
+    try:
+        scene = load_scene(args.scene, dict(parse_override(s) for s in args.set))
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(yaml.safe_dump(scene, sort_keys=False))
+    print(yaml.safe_dump({"derived": summary(scene), "sha256": scene_hash(scene)}, sort_keys=False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
