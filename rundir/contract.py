@@ -81,6 +81,16 @@ RUN_JSON_FIELDS = {
 }
 
 
+class EngineFailure(RuntimeError):
+    """An engine run that did not produce a valid pile; carries what run.json should record."""
+
+    def __init__(self, reason, diagnostics=None, run_info=None):
+        super().__init__(reason)
+        self.reason = reason
+        self.diagnostics = diagnostics
+        self.run_info = run_info or {}
+
+
 class RunDirError(RuntimeError):
     """A run directory that breaks the contract or records a failed run."""
 

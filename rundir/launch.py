@@ -12,7 +12,7 @@ import argparse
 import importlib
 import sys
 
-from rundir.contract import write_failed_run
+from rundir.contract import EngineFailure, write_failed_run
 from scene.load import SceneError, load_scene, parse_override
 
 ADAPTERS = {
@@ -20,16 +20,6 @@ ADAPTERS = {
     "liggghts": "decks.liggghts.adapter",
     "yade": "decks.yade.adapter",
 }
-
-
-class EngineFailure(RuntimeError):
-    """An engine run that did not produce a valid pile; carries what run.json should record."""
-
-    def __init__(self, reason, diagnostics=None, run_info=None):
-        super().__init__(reason)
-        self.reason = reason
-        self.diagnostics = diagnostics
-        self.run_info = run_info or {}
 
 
 def adapter(engine):

@@ -89,6 +89,9 @@ def check_physics(scene):
         raise SceneError(f"scene field geometry.slab_thickness_m ({scene['geometry']['slab_thickness_m']}"
                          f" m) is thinner than the largest particle ({hi} m)")
     e = scene["end"]
+    if c["method"] == "funnel" and e["min_time_s"] <= c["settle_time_s"]:
+        raise SceneError(f"scene field end.min_time_s ({e['min_time_s']} s) must be after the gate "
+                         f"opens (construction.settle_time_s = {c['settle_time_s']} s)")
     if e["min_time_s"] >= e["max_time_s"]:
         raise SceneError(f"scene field end.min_time_s ({e['min_time_s']} s) must be below "
                          f"end.max_time_s ({e['max_time_s']} s)")
