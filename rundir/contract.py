@@ -6,6 +6,7 @@ A run directory holds
     scene.yaml            the resolved scene the run used
     base_contacts.csv     one row per particle-base contact at the final state (BASE_CONTACT_COLUMNS)
     particles.csv         final particle states (PARTICLE_COLUMNS)
+    pair_contacts.csv     optional: particle-particle contacts at the final state (PAIR_CONTACT_COLUMNS)
     timeseries.csv        optional: kinetic energy and particle counts in time (TIMESERIES_COLUMNS)
     snapshots/NNNNN.csv   optional: particle states at output instants (SNAPSHOT_COLUMNS), with
                           snapshots/index.csv (snapshot, t_s)
@@ -47,6 +48,15 @@ PARTICLE_COLUMNS = {
     "vx_m_s": "velocity x [m/s]",
     "vz_m_s": "velocity z [m/s]",
     "omega_y_rad_s": "angular velocity about y [rad/s]",
+}
+
+PAIR_CONTACT_COLUMNS = {
+    "id_i": "particle id i",
+    "id_j": "particle id j",
+    "x_m": "contact point x [m]",
+    "z_m": "contact point z [m]",
+    "fn_N": "normal force magnitude, positive in compression [N]",
+    "ft_N": "tangential force magnitude [N]",
 }
 
 TIMESERIES_COLUMNS = {
@@ -132,12 +142,12 @@ def commit_dir(tmp_dir, final_dir):
 
 
 def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=None,
-              snapshots=None):
+              snapshots=None, pair_contacts=None):
     """Write a complete run directory atomically.
 
     run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
     wall_time_s; the rest of RUN_JSON_FIELDS is filled here.  particles, base_contacts,
-    timeseries: DataFrames with the contract's columns.  snapshots: list of (t_s, DataFrame).
+    timeseries, pair_contacts: DataFrames with the contract's columns.  snapshots: list of (t_s, DataFrame).
     """
     from scene.load import scene_hash
 
@@ -151,6 +161,9 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
         if timeseries is not None:
             _check_columns(timeseries, TIMESERIES_COLUMNS, "time series")
             timeseries[list(TIMESERIES_COLUMNS)].to_csv(tmp / "timeseries.csv", index=False)
+        if pair_contacts is not None:
+            _check_columns(pair_contacts, PAIR_CONTACT_COLUMNS, "pair contacts table")
+            pair_contacts[list(PAIR_CONTACT_COLUMNS)].to_csv(tmp / "pair_contacts.csv", index=False)
         if snapshots:
             snap_dir = tmp / "snapshots"
             snap_dir.mkdir()
@@ -222,8 +235,10 @@ def read_run(run_dir, require_ok=True):
     _check_columns(base, BASE_CONTACT_COLUMNS, f"{run_dir}/base_contacts.csv")
     ts_path = run_dir / "timeseries.csv"
     ts = pd.read_csv(ts_path) if ts_path.is_file() else None
+    pc_path = run_dir / "pair_contacts.csv"
+    pc = pd.read_csv(pc_path) if pc_path.is_file() else None
     return {"info": info, "scene": scene, "particles": particles, "base_contacts": base,
-            "timeseries": ts, "dir": run_dir}
+            "timeseries": ts, "pair_contacts": pc, "dir": run_dir}
 
 
 def read_snapshots(run_dir):

@@ -5,8 +5,9 @@
 
 The scene is loaded and validated first; a bad scene stops here with the field named and nothing
 written (exit 2).  An engine failure leaves a run directory whose run.json says status "failed"
-and why (exit 1).  Engines are adapters with one function, run(scene, out_dir, quiet), that write
-the contract of rundir.contract or raise EngineFailure.
+and why (exit 1).  Engines are adapters with run(scene, out_dir, quiet), which writes the contract of
+rundir.contract or raises EngineFailure, and check(scene), which raises SceneError for a scene the
+engine cannot run (called before any work) and engine_version().
 """
 import argparse
 import importlib
@@ -57,7 +58,7 @@ def main(argv=None):
         if args.seed is not None:
             overrides["seed"] = args.seed
         scene = load_scene(args.scene, overrides)
-        adapter(args.engine)
+        adapter(args.engine).check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
