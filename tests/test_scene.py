@@ -1,0 +1,106 @@
+"""Scene files: presets are valid and match Table 1; every bad-scene case is refused by name."""
+import math
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import ROOT
+from scene.derived import (damping_for_restitution_kg_s, leapfrog_dt_bound_s,
+                           restitution_coefficient, sphere_mass_kg, stability_bounds_s)
+from scene.load import SceneError, load_scene, scene_hash, validate
+
+SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
+
+
+def smoke():
+    return yaml.safe_load(SMOKE.read_text())
+
+
+def test_presets_validate():
+    for name in ("smoke_mono", "paper_mono", "paper_multi"):
+        load_scene(ROOT / f"config/scenes/{name}.yaml")
+
+
+def test_paper_preset_is_table1_in_si():
+    # Table 1 x units: rho0 = 2500 kg/m3, g = 9.8 m/s2, d0 = 1 mm
+    rho0, g, d0 = 2500.0, 9.8, 1e-3
+    s = load_scene(ROOT / "config/scenes/paper_mono.yaml")
+    pp, pw = s["contact"]["particle_particle"], s["contact"]["particle_wall"]
+    assert pp["kn_N_m"] == pytest.approx(6.006e4 * rho0 * g * d0 ** 2, rel=1e-5)
+    assert pp["kt_N_m"] == pytest.approx(3.006e4 * rho0 * g * d0 ** 2, rel=1e-5)
+    assert pp["cn_kg_s"] == pytest.approx(4.024e3 * rho0 * g ** 0.5 * d0 ** 2.5, rel=1e-5)
+    assert pw["cn_kg_s"] == pytest.approx(2.01e4 * rho0 * g ** 0.5 * d0 ** 2.5, rel=1e-5)
+    assert s["numerics"]["dt_s"] == pytest.approx(5.2711e-5 * math.sqrt(d0 / g), rel=1e-5)
+
+
+def test_hand_values_of_derived_quantities():
+    m = sphere_mass_kg(2e-3, 3000.0)
+    assert m == pytest.approx(3000.0 * math.pi * 8e-9 / 6)
+    # undamped spring: 2/omega; strong dashpot: tends to 2 m / c
+    assert leapfrog_dt_bound_s(100.0, 0.0, 1e-3) == pytest.approx(2 / math.sqrt(1e5))
+    assert leapfrog_dt_bound_s(100.0, 100.0, 1e-3) == pytest.approx(2e-5, rel=1e-3)
+    c = damping_for_restitution_kg_s(0.3, 1000.0, 1e-4)
+    assert restitution_coefficient(1000.0, c, 1e-4) == pytest.approx(0.3, rel=1e-12)
+
+
+def test_paper_dt_is_set_by_the_wall_dashpot():
+    s = load_scene(ROOT / "config/scenes/paper_mono.yaml")
+    b = stability_bounds_s(s)
+    assert min(b, key=b.get) == "particle-wall normal"
+    m = sphere_mass_kg(1.4e-3, 2500.0)
+    assert b["particle-wall normal"] == pytest.approx(2 * m / 4.97450, rel=0.01)
+
+
+def test_hash_changes_with_any_field():
+    a = load_scene(SMOKE)
+    b = load_scene(SMOKE, {"contact.particle_particle.friction": 0.5})
+    assert scene_hash(a) != scene_hash(b)
+    assert scene_hash(a) == scene_hash(load_scene(SMOKE))
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda s: s["contact"]["particle_particle"].pop("kn_N_m"),
+     "contact.particle_particle.kn_N_m is missing"),
+    (lambda s: s["particles"].__setitem__("count", "many"), "particles.count"),
+    (lambda s: s["contact"]["particle_wall"].__setitem__("kn_N_m", -5.0),
+     "contact.particle_wall.kn_N_m"),
+    (lambda s: s["numerics"].__setitem__("dt_s", 1e-4), "above the stability bound"),
+    (lambda s: s["particles"].__setitem__("count", 5000), "the funnel holds at most"),
+    (lambda s: s.pop("seed"), "seed is missing"),
+    (lambda s: s["particles"].__setitem__("inertia", "cube"), "particles.inertia"),
+    (lambda s: s["particles"].__setitem__("diameter", {"distribution": "uniform", "min_m": 2e-3,
+                                                       "max_m": 1e-3}), "exceeds max_m"),
+    (lambda s: s["end"].__setitem__("min_time_s", 0.01), "after the gate opens"),
+    (lambda s: s["geometry"].__setitem__("slab_thickness_m", 1e-4), "slab_thickness_m"),
+])
+def test_bad_scene_is_refused_with_the_field_named(mutate, message):
+    s = smoke()
+    mutate(s)
+    with pytest.raises(SceneError, match=message):
+        validate(s)
+
+
+def test_dt_refusal_quotes_the_bound():
+    s = smoke()
+    bound = min(stability_bounds_s(s).values())
+    s["numerics"]["dt_s"] = bound * 1.001
+    with pytest.raises(SceneError, match=f"{bound:.4g}"):
+        validate(s)
+    s["numerics"]["dt_s"] = bound * 0.999
+    validate(s)
+
+
+def test_launcher_refuses_bad_scene_before_any_work(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    s = smoke()
+    s["contact"]["particle_particle"]["kn_N_m"] = -1.0
+    bad.write_text(yaml.safe_dump(s))
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "rundir.launch", "--engine", "ours", "--scene",
+                        str(bad), "--out", str(out)], cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "contact.particle_particle.kn_N_m" in r.stderr
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == [bad]
