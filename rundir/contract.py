@@ -10,6 +10,8 @@ A run directory holds
     timeseries.csv        optional: kinetic energy and particle counts in time (TIMESERIES_COLUMNS)
     snapshots/NNNNN.csv   optional: particle states at output instants (SNAPSHOT_COLUMNS), with
                           snapshots/index.csv (snapshot, t_s)
+    <engine files>        optional: engine-specific files kept verbatim (e.g. yade.log), passed
+                          as write_run(..., extra_files={name: source path})
 
 All quantities SI, units in the column names.  Coordinates: x along the base (0 under the funnel
 outlet), z up from the base surface, y out of plane; omega_y_rad_s is the y component of the
@@ -142,12 +144,14 @@ def commit_dir(tmp_dir, final_dir):
 
 
 def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=None,
-              snapshots=None, pair_contacts=None):
+              snapshots=None, pair_contacts=None, extra_files=None):
     """Write a complete run directory atomically.
 
     run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
     wall_time_s; the rest of RUN_JSON_FIELDS is filled here.  particles, base_contacts,
     timeseries, pair_contacts: DataFrames with the contract's columns.  snapshots: list of (t_s, DataFrame).
+    extra_files: {file name in the run directory: existing source path}, copied verbatim (engine
+    logs and the like); a name may not shadow a contract file.
     """
     from scene.load import scene_hash
 
@@ -173,6 +177,10 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
                 df[list(SNAPSHOT_COLUMNS)].to_csv(snap_dir / f"{k:05d}.csv", index=False)
                 rows.append({"snapshot": k, "t_s": t})
             pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
+        for name, source in (extra_files or {}).items():
+            if Path(name).name != name or name == "run.json" or (tmp / name).exists():
+                raise RunDirError(f"extra file name '{name}' is not a plain new file name")
+            shutil.copyfile(source, tmp / name)
         info = complete_run_info(run_info, scene, n_particles=len(particles))
         (tmp / "run.json").write_text(json.dumps(info, indent=2, sort_keys=False) + "\n")
         commit_dir(tmp, out_dir)
