@@ -1,0 +1,290 @@
+"""YADE adapter: scene -> run input JSON -> `yade pile.py` -> run directory (rundir.contract).
+
+    python -m rundir.launch --engine yade --scene config/scenes/smoke_mono.yaml --out DIR
+
+YADE gives every body a material and builds each contact's parameters from the two materials
+(Ip2_ViscElMat_ViscElMat_ViscElPhys).  This module chooses the per-material values so that the
+combination gives exactly the scene's particle-particle and particle-wall values, writes them,
+the initial particles (geometry.pile.initial_particles) and the wall facets into the run input,
+runs the YADE script decks/yade/pile.py in YADE's own python, and converts its CSV output to the
+contract.  The mapping is written down in decks/yade/README.md.
+"""
+import hashlib
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from geometry.pile import initial_particles, wall_segments
+from geometry.stl import STL_DEPTH_MARGIN
+from rundir.contract import EngineFailure, staging_dir, write_run
+from scene.derived import INERTIA_FACTOR, sphere_mass_kg
+from scene.load import SceneError
+from scene.protocol import LOST_BELOW_Z_M, gate_open_time_s, in_funnel_mask
+
+YADE_SCRIPT = Path(__file__).with_name("pile.py")
+YADE_COMMAND = "yade"
+# One OpenMP thread: the machine is shared, and single-thread timings compare across engines.
+YADE_THREADS = 1
+LOG_NAME = "yade.log"
+# Each wall is one facet whose far vertex lies this many segment lengths out in y, so that its
+# end edges cross the particle plane y = 0 almost square (within 1/(2 * factor) rad).
+FACET_APEX_DISTANCE_SEGMENTS = 100.0
+# Contact parameters YADE takes per material and combines per pair (scene name -> YADE name).
+SERIES_PARAMETERS = {"kn_N_m": "kn_N_m", "kt_N_m": "ks_N_m", "cn_kg_s": "cn_kg_s",
+                     "ct_kg_s": "cs_kg_s"}
+
+
+# ---------------------------------------------------------------- YADE's combination rules
+
+def yade_series_combination(a, b):
+    """YADE's contactParameterCalculation for kn, ks, cn, cs of a pair of materials: the values
+    act in series, 1 / (1/a + 1/b), where a zero value drops out (and two zeros give zero)."""
+    s = (1.0 / a if a else 0.0) + (1.0 / b if b else 0.0)
+    return 1.0 / s if s else 0.0
+
+
+def per_material_values(pp, pw, field):
+    """(particle value, wall value) whose series combinations are pp (particle-particle) and
+    pw (particle-wall).  SceneError names the field when no pair of values can do it."""
+    particle = 2.0 * pp                       # series(2 pp, 2 pp) = pp
+    if particle == 0.0:
+        return 0.0, pw                        # the zero drops out: series(0, pw) = pw
+    if pw == particle:
+        return particle, 0.0                  # series(2 pp, 0) = 2 pp
+    if 0.0 < pw < particle:
+        return particle, particle * pw / (particle - pw)
+    raise SceneError(
+        f"scene field contact.particle_wall.{field} = {pw:g} cannot be run in YADE: its "
+        f"Ip2_ViscElMat_ViscElMat_ViscElPhys puts the particle and wall values in series, so the "
+        f"particle-wall value must be in (0, 2 x contact.particle_particle.{field}] = "
+        f"(0, {particle:g}] (or both zero)")
+
+
+def yade_materials(scene):
+    """ViscElMat values for the particle and the wall material, plus the pair friction angles
+    (set through a MatchMaker, so YADE's min-angle rule is not used)."""
+    c = scene["contact"]
+    pp, pw = c["particle_particle"], c["particle_wall"]
+    density = scene["particles"]["density_kg_m3"]
+    particle, wall = {"density_kg_m3": density}, {"density_kg_m3": density}
+    for name, yade_name in SERIES_PARAMETERS.items():
+        particle[yade_name], wall[yade_name] = per_material_values(pp[name], pw[name], name)
+    angles = {"particle_particle": math.atan(pp["friction"]),
+              "particle_wall": math.atan(pw["friction"])}
+    # the material angles only matter if the MatchMaker is bypassed; keep them consistent
+    particle["friction_angle_rad"] = angles["particle_particle"]
+    wall["friction_angle_rad"] = angles["particle_wall"]
+    return {"particle": particle, "wall": wall}, angles
+
+
+def pair_values_from_materials(materials, angles):
+    """What YADE builds from the materials: {pair kind: scene-style contact values}."""
+    p, w = materials["particle"], materials["wall"]
+    out = {}
+    for kind, other in (("particle_particle", p), ("particle_wall", w)):
+        vals = {name: yade_series_combination(p[y], other[y])
+                for name, y in SERIES_PARAMETERS.items()}
+        vals["friction"] = math.tan(angles[kind])
+        out[kind] = vals
+    return out
+
+
+# ---------------------------------------------------------------- geometry
+
+def strip_facet_vertices(seg, half_depth_m):
+    """One triangle covering the wall segment extruded over y in [-h, h], whose cross-section
+    at y = 0 is exactly the segment.
+
+    Two triangles (as in geometry.stl) would share a diagonal crossing y = 0 in mid-segment, and
+    YADE's facet-sphere contact, which knows nothing of neighbouring facets, then counts a
+    particle near the diagonal on both triangles.  The triangle has its two near vertices at
+    y = -h, pushed out along the segment by a factor k = h / Y, and its apex at the segment
+    midpoint, y = Y: its edges then meet y = 0 at the segment's end points."""
+    a = (seg.x0_m, seg.z0_m)
+    b = (seg.x1_m, seg.z1_m)
+    m = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]))
+    apex_y = FACET_APEX_DISTANCE_SEGMENTS * max(seg.length_m, half_depth_m)
+    k = half_depth_m / apex_y
+    near_a = (a[0] + (a[0] - m[0]) * k, -half_depth_m, a[1] + (a[1] - m[1]) * k)
+    near_b = (b[0] + (b[0] - m[0]) * k, -half_depth_m, b[1] + (b[1] - m[1]) * k)
+    return [list(near_a), list(near_b), [m[0], apex_y, m[1]]]
+
+
+def wall_facets(scene):
+    half_depth = STL_DEPTH_MARGIN * scene["geometry"]["slab_thickness_m"]
+    return [{"name": s.name, "vertices_m": strip_facet_vertices(s, half_depth),
+             "moves_with_funnel": s.moves_with_funnel} for s in wall_segments(scene)]
+
+
+# ---------------------------------------------------------------- checks and input
+
+def check(scene):
+    """SceneError for a scene this adapter cannot run exactly in YADE."""
+    if not scene["contact"]["clip_attractive_normal"]:
+        raise SceneError("scene field contact.clip_attractive_normal is false, but YADE's "
+                         "Law2_ScGeom_ViscElPhys_Basic always clips the normal force at zero")
+    yade_materials(scene)        # raises for pair values the series rule cannot reach
+    if scene["particles"]["inertia"] not in INERTIA_FACTOR:
+        raise SceneError(f"scene field particles.inertia: unknown '{scene['particles']['inertia']}'")
+
+
+def particle_table(scene):
+    """Initial particles with the scene's masses and moments of inertia."""
+    p = initial_particles(scene, scene["seed"])
+    rho = scene["particles"]["density_kg_m3"]
+    kappa = INERTIA_FACTOR[scene["particles"]["inertia"]]
+    d = p["diameter_m"]
+    m = [sphere_mass_kg(float(di), rho) for di in d]
+    r = [float(di) / 2.0 for di in d]
+    return {"id": [int(i) for i in p["id"]], "x_m": [float(x) for x in p["x_m"]],
+            "z_m": [float(z) for z in p["z_m"]], "radius_m": r, "mass_kg": m,
+            "inertia_kg_m2": [kappa * mi * ri ** 2 for mi, ri in zip(m, r)]}
+
+
+def run_input(scene):
+    """Everything pile.py needs, as plain JSON data (SI units)."""
+    materials, angles = yade_materials(scene)
+    c = scene["construction"]
+    return {
+        "scene_name": scene["name"],
+        "seed": scene["seed"],
+        "gravity_m_s2": scene["gravity_m_s2"],
+        "dt_s": scene["numerics"]["dt_s"],
+        "output_interval_s": scene["numerics"]["output_interval_s"],
+        "verlet_distance_m": scene["numerics"].get("neighbor_skin_m"),
+        "materials": materials,
+        "friction_angle_rad": angles,
+        "particles": particle_table(scene),
+        "walls": wall_facets(scene),
+        "protocol": {
+            "method": c["method"],
+            "gate_open_time_s": gate_open_time_s(scene),
+            "funnel_rise_speed_m_s": c.get("funnel_rise_speed_m_s", 0.0),
+            "outlet_gap_m": scene["geometry"]["outlet_gap_m"],
+            "lost_below_z_m": LOST_BELOW_Z_M,
+        },
+        "end": dict(scene["end"]),
+    }
+
+
+# ---------------------------------------------------------------- running
+
+_VERSION = None
+
+
+def engine_version():
+    """YADE's version string, e.g. '2023.02a' (None when yade is not installed)."""
+    global _VERSION
+    if _VERSION is None:
+        exe = shutil.which(YADE_COMMAND)
+        if exe is None:
+            return None
+        out = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=120)
+        m = re.search(r"Yade version:\s*(\S+)", out.stdout + out.stderr)
+        _VERSION = m.group(1) if m else (out.stdout.strip() or None)
+    return _VERSION
+
+
+def deck_sha256(input_json_bytes):
+    """sha256 of the YADE script followed by the run input: what the run executed."""
+    h = hashlib.sha256()
+    h.update(YADE_SCRIPT.read_bytes())
+    h.update(input_json_bytes)
+    return h.hexdigest()
+
+
+def log_tail(path, lines=40):
+    try:
+        return "\n".join(Path(path).read_text(errors="replace").splitlines()[-lines:])
+    except OSError:
+        return ""
+
+
+def run_yade(work, quiet):
+    """Run pile.py in YADE; stdout and stderr go to the log (and the terminal unless quiet)."""
+    exe = shutil.which(YADE_COMMAND)
+    if exe is None:
+        raise EngineFailure(f"{YADE_COMMAND} is not installed")
+    cmd = [exe, "-n", "-x", f"-j{YADE_THREADS}", str(YADE_SCRIPT), str(work / "input.json"),
+           str(work / "out")]
+    env = dict(os.environ, OMP_NUM_THREADS=str(YADE_THREADS))
+    env.pop("DISPLAY", None)
+    t0 = time.perf_counter()
+    with open(work / LOG_NAME, "w") as log:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                cwd=work, env=env)
+        for line in proc.stdout:
+            log.write(line)
+            if not quiet:
+                sys.stdout.write(line)
+                sys.stdout.flush()
+        rc = proc.wait()
+    return rc, time.perf_counter() - t0
+
+
+def read_outputs(out):
+    """The script's CSV output as DataFrames (contract column names already)."""
+    snaps = []
+    index = pd.read_csv(out / "snapshots" / "index.csv")
+    for row in index.itertuples():
+        snaps.append((row.t_s, pd.read_csv(out / "snapshots" / f"{int(row.snapshot):05d}.csv")))
+    return {"particles": pd.read_csv(out / "particles.csv"),
+            "base_contacts": pd.read_csv(out / "base_contacts.csv"),
+            "pair_contacts": pd.read_csv(out / "pair_contacts.csv"),
+            "timeseries": pd.read_csv(out / "timeseries.csv"),
+            "snapshots": snaps,
+            "result": json.loads((out / "result.json").read_text())}
+
+
+def run(scene, out_dir, quiet=False):
+    """Run the scene in YADE and write the run directory out_dir; EngineFailure on failure."""
+    check(scene)
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    work = staging_dir(out_dir.parent / f"{out_dir.name}.yade-work")
+    base_info = {"engine": {"name": "yade", "version": engine_version()}, "seed": scene["seed"],
+                 "dt_s": scene["numerics"]["dt_s"]}
+    try:
+        blob = json.dumps(run_input(scene), indent=1).encode()
+        (work / "input.json").write_bytes(blob)
+        base_info["deck_sha256"] = deck_sha256(blob)
+        (work / "out").mkdir()
+        rc, wall_s = run_yade(work, quiet)
+        base_info["wall_time_s"] = wall_s
+        if rc != 0 or not (work / "out" / "result.json").is_file():
+            raise EngineFailure(f"yade exited with status {rc}",
+                                {"returncode": rc, "log_tail": log_tail(work / LOG_NAME)},
+                                base_info)
+        o = read_outputs(work / "out")
+        res = o["result"]
+        info = dict(base_info, steps=res["steps"], simulated_time_s=res["simulated_time_s"],
+                    n_lost=res["n_lost"], engine_loop_wall_time_s=res["loop_wall_time_s"])
+        if res["ending"] != "settled":
+            raise EngineFailure(
+                f"did not settle by end.max_time_s = {scene['end']['max_time_s']} s",
+                {"kinetic_energy_per_particle_J": res["kinetic_energy_per_particle_J"]}, info)
+        if res["n_remaining"] == 0:
+            raise EngineFailure("every particle was lost", {"n_lost": res["n_lost"]}, info)
+        clogged = in_funnel_mask(scene, res["simulated_time_s"], o["particles"]["z_m"].to_numpy())
+        if clogged.any():
+            raise EngineFailure(
+                f"clogged: {int(clogged.sum())} particles still in the funnel at the end",
+                {"particle_ids": [int(i) for i in o["particles"]["id"][clogged]]}, info)
+        write_run(out_dir, dict(info, status="ok", reason=None), scene, o["particles"],
+                  o["base_contacts"], timeseries=o["timeseries"],
+                  snapshots=o["snapshots"] if scene["numerics"].get("snapshots") else None,
+                  pair_contacts=o["pair_contacts"],
+                  extra_files={LOG_NAME: work / LOG_NAME,
+                               "yade_result.json": work / "out" / "result.json",
+                               "yade_input.json": work / "input.json"})
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return out_dir

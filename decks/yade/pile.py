@@ -1,0 +1,345 @@
+"""Quasi-2D funnel (or rain) pile in YADE, driven by a run input written by decks/yade/adapter.py.
+
+    yade -n -x -j1 decks/yade/pile.py RUN_INPUT.json OUTPUT_DIR
+
+Runs under YADE's own python (not the project's virtualenv) and imports nothing of the project:
+every number comes from the run input (see adapter.run_input for its fields).  Spheres move in the
+x-z plane (y translation and x, z rotation blocked); walls are facets; contacts follow
+ViscElMat + Ip2_ViscElMat_ViscElMat_ViscElPhys + Law2_ScGeom_ViscElPhys_Basic with per-material
+values the adapter chose so that YADE's series combination gives the scene's pair values (the
+resulting pair values are read back from the interactions and written to result.json).
+
+Construction protocol (scene/protocol.py): the gate facet is erased and the funnel facets start
+rising at the gate-open step; a particle whose centre is below lost_below_z_m is erased and
+counted; from min_time_s, every check_interval_s, the mean kinetic energy per remaining particle
+is compared with the threshold; at max_time_s the run stops unsettled.
+
+Writes into OUTPUT_DIR: particles.csv, base_contacts.csv, pair_contacts.csv, timeseries.csv,
+snapshots/NNNNN.csv + snapshots/index.csv, result.json (how the run ended, steps, timings, the
+pair values found on the interactions).
+"""
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+from yade import utils  # noqa: F401  (O and the YADE classes come with the yade interpreter)
+
+# Full double precision in every CSV number.
+FLOAT_FORMAT = "%.17g"
+# Slack when turning event times into step numbers, so t = k dt exactly lands on step k.
+STEP_TIME_TOLERANCE = 1e-9
+
+
+def first_step_at_or_after(t_s, dt_s):
+    return int(math.ceil(t_s / dt_s - STEP_TIME_TOLERANCE))
+
+
+# ---------------------------------------------------------------- building the scene
+
+def add_materials(mats):
+    """Particle and wall ViscElMat with explicit kn, ks, cn, cs (the adapter's per-material
+    values).  The friction angle per pair comes from the MatchMaker in friction_angle_matcher."""
+    ids = {}
+    for name in ("particle", "wall"):
+        m = mats[name]
+        ids[name] = O.materials.append(ViscElMat(
+            kn=m["kn_N_m"], ks=m["ks_N_m"], cn=m["cn_kg_s"], cs=m["cs_kg_s"],
+            density=m["density_kg_m3"], frictionAngle=m["friction_angle_rad"], label=name))
+    return ids
+
+
+def friction_angle_matcher(mat_ids, angles):
+    """Pair friction angles set explicitly, so YADE's min(angle1, angle2) rule never applies."""
+    p, w = mat_ids["particle"], mat_ids["wall"]
+    return MatchMaker(matches=((p, p, angles["particle_particle"]),
+                               (p, w, angles["particle_wall"])))
+
+
+def add_particles(parts, mat_id):
+    """Spheres at y = 0 with the scene's mass and moment of inertia (sphere or disc), confined to
+    the x-z plane.  Returns {yade body id: particle id}."""
+    yade_to_pid = {}
+    for k in range(len(parts["id"])):
+        b = utils.sphere((parts["x_m"][k], 0.0, parts["z_m"][k]), parts["radius_m"][k],
+                         material=mat_id)
+        b.state.mass = parts["mass_kg"][k]
+        inertia = parts["inertia_kg_m2"][k]
+        b.state.inertia = (inertia, inertia, inertia)
+        b.state.blockedDOFs = "yXZ"
+        yade_to_pid[O.bodies.append(b)] = parts["id"][k]
+    return yade_to_pid
+
+
+def add_walls(walls, mat_id):
+    """One fixed facet per wall segment.  Returns {wall name: yade body id}."""
+    ids = {}
+    for w in walls:
+        f = utils.facet([tuple(v) for v in w["vertices_m"]], material=mat_id, fixed=True,
+                        wire=False)
+        ids[w["name"]] = O.bodies.append(f)
+    return ids
+
+
+def set_engines(gravity_m_s2, friction_matcher, verlet_distance_m):
+    collider = InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()])
+    if verlet_distance_m is not None:
+        collider.verletDist = verlet_distance_m
+    O.engines = [
+        ForceResetter(),
+        collider,
+        InteractionLoop(
+            [Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+            [Ip2_ViscElMat_ViscElMat_ViscElPhys(frictAngle=friction_matcher)],
+            [Law2_ScGeom_ViscElPhys_Basic()]),
+        # no numerical (non-viscous) damping: all dissipation is in the contact dashpots
+        NewtonIntegrator(damping=0.0, gravity=(0.0, 0.0, -gravity_m_s2)),
+    ]
+
+
+# ---------------------------------------------------------------- protocol actions
+
+def open_gate(wall_ids, walls, rise_speed_m_s):
+    """Erase the gate; the funnel facets move up at the rise speed from now on."""
+    for w in walls:
+        if not w["moves_with_funnel"]:
+            continue
+        if w["name"] == "gate":
+            O.bodies.erase(wall_ids["gate"])
+        else:
+            O.bodies[wall_ids[w["name"]]].state.vel = (0.0, 0.0, rise_speed_m_s)
+
+
+def erase_lost_particles(yade_to_pid, lost_below_z_m):
+    """Erase particles whose centre fell below lost_below_z_m; returns how many."""
+    lost = [bid for bid in yade_to_pid if O.bodies[bid].state.pos[2] < lost_below_z_m]
+    for bid in lost:
+        O.bodies.erase(bid)
+        del yade_to_pid[bid]
+    return len(lost)
+
+
+def kinetic_energy_J(yade_to_pid, inertia_by_pid):
+    """Translational plus rotational kinetic energy of the remaining particles."""
+    e = 0.0
+    for bid, pid in yade_to_pid.items():
+        s = O.bodies[bid].state
+        e += 0.5 * s.mass * s.vel.squaredNorm() + 0.5 * inertia_by_pid[pid] * s.angVel.squaredNorm()
+    return e
+
+
+def outlet_height_m(protocol, t_s):
+    lift = max(0.0, t_s - protocol["gate_open_time_s"]) * protocol["funnel_rise_speed_m_s"]
+    return protocol["outlet_gap_m"] + lift
+
+
+def n_in_funnel(yade_to_pid, protocol, t_s):
+    """Particles whose centre is above the outlet (scene.protocol.in_funnel_mask)."""
+    if protocol["method"] != "funnel":
+        return 0
+    h = outlet_height_m(protocol, t_s)
+    return sum(1 for bid in yade_to_pid if O.bodies[bid].state.pos[2] > h)
+
+
+# ---------------------------------------------------------------- contact forces
+
+def viscous_shear_force(i):
+    """Tangential dashpot force on id2 while sticking: YADE adds it but does not store it, so it
+    is rebuilt from the current velocities (zero when the scene's ct_kg_s is 0)."""
+    ph = i.phys
+    if ph.cs == 0.0:
+        return Vector3(0, 0, 0)
+    f_max = ph.normalForce.norm() * ph.tangensOfFrictionAngle
+    if ph.shearForce.norm() >= f_max:
+        return Vector3(0, 0, 0)          # sliding: YADE drops the dashpot
+    s1, s2 = O.bodies[i.id1].state, O.bodies[i.id2].state
+    c = i.geom.contactPoint
+    v_rel = (s1.vel + s1.angVel.cross(c - s1.pos)) - (s2.vel + s2.angVel.cross(c - s2.pos))
+    n = i.geom.normal
+    v_shear = v_rel - v_rel.dot(n) * n
+    return ph.cs * v_shear
+
+
+def force_on_id2(i):
+    """Force of the contact on body id2 (Law2 applies +force to id2, -force to id1)."""
+    return i.phys.normalForce + i.phys.shearForce + viscous_shear_force(i)
+
+
+def base_contact_rows(base_id, yade_to_pid):
+    """Force of each particle on the base: fn_N > 0 pushes down, ft_N its x component."""
+    rows = []
+    for i in O.interactions.withBody(base_id):
+        if not i.isReal:
+            continue
+        sphere = i.id2 if i.id1 == base_id else i.id1
+        f_particle = force_on_id2(i) if i.id2 == sphere else -force_on_id2(i)
+        rows.append({"particle_id": yade_to_pid[sphere], "x_m": i.geom.contactPoint[0],
+                     "fn_N": f_particle[2], "ft_N": -f_particle[0],
+                     "radius_m": O.bodies[sphere].shape.radius})
+    return sorted(rows, key=lambda r: r["x_m"])
+
+
+def pair_contact_rows(yade_to_pid):
+    rows = []
+    for i in O.interactions:
+        if not i.isReal or i.id1 not in yade_to_pid or i.id2 not in yade_to_pid:
+            continue
+        f = force_on_id2(i)
+        fn = i.phys.normalForce.norm()
+        ft = (f - i.phys.normalForce).norm()
+        a, b = sorted((yade_to_pid[i.id1], yade_to_pid[i.id2]))
+        c = i.geom.contactPoint
+        rows.append({"id_i": a, "id_j": b, "x_m": c[0], "z_m": c[2], "fn_N": fn, "ft_N": ft})
+    return sorted(rows, key=lambda r: (r["id_i"], r["id_j"]))
+
+
+def pair_values_found(yade_to_pid):
+    """The contact parameters YADE built, per contact kind: {kind: {name: [min, max]}} over all
+    real interactions, to check against the scene's pair values."""
+    found = {}
+    for i in O.interactions:
+        if not i.isReal:
+            continue
+        n_particles = (i.id1 in yade_to_pid) + (i.id2 in yade_to_pid)
+        kind = "particle_particle" if n_particles == 2 else "particle_wall"
+        ph = i.phys
+        vals = {"kn_N_m": ph.kn, "kt_N_m": ph.ks, "cn_kg_s": ph.cn, "ct_kg_s": ph.cs,
+                "friction": ph.tangensOfFrictionAngle}
+        d = found.setdefault(kind, {})
+        for k, v in vals.items():
+            lo, hi = d.get(k, (v, v))
+            d[k] = (min(lo, v), max(hi, v))
+    return {kind: {k: list(v) for k, v in d.items()} for kind, d in found.items()}
+
+
+# ---------------------------------------------------------------- output
+
+def particle_rows(yade_to_pid):
+    rows = []
+    for bid, pid in sorted(yade_to_pid.items(), key=lambda kv: kv[1]):
+        b = O.bodies[bid]
+        s = b.state
+        rows.append({"id": pid, "x_m": s.pos[0], "z_m": s.pos[2], "radius_m": b.shape.radius,
+                     "mass_kg": s.mass, "vx_m_s": s.vel[0], "vz_m_s": s.vel[2],
+                     "omega_y_rad_s": s.angVel[1]})
+    return rows
+
+
+def write_csv(path, columns, rows):
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([FLOAT_FORMAT % r[c] if isinstance(r[c], float) else r[c]
+                        for c in columns])
+
+
+PARTICLE_COLUMNS = ["id", "x_m", "z_m", "radius_m", "mass_kg", "vx_m_s", "vz_m_s",
+                    "omega_y_rad_s"]
+SNAPSHOT_COLUMNS = ["id", "x_m", "z_m", "radius_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"]
+BASE_COLUMNS = ["particle_id", "x_m", "fn_N", "ft_N", "radius_m"]
+PAIR_COLUMNS = ["id_i", "id_j", "x_m", "z_m", "fn_N", "ft_N"]
+TIMESERIES_COLUMNS = ["t_s", "kinetic_energy_J", "n_in_funnel", "n_lost"]
+
+
+# ---------------------------------------------------------------- the run
+
+def event_steps(inp, dt):
+    """Steps at which the script acts: gate opening, outputs, end checks, the time limit."""
+    end = inp["end"]
+    k_max = first_step_at_or_after(end["max_time_s"], dt)
+    k_open = first_step_at_or_after(inp["protocol"]["gate_open_time_s"], dt)
+    outputs, checks = set(), set()
+    j = 0
+    while True:
+        k = first_step_at_or_after(j * inp["output_interval_s"], dt)
+        if k > k_max:
+            break
+        outputs.add(k)
+        j += 1
+    j = 0
+    while True:
+        k = first_step_at_or_after(end["min_time_s"] + j * end["check_interval_s"], dt)
+        if k > k_max:
+            break
+        checks.add(k)
+        j += 1
+    return k_open, outputs, checks, k_max
+
+
+def main(input_path, out_dir):
+    with open(input_path) as fh:
+        inp = json.load(fh)
+    os.makedirs(os.path.join(out_dir, "snapshots"), exist_ok=True)
+    dt = inp["dt_s"]
+    protocol, end = inp["protocol"], inp["end"]
+
+    mat_ids = add_materials(inp["materials"])
+    yade_to_pid = add_particles(inp["particles"], mat_ids["particle"])
+    inertia_by_pid = dict(zip(inp["particles"]["id"], inp["particles"]["inertia_kg_m2"]))
+    wall_ids = add_walls(inp["walls"], mat_ids["wall"])
+    set_engines(inp["gravity_m_s2"], friction_angle_matcher(mat_ids, inp["friction_angle_rad"]),
+                inp.get("verlet_distance_m"))
+    O.dt = dt          # the scene's timestep, not a P-wave estimate
+
+    k_open, outputs, checks, k_max = event_steps(inp, dt)
+    events = sorted(outputs | checks | {k_open, k_max})
+    n_lost = 0
+    series, snapshots = [], []
+    ending, ke_last = "max_time", None
+    gate_open = False
+    t_start = time.perf_counter()
+    for k in events:
+        if k > O.iter:
+            O.run(k - O.iter, True)
+        t = O.iter * dt
+        if k >= k_open and not gate_open:
+            if protocol["method"] == "funnel":
+                open_gate(wall_ids, inp["walls"], protocol["funnel_rise_speed_m_s"])
+            gate_open = True
+        n_lost += erase_lost_particles(yade_to_pid, protocol["lost_below_z_m"])
+        ke = kinetic_energy_J(yade_to_pid, inertia_by_pid)
+        if k in outputs:
+            series.append({"t_s": t, "kinetic_energy_J": ke,
+                           "n_in_funnel": n_in_funnel(yade_to_pid, protocol, t),
+                           "n_lost": n_lost})
+            snap = os.path.join(out_dir, "snapshots", "%05d.csv" % len(snapshots))
+            write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
+            snapshots.append({"snapshot": len(snapshots), "t_s": t})
+        if k in checks:
+            n = len(yade_to_pid)
+            ke_last = ke / n if n else 0.0
+            print("t = %.4f s  KE/particle = %.3e J  n_lost = %d" % (t, ke_last, n_lost),
+                  flush=True)
+            if ke_last < end["kinetic_energy_per_particle_J"]:
+                ending = "settled"
+                break
+    loop_wall_s = time.perf_counter() - t_start
+    t = O.iter * dt
+    if not series or series[-1]["t_s"] != t:
+        series.append({"t_s": t, "kinetic_energy_J": kinetic_energy_J(yade_to_pid, inertia_by_pid),
+                       "n_in_funnel": n_in_funnel(yade_to_pid, protocol, t), "n_lost": n_lost})
+
+    write_csv(os.path.join(out_dir, "particles.csv"), PARTICLE_COLUMNS, particle_rows(yade_to_pid))
+    write_csv(os.path.join(out_dir, "base_contacts.csv"), BASE_COLUMNS,
+              base_contact_rows(wall_ids["base"], yade_to_pid))
+    write_csv(os.path.join(out_dir, "pair_contacts.csv"), PAIR_COLUMNS,
+              pair_contact_rows(yade_to_pid))
+    write_csv(os.path.join(out_dir, "timeseries.csv"), TIMESERIES_COLUMNS, series)
+    write_csv(os.path.join(out_dir, "snapshots", "index.csv"), ["snapshot", "t_s"], snapshots)
+    result = {"ending": ending, "steps": O.iter, "simulated_time_s": t,
+              "loop_wall_time_s": loop_wall_s, "n_lost": n_lost, "n_remaining": len(yade_to_pid),
+              "kinetic_energy_per_particle_J": ke_last,
+              "pair_values": pair_values_found(yade_to_pid)}
+    with open(os.path.join(out_dir, "result.json"), "w") as fh:
+        json.dump(result, fh, indent=2)
+    print("ended: %s at t = %.6f s after %d steps (%.1f s loop wall time)"
+          % (ending, t, O.iter, loop_wall_s), flush=True)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit("usage: yade -n -x -j1 pile.py RUN_INPUT.json OUTPUT_DIR")
+    main(sys.argv[1], sys.argv[2])
