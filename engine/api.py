@@ -1,0 +1,177 @@
+"""Low-level API of the 2D engine for verification cases (stable; validation/ builds on it).
+
+    from engine.api import run_particles
+    out = run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
+                        record_interval_s, clip_attractive_normal=True)
+
+particles  dict of equal-length 1-D arrays: x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m,
+           mass_kg (optional: id, reported in failure diagnostics; default 1..N)
+walls      list of geometry.pile.Segment, static (closest-point contact, both sides)
+contact    a scene's contact dict: {particle_particle: {kn_N_m, kt_N_m, cn_kg_s, ct_kg_s,
+           friction}, particle_wall: {...}} (clip_attractive_normal in it is ignored: the
+           argument decides)
+inertia    "sphere" (I = 2/5 m r^2) or "disc" (I = 1/2 m r^2)
+gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
+
+Returns a dict of arrays recorded at t = 0 and every record_interval_s up to t_end_s:
+  t_s (n_rec,); x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s (n_rec, N);
+  wall_fn_N (n_rec, N): normal force of each particle on the walls (sum over walls) of the
+      force evaluation of the recorded step;
+  wall_force_N (n_rec, n_walls, 2): total force (Fx, Fz) the particles exert on each wall;
+  overlap_max_m (n_rec,): largest overlap of any contact over the steps since the previous
+      record (at t = 0: of the initial state);
+  steps (int), wall_time_s (time-stepping only).
+Velocities are full-step (velocity Verlet) values.  Particles keep their input order.
+
+Refusals: a dt at or above the leapfrog stability bound of the lightest particle
+(scene.derived.leapfrog_dt_bound_s, every contact mode present) raises InputError naming the
+bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
+"""
+import math
+import time
+
+import numpy as np
+
+from engine.system import ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION
+from scene.derived import INERTIA_FACTOR, leapfrog_dt_bound_s
+
+PARTICLE_FIELDS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "radius_m", "mass_kg")
+# re-sort particles along the cell curve at most this often (cache locality)
+SORT_EVERY_STEPS = 2000
+CONTACT_FIELDS = ("kn_N_m", "kt_N_m", "cn_kg_s", "ct_kg_s", "friction")
+
+
+class InputError(ValueError):
+    """Input run_particles cannot run; the message says which and why."""
+
+
+def stability_bounds_s(mass_kg, inertia, pp, pw, has_pairs, has_walls):
+    """Leapfrog dt bound of each contact mode for the lightest particle (as scene.derived)."""
+    m = float(np.min(mass_kg))
+    kappa = INERTIA_FACTOR[inertia]
+    m_t = m * kappa / (1.0 + kappa)
+    bounds = {}
+    if has_pairs:
+        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp.kn_N_m, pp.cn_kg_s, m / 2)
+        if pp.kt_N_m > 0:
+            bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
+                pp.kt_N_m, pp.ct_kg_s, m_t / 2)
+    if has_walls:
+        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw.kn_N_m, pw.cn_kg_s, m)
+        if pw.kt_N_m > 0:
+            bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw.kt_N_m, pw.ct_kg_s, m_t)
+    return bounds
+
+
+def check_dt(dt_s, bounds):
+    if not bounds:
+        return
+    mode = min(bounds, key=bounds.get)
+    if dt_s >= bounds[mode]:
+        raise InputError(f"dt_s = {dt_s:.4g} s is at or above the stability bound "
+                         f"{bounds[mode]:.4g} s of the {mode} contact (lightest particle); "
+                         f"use dt below it")
+
+
+def contact_laws(contact):
+    laws = []
+    for key in ("particle_particle", "particle_wall"):
+        d = contact.get(key) if isinstance(contact, dict) else None
+        if not isinstance(d, dict):
+            raise InputError(f"contact.{key} is missing")
+        for f in CONTACT_FIELDS:
+            if f not in d:
+                raise InputError(f"contact.{key}.{f} is missing")
+            if not (isinstance(d[f], (int, float)) and math.isfinite(d[f]) and d[f] >= 0):
+                raise InputError(f"contact.{key}.{f} must be a finite number >= 0, got {d[f]!r}")
+        if d["kn_N_m"] <= 0:
+            raise InputError(f"contact.{key}.kn_N_m must be positive")
+        laws.append(ContactLaw.from_scene(d))
+    return laws
+
+
+def gravity_vector(gravity_m_s2):
+    if np.ndim(gravity_m_s2) == 0:
+        return 0.0, -float(gravity_m_s2)
+    g = tuple(float(v) for v in gravity_m_s2)
+    if len(g) != 2:
+        raise InputError(f"gravity_m_s2 must be a number or (gx, gz), got {gravity_m_s2!r}")
+    return g
+
+
+def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
+                  record_interval_s, clip_attractive_normal=True,
+                  max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None):
+    """Run free particles between static segment walls; see the module docstring."""
+    for f in PARTICLE_FIELDS:
+        if f not in particles:
+            raise InputError(f"particles.{f} is missing")
+    arrays = {f: np.asarray(particles[f], dtype=np.float64) for f in PARTICLE_FIELDS}
+    n = len(arrays["x_m"])
+    for f, a in arrays.items():
+        if a.ndim != 1 or len(a) != n:
+            raise InputError(f"particles.{f} must be a 1-D array of {n} values")
+        if not np.all(np.isfinite(a)):
+            raise InputError(f"particles.{f} has non-finite values")
+    if n == 0:
+        raise InputError("particles are empty")
+    if np.any(arrays["radius_m"] <= 0) or np.any(arrays["mass_kg"] <= 0):
+        raise InputError("particles.radius_m and particles.mass_kg must be positive")
+    if inertia not in INERTIA_FACTOR:
+        raise InputError(f"inertia must be one of {sorted(INERTIA_FACTOR)}, got {inertia!r}")
+    for name, v in (("dt_s", dt_s), ("t_end_s", t_end_s), ("record_interval_s",
+                                                           record_interval_s)):
+        if not (math.isfinite(v) and v > 0):
+            raise InputError(f"{name} must be a positive number, got {v!r}")
+    pp, pw = contact_laws(contact)
+    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, pp, pw, n > 1, len(walls) > 0))
+    rec_every = max(1, int(round(record_interval_s / dt_s)))
+    n_steps = int(round(t_end_s / dt_s))
+    ids = np.asarray(particles.get("id", np.arange(1, n + 1)), dtype=np.int64)
+
+    sysm = System(arrays["x_m"], arrays["z_m"], arrays["vx_m_s"], arrays["vz_m_s"],
+                  arrays["omega_y_rad_s"], arrays["radius_m"], arrays["mass_kg"], ids,
+                  INERTIA_FACTOR[inertia], walls, WallSchedule.static(len(walls)), pp, pw,
+                  clip_attractive_normal, gravity_vector(gravity_m_s2), dt_s, skin_m=skin_m,
+                  max_overlap_fraction=max_overlap_fraction)
+    if len(np.unique(ids)) != n:
+        raise InputError("particles.id values must be unique")
+    records = {k: [] for k in ("t_s", "x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s",
+                               "wall_fn_N", "wall_force_N", "overlap_max_m")}
+
+    def record():
+        # the system re-sorts its particles; records keep the input order
+        at = np.empty(n, np.int64)
+        at[_rows_of(ids, sysm.pid)] = np.arange(n)
+        records["t_s"].append(sysm.t)
+        for key, arr in (("x_m", sysm.x), ("z_m", sysm.z), ("vx_m_s", sysm.vx),
+                         ("vz_m_s", sysm.vz), ("omega_y_rad_s", sysm.w),
+                         ("wall_fn_N", sysm.wall_normal_force_each())):
+            records[key].append(arr[at])
+        records["wall_force_N"].append(-sysm.wall_f[:, :, 1:3].sum(axis=0))
+        records["overlap_max_m"].append(float(sysm.stats[0]))
+        sysm.stats[0] = 0.0
+
+    record()
+    wall = 0.0
+    last_sort = 0
+    while sysm.step < n_steps:
+        nxt = min(n_steps, (sysm.step // rec_every + 1) * rec_every)
+        t0 = time.perf_counter()
+        sysm.advance(nxt - sysm.step)
+        if sysm.step - last_sort >= SORT_EVERY_STEPS:
+            sysm.remove_and_sort()
+            last_sort = sysm.step
+        wall += time.perf_counter() - t0
+        if sysm.step % rec_every == 0 or sysm.step == n_steps:
+            record()
+    out = {k: np.array(v) for k, v in records.items()}
+    out["steps"] = sysm.step
+    out["wall_time_s"] = wall
+    return out
+
+
+def _rows_of(ids, pid):
+    """Input row of each current particle (ids unique)."""
+    srt = np.argsort(ids, kind="stable")
+    return srt[np.searchsorted(ids[srt], pid)]

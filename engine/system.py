@@ -1,0 +1,301 @@
+"""The particle system of the 2D engine: state arrays, walls, and the driver around the kernels.
+
+A `System` owns numpy arrays (positions, velocities, forces, lists, histories) and advances
+them with engine.kernels.advance, many steps per call.  Between calls (chunk boundaries) it can
+drop particles and re-sort the rest along a cell curve (cache locality); the neighbour list and
+its tangential history are remapped, not rebuilt, so a re-sort does not change the physics.
+Blow-ups (NaN, too deep an overlap, kinetic energy above the energy put in) raise
+rundir.contract.EngineFailure with {kind, step, t_s, particle_ids}.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine import kernels as K
+from rundir.contract import EngineFailure
+
+# Contacts deeper than this fraction of the smaller radius stop the run (a blow-up).
+DEFAULT_MAX_OVERLAP_FRACTION = 0.3
+# Default Verlet skin, in largest particle diameters.
+DEFAULT_SKIN_DIAMETERS = 0.2
+# Kinetic energy may not exceed this factor times the energy put in (initial kinetic and spring
+# energy, work of gravity and of moving walls); the leapfrog's own energy wobble is far smaller.
+ENERGY_GROWTH_FACTOR = 2.0
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """One coefficient set of the linear spring-dashpot-Coulomb law (SI)."""
+    kn_N_m: float
+    kt_N_m: float
+    cn_kg_s: float
+    ct_kg_s: float
+    friction: float
+
+    @classmethod
+    def from_scene(cls, d):
+        return cls(float(d["kn_N_m"]), float(d["kt_N_m"]), float(d["cn_kg_s"]),
+                   float(d["ct_kg_s"]), float(d["friction"]))
+
+    def args(self):
+        return (self.kn_N_m, self.kt_N_m, self.cn_kg_s, self.ct_kg_s, self.friction)
+
+
+@dataclass(frozen=True)
+class WallSchedule:
+    """How the walls move: walls flagged `moves` rise at rise_m_s from gate_open_s on;
+    wall k exists while t < off_s[k]."""
+    moves: np.ndarray
+    off_s: np.ndarray
+    gate_open_s: float = math.inf
+    rise_m_s: float = 0.0
+
+    @classmethod
+    def static(cls, n_walls):
+        return cls(np.zeros(n_walls, np.bool_), np.full(n_walls, math.inf))
+
+
+PER_PARTICLE = ("x", "z", "vx", "vz", "w", "fx", "fz", "ty", "radius", "mass", "inv_mass",
+                "inv_inertia", "x_ref", "z_ref", "wall_mask", "wall_h", "wall_f", "pid",
+                "x0", "z0")
+
+
+class System:
+    """Particles (x-z plane, rotation about y) between segment walls.
+
+    x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg: 1-D arrays; ids: particle ids
+    (reported in diagnostics); inertia_factor: I = factor m r^2; walls: geometry.pile.Segment
+    list (positions at t = 0); schedule: WallSchedule; gravity (gx, gz) [m/s^2].
+    """
+
+    def __init__(self, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg, ids,
+                 inertia_factor, walls, schedule, pp, pw, clip_attractive_normal, gravity_m_s2,
+                 dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION):
+        f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).copy()
+        self.x, self.z = f64(x_m), f64(z_m)
+        self.vx, self.vz, self.w = f64(vx_m_s), f64(vz_m_s), f64(omega_y_rad_s)
+        self.radius, self.mass = f64(radius_m), f64(mass_kg)
+        n = len(self.x)
+        for name in ("z", "vx", "vz", "w", "radius", "mass"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(f"particle array {name} has {len(getattr(self, name))} "
+                                 f"entries, x has {n}")
+        if n == 0:
+            raise ValueError("no particles")
+        if np.any(self.radius <= 0) or np.any(self.mass <= 0):
+            raise ValueError("particle radii and masses must be positive")
+        self.pid = np.asarray(ids, dtype=np.int64).copy()
+        self.inv_mass = 1.0 / self.mass
+        self.inv_inertia = 1.0 / (inertia_factor * self.mass * self.radius ** 2)
+        self.fx, self.fz, self.ty = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.x0, self.z0 = self.x.copy(), self.z.copy()
+        self.r_max = float(self.radius.max())
+        self.skin = float(skin_m) if skin_m is not None else DEFAULT_SKIN_DIAMETERS * 2 * self.r_max
+        self.dt = float(dt_s)
+        self.gx, self.gz = (float(g) for g in gravity_m_s2)
+        self.pp, self.pw = pp, pw
+        self.clip = bool(clip_attractive_normal)
+        self.max_overlap_fraction = float(max_overlap_fraction)
+
+        nw = len(walls)
+        if nw > 62:
+            raise ValueError(f"at most 62 walls, got {nw}")
+        self.walls = list(walls)
+        self.w0ax = np.array([s.x0_m for s in walls], np.float64)
+        self.w0az = np.array([s.z0_m for s in walls], np.float64)
+        self.w0bx = np.array([s.x1_m for s in walls], np.float64)
+        self.w0bz = np.array([s.z1_m for s in walls], np.float64)
+        if nw and np.any(np.hypot(self.w0bx - self.w0ax, self.w0bz - self.w0az) <= 0):
+            raise ValueError("a wall segment has zero length")
+        self.schedule = schedule
+        self.w_moves = np.asarray(schedule.moves, np.bool_)
+        self.w_off = np.asarray(schedule.off_s, np.float64)
+        self.wax, self.waz = np.zeros(nw), np.zeros(nw)
+        self.wbx, self.wbz = np.zeros(nw), np.zeros(nw)
+        self.w_inv_len_sq, self.w_vz = np.zeros(nw), np.zeros(nw)
+        self.w_active = np.zeros(nw, np.bool_)
+        self.wall_mask = np.zeros(n, np.int64)
+        self.wall_h = np.zeros((n, nw, 2))
+        self.wall_f = np.zeros((n, nw, 3))
+
+        self.step = 0
+        self.fail = np.zeros(4, np.int64)
+        self.stats = np.zeros(3)          # overlap max (since reset), wall work, list builds
+        self.pair_i = np.zeros(0, np.int32)
+        self.pair_j = np.zeros(0, np.int32)
+        self.pair_h = np.zeros((0, 2))
+        self.n_pairs = 0
+        self.lift_ref = 0.0
+        self.gravity_work_lost = 0.0      # gravity work on particles since removed
+        self.n_removed = 0
+
+        self._place_walls()
+        self._rebuild()
+        ov = K.setup_forces(self.x, self.z, self.vx, self.vz, self.w, self.fx, self.fz, self.ty,
+                            self.radius, self.pair_i, self.pair_j, self.pair_h, self.n_pairs,
+                            self.wall_mask, self.wall_h, self.wall_f, *self._wall_now(),
+                            *pp.args(), *pw.args(), self.clip, self.max_overlap_fraction,
+                            self.fail)
+        self.stats[0] = ov
+        self._check_fail()
+        self.energy_in0 = self.kinetic_energy() + self.elastic_energy()
+
+    # -- state ---------------------------------------------------------------------------------
+    @property
+    def n(self):
+        return len(self.x)
+
+    @property
+    def t(self):
+        return self.step * self.dt
+
+    def _wall_now(self):
+        return (self.wax, self.waz, self.wbx, self.wbz, self.w_inv_len_sq, self.w_vz,
+                self.w_active)
+
+    def _place_walls(self):
+        lift = K.place_walls(self.t, self.w0ax, self.w0az, self.w0bx, self.w0bz, self.w_moves,
+                             self.w_off, self.schedule.gate_open_s, self.schedule.rise_m_s,
+                             self.wax, self.waz, self.wbx, self.wbz, self.w_vz, self.w_active)
+        K.inverse_length_sq(self.wax, self.waz, self.wbx, self.wbz, self.w_inv_len_sq)
+        return lift
+
+    def _rebuild(self):
+        self.pair_i, self.pair_j, self.pair_h, self.n_pairs = K.build_pair_list(
+            self.n, self.x, self.z, self.radius, self.skin, self.r_max, self.pair_i,
+            self.pair_j, self.pair_h, self.n_pairs, self.pair_i.shape[0])
+        K.build_wall_candidates(self.n, self.x, self.z, self.radius, self.skin, self.wax,
+                                self.waz, self.wbx, self.wbz, self.w_inv_len_sq, self.w_active,
+                                self.wall_mask, self.wall_h, self.wall_f)
+        self.x_ref, self.z_ref = self.x.copy(), self.z.copy()
+        self.lift_ref = self._place_walls()
+
+    def kinetic_energy_each(self):
+        return 0.5 * self.mass * (self.vx ** 2 + self.vz ** 2) + \
+            0.5 * self.w ** 2 / self.inv_inertia
+
+    def kinetic_energy(self):
+        return float(np.sum(self.kinetic_energy_each()))
+
+    def elastic_energy(self):
+        return K.elastic_energy(self.n_pairs, self.pair_i, self.pair_j, self.x, self.z,
+                                self.radius, self.pp.kn_N_m, self.wall_mask, self.wax, self.waz,
+                                self.wbx, self.wbz, self.w_inv_len_sq, self.w_active,
+                                self.pw.kn_N_m)
+
+    def gravity_work(self):
+        return float(np.sum(self.mass * (self.gx * (self.x - self.x0) +
+                                         self.gz * (self.z - self.z0)))) + self.gravity_work_lost
+
+    def wall_normal_force_each(self):
+        """Normal force of each particle on the walls (sum over walls) at the last step [N]."""
+        return self.wall_f[:, :, 0].sum(axis=1)
+
+    # -- time stepping --------------------------------------------------------------------------
+    def advance(self, n_steps):
+        """Run n_steps steps in one kernel call; raise EngineFailure on a blow-up."""
+        if n_steps <= 0:
+            return
+        done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.lift_ref = K.advance(
+            n_steps, self.step, self.dt, self.gx, self.gz,
+            self.x, self.z, self.vx, self.vz, self.w, self.fx, self.fz, self.ty, self.radius,
+            self.inv_mass, self.inv_inertia, self.pair_i, self.pair_j, self.pair_h,
+            self.n_pairs, self.x_ref, self.z_ref, self.lift_ref, self.skin, self.r_max,
+            self.wall_mask, self.wall_h, self.wall_f,
+            self.w0ax, self.w0az, self.w0bx, self.w0bz, self.w_moves, self.w_off,
+            self.schedule.gate_open_s, self.schedule.rise_m_s, *self._wall_now(),
+            *self.pp.args(), *self.pw.args(), self.clip, self.max_overlap_fraction,
+            self.fail, self.stats)
+        self.step += done
+        self._check_fail()
+        self._check_energy()
+
+    def _failure(self, kind, reason, indices, **extra):
+        ids = [int(self.pid[i]) for i in indices]
+        diag = {"kind": kind, "step": int(self.step), "t_s": self.t, "particle_ids": ids}
+        diag.update(extra)
+        raise EngineFailure(reason, diagnostics=diag,
+                            run_info={"steps": int(self.step), "simulated_time_s": self.t})
+
+    def _check_fail(self):
+        if self.fail[0] == K.FAIL_OVERLAP:
+            i, j = int(self.fail[1]), int(self.fail[2])
+            if j >= 0:
+                other, idx = f"particle {self.pid[j]}", [i, j]
+            else:
+                other, idx = f"wall {self.walls[-1 - j].name}", [i]
+            self._failure("overlap", f"blow-up: overlap of particle {self.pid[i]} with {other} "
+                          f"above {self.max_overlap_fraction} of the radius at step "
+                          f"{self.step} (t = {self.t:.6g} s)", idx)
+
+    def _check_energy(self):
+        ke = self.kinetic_energy_each()
+        total = float(ke.sum())
+        if not np.isfinite(total) or not (np.all(np.isfinite(self.x)) and
+                                          np.all(np.isfinite(self.z))):
+            bad = np.flatnonzero(~(np.isfinite(ke) & np.isfinite(self.x) & np.isfinite(self.z)))
+            self._failure("nan", f"blow-up: non-finite state at step {self.step} "
+                          f"(t = {self.t:.6g} s)", bad[:20])
+        energy_in = self.energy_in0 + self.gravity_work() + self.stats[1]
+        scale = float(np.sum(self.mass) * math.hypot(self.gx, self.gz) * self.r_max)
+        limit = ENERGY_GROWTH_FACTOR * energy_in + 1e-9 * (abs(energy_in) + scale) + 1e-300
+        if total > limit:
+            top = np.argsort(ke)[::-1][:5]
+            self._failure("energy", f"blow-up: kinetic energy {total:.4g} J exceeds the energy "
+                          f"put in ({energy_in:.4g} J: initial, gravity, moving walls) at step "
+                          f"{self.step} (t = {self.t:.6g} s)", top,
+                          kinetic_energy_J=total, energy_in_J=energy_in)
+
+    # -- chunk-boundary maintenance ---------------------------------------------------------------
+    def remove_and_sort(self, keep=None):
+        """Drop particles where keep is False, re-sort the rest along rows of cells.
+
+        The pair list (with history) and the reference positions are permuted with the
+        particles, so the list stays valid and no rebuild is needed."""
+        n = self.n
+        keep = np.ones(n, bool) if keep is None else np.asarray(keep, bool)
+        kept = np.flatnonzero(keep)
+        if len(kept) == 0:
+            raise EngineFailure("every particle was removed", diagnostics={
+                "kind": "empty", "step": int(self.step), "t_s": self.t, "particle_ids": []})
+        gone = np.flatnonzero(~keep)
+        if len(gone):
+            self.gravity_work_lost += float(np.sum(self.mass[gone] * (
+                self.gx * (self.x[gone] - self.x0[gone]) +
+                self.gz * (self.z[gone] - self.z0[gone]))))
+            self.n_removed += len(gone)
+        cell = 2 * self.r_max + self.skin
+        cx = np.floor((self.x[kept] - self.x[kept].min()) / cell).astype(np.int64)
+        cz = np.floor((self.z[kept] - self.z[kept].min()) / cell).astype(np.int64)
+        order = kept[np.lexsort((cx, cz))]
+        if len(gone) == 0 and np.array_equal(order, np.arange(n)):
+            return
+        for name in PER_PARTICLE:
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
+        new_of_old = np.full(n, -1, np.int64)
+        new_of_old[order] = np.arange(len(order))
+        m = self.n_pairs
+        pi, pj = new_of_old[self.pair_i[:m]], new_of_old[self.pair_j[:m]]
+        h = self.pair_h[:m].copy()
+        ok = (pi >= 0) & (pj >= 0)
+        pi, pj, h = pi[ok], pj[ok], h[ok]
+        # the history of pair (j, i) is minus that of (i, j): the normal and tangent flip
+        swap = pi > pj
+        pi[swap], pj[swap] = pj[swap], pi[swap].copy()
+        h[swap] *= -1.0
+        srt = np.argsort(pi * np.int64(len(order)) + pj, kind="stable")
+        self.pair_i = pi[srt].astype(np.int32)
+        self.pair_j = pj[srt].astype(np.int32)
+        self.pair_h = np.ascontiguousarray(h[srt])
+        self.n_pairs = len(srt)
+
+    # -- reports ----------------------------------------------------------------------------------
+    def pair_contacts(self):
+        """Touching pairs now: arrays (i, j, contact x, contact z, Fn, |Ft|) (indices, not ids)."""
+        rows = K.pair_contact_table(self.n_pairs, self.pair_i, self.pair_j, self.pair_h,
+                                    self.x, self.z, self.vx, self.vz, self.w, self.radius,
+                                    *self.pp.args(), self.clip)
+        k = rows[:, 0].astype(np.int64)
+        return (self.pair_i[k].astype(np.int64), self.pair_j[k].astype(np.int64),
+                rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4])
