@@ -1,0 +1,27 @@
+# stressdip workflow: scene -> engine -> run directory -> postprocess -> figures.
+#
+#   ./run all                       every figure of config/config.yaml (our engine)
+#   ./run smoke                     the LIGGGHTS smoke pile (config/smoke.yaml)
+#   ./run snakemake --cores 2 --config engine=liggghts     the same study on LIGGGHTS
+#
+# Rules live in workflow/rules/ (one file per step); every setting reaches a rule through
+# params, so a config change reruns exactly what it affects.
+from snakemake.utils import validate, min_version
+
+min_version("8.0")
+
+if not config:
+    configfile: "config/config.yaml"
+
+validate(config, "config/config.schema.yaml")
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/run.smk"
+include: "workflow/rules/postprocess.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/validation.smk"
+
+
+rule all:
+    input:
+        figure_targets(),

@@ -1,0 +1,36 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: stressdip workflow config
+type: object
+additionalProperties: false
+required: [engine, seeds, bin_width_m, variants, figures]
+properties:
+  engine: {enum: [ours, liggghts, yade]}
+  seeds:
+    type: array
+    minItems: 1
+    items: {type: integer, minimum: 0}
+  bin_width_m: {type: number, exclusiveMinimum: 0}
+  variants:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [scene, set]
+      properties:
+        scene: {type: string}
+        set: {type: object}
+  figures:
+    type: object
+    additionalProperties:
+      type: object
+      required: [kind]
+      properties:
+        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains, engines]}
+        groups: {type: array, items: {type: string}}
+        labels: {type: array, items: {type: string}}
+        series: {type: object}
+        run: {type: array}
+        engines: {type: array, items: {type: string}}
+  liggghts_mpi_ranks: {type: integer, minimum: 1}
+  compare_engines: {type: array, items: {enum: [ours, liggghts, yade]}}

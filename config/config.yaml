@@ -1,0 +1,43 @@
+# The main study: the paper's figures and the beyond-the-paper controls, on one engine.
+# `./run all` (snakemake --cores 2) builds every target below.  Change `engine` to liggghts or
+# yade to run the same study on another engine (same scenes, same seeds).
+engine: ours
+seeds: [1, 2, 3, 4, 5]
+# profile bins, in metres (one mono particle diameter)
+bin_width_m: 1.4e-3
+
+# Variants: a scene preset plus dotted overrides (see `python -m scene.load --help`).
+# Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
+# (NOTES.md); the measured heights are in results/tables.
+variants:
+  mono_h13: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 244}}
+  mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418}}
+  mono_h20: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 578}}
+  mono_h27: {scene: config/scenes/paper_mono.yaml, set: {}}
+  multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282}}
+  multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453}}
+  multi_h23: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 664}}
+  multi_h29: {scene: config/scenes/paper_multi.yaml, set: {}}
+  # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
+  multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain}}
+  # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
+  multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
+                  set: {contact.particle_particle.cn_kg_s: 0.0221517,
+                        contact.particle_wall.cn_kg_s: 0.0313272,
+                        numerics.dt_s: 2.2e-6}}
+  multi_h29_noclip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: false}}
+
+# Figures: each names the variants it draws.
+figures:
+  fig5_size: {kind: profiles, groups: [mono_h27, multi_h29], labels: ["mono 1.4 mm", "multi 1.35-1.65 mm"]}
+  fig6_mono_heights: {kind: profile_panels, groups: [mono_h13, mono_h17, mono_h20, mono_h27]}
+  fig7_multi_heights: {kind: profile_panels, groups: [multi_h15, multi_h19, multi_h23, multi_h29]}
+  fig8_apex_vs_height: {kind: apex_vs_height, series: {mono: [mono_h13, mono_h17, mono_h20, mono_h27],
+                                                       multi: [multi_h15, multi_h19, multi_h23, multi_h29]}}
+  rain_control: {kind: profiles, groups: [multi_h29, multi_h29_rain], labels: ["rising funnel", "homogeneous rain"]}
+  damping_sensitivity: {kind: profiles, groups: [multi_h29, multi_h29_noclip, multi_h29_e05],
+                        labels: ["printed damping, clipped", "printed damping, unclipped", "restitution 0.5"]}
+  fig2_formation: {kind: snapshots, run: [mono_h27, 1]}
+  fig3_regions: {kind: regions, run: [mono_h27, 1]}
+  fig4_velocity: {kind: velocity, run: [mono_h27, 1]}
+  force_chains: {kind: force_chains, run: [multi_h29, 1]}

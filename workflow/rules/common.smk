@@ -1,0 +1,36 @@
+import shlex
+from pathlib import Path
+
+ENGINE = config["engine"]
+
+# Files whose change must rerun an engine's piles (code and deck templates).
+ENGINE_SOURCES = {
+    "ours": sorted(str(p) for p in Path("engine").glob("*.py")),
+    "liggghts": ["decks/liggghts/pile.liggghts"] + sorted(str(p) for p in Path("decks/liggghts").glob("*.py")),
+    "yade": sorted(str(p) for p in Path("decks/yade").glob("*.py")),
+}
+SHARED_SOURCES = sorted(str(p) for d in ("scene", "geometry", "rundir") for p in Path(d).glob("*.py"))
+
+
+def variant(name):
+    if name not in config["variants"]:
+        raise ValueError(f"config: unknown variant '{name}' (known: {', '.join(config['variants'])})")
+    return config["variants"][name]
+
+
+def scene_overrides(wildcards):
+    """--set arguments of a variant, shell-quoted."""
+    sets = variant(wildcards.variant)["set"]
+    return " ".join(f"--set {shlex.quote(f'{k}={v}')}" for k, v in sets.items())
+
+
+def run_dir(engine, name, seed):
+    return f"runs/{engine}/{name}/seed{seed}"
+
+
+def seed_runs(engine, name):
+    return [run_dir(engine, name, s) for s in config["seeds"]]
+
+
+def figure_targets():
+    return expand("results/figures/{engine}/{fig}.png", engine=ENGINE, fig=list(config["figures"]))

@@ -1,0 +1,24 @@
+rule run_pile:
+    """One pile: a variant's scene on one engine with one seed -> a run directory.
+    A failed run exits non-zero (Snakemake discards the output); its reason is in the log."""
+    input:
+        scene=lambda w: variant(w.variant)["scene"],
+        engine_sources=lambda w: ENGINE_SOURCES[w.engine],
+        shared_sources=SHARED_SOURCES,
+    output:
+        directory("runs/{engine}/{variant}/seed{seed}"),
+    params:
+        overrides=scene_overrides,
+    resources:
+        # LIGGGHTS may run under MPI (config liggghts_mpi_ranks); the others are serial.
+        tasks=lambda w: config.get("liggghts_mpi_ranks", 1) if w.engine == "liggghts" else 1,
+    log:
+        "logs/run/{engine}/{variant}/seed{seed}.log",
+    benchmark:
+        "results/benchmarks/run/{engine}/{variant}/seed{seed}.tsv"
+    wildcard_constraints:
+        engine="ours|liggghts|yade",
+        seed=r"\d+",
+    shell:
+        "STRESSDIP_MPI_RANKS={resources.tasks} python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "
+        "--seed {wildcards.seed} --out {output} --quiet {params.overrides} > {log} 2>&1"
