@@ -1,0 +1,229 @@
+"""Closed-form answers of the verification cases for the linear spring-dashpot contact law.
+
+The contact law every engine here implements (see engine/kernels.py, decks/liggghts/pile.liggghts,
+decks/yade/pile.py): normal force F = kn d + cn d' on the overlap d, clipped at zero when
+``clip`` (no pull while separating); tangential force -kt xi on the integrated tangential
+displacement xi of the contact points, capped at mu |F| (the capped spring is rescaled onto the
+cap), plus -ct u while sticking.
+
+Normal impact.  With m the effective mass (m1 m2 / (m1 + m2); a wall: the particle's mass),
+w0 = sqrt(kn / m), zeta = cn / (2 sqrt(kn m)) and first touch at d = 0, d' = v0:
+
+* unclipped: the contact ends when d returns to 0; the textbook restitution
+  exp(-zeta pi / sqrt(1 - zeta^2)) and duration pi / (w0 sqrt(1 - zeta^2)) (scene.derived).
+* clipped: the force kn d + cn d' of the damped oscillator reaches zero before the overlap does.
+  Solving F(t) = 0 on d(t) = v0 / wd exp(-zeta w0 t) sin(wd t) gives wd t* = pi - 2 asin(zeta)
+  = 2 acos(zeta), and at that instant d' = -v0 exp(-zeta w0 t*) exactly, hence
+      t* = 2 acos(zeta) / (w0 sqrt(1 - zeta^2)),      e = exp(-zeta w0 t*),
+  continued analytically through zeta = 1 (t* = 2 / w0) to the overdamped
+      t* = 2 acosh(zeta) / (w0 sqrt(zeta^2 - 1))
+  (Schwager & Poeschel, Granular Matter 9 (2007) 465, in other words).  After t* the particles
+  fly apart freely; the overlap left at t*, (cn / kn) e v0, closes after a further cn / kn.
+
+Wall impact with friction (no gravity), particle of mass m, radius R, moment of inertia
+kappa m R^2 (kappa 2/5 sphere, 1/2 disc).  The contact-point slip u = v_t - R omega_y
+(omega_y right-handed about y, wall normal +z, tangent +x) obeys m_t u' = F_t with the
+tangential mass m_t = m kappa / (1 + kappa).  With an elastic normal spring (cn = 0) and
+v_n0 the approach speed:
+
+* sticking: if kt = kn kappa / (1 + kappa) the tangential spring and the normal spring have the
+  same period, kt |xi| / F_n = (kt / kn) |u0| / v_n0 stays constant during the contact, so for
+  |u0| / v_n0 <= mu (1 + kappa) / kappa the contact sticks throughout and u reverses exactly:
+  u_out = -u0.
+* gross sliding: if |u0| / v_n0 >= mu max(kn / kt, 2 (1 + kappa) / kappa - kn / kt) the spring
+  reaches the cap at once and stays on it to the end (the slip rate s u - mu F_n' / kt stays
+  positive), so the tangential impulse is -sign(u0) mu (1 + e) m v_n0 as for rigid Coulomb
+  friction.
+Between the two (partial slip) there is no closed form: validation.reference_ode solves the
+same contact ODE instead.
+
+Sliding to rolling on a plane under gravity: friction mu m g at the contact point until u = 0;
+m v_x + (I / R) omega_y is conserved about the contact line, so the rolling speed is
+(v0 + kappa R omega0) / (1 + kappa): 5/7 v0 for a sphere, 2/3 v0 for a disc.
+"""
+import math
+
+from scipy.optimize import brentq
+
+from scene.derived import damped_contact_time_s, damping_ratio, restitution_coefficient
+
+# |zeta - 1| below which the clipped-law formulas use their series about critical damping
+# (acos and acosh lose digits there).
+CRITICAL_SERIES_BAND = 1e-7
+
+
+# ---------------------------------------------------------------- masses and frequencies
+
+def effective_mass_kg(m1_kg, m2_kg=math.inf):
+    """Reduced mass of a pair; a wall (m2 = inf) gives the particle's own mass."""
+    if math.isinf(m2_kg):
+        return m1_kg
+    return m1_kg * m2_kg / (m1_kg + m2_kg)
+
+
+def natural_frequency_rad_s(k_N_m, m_eff_kg):
+    return math.sqrt(k_N_m / m_eff_kg)
+
+
+def tangential_mass_kg(m_kg, kappa):
+    """Mass with which the contact point of a particle on a wall moves tangentially."""
+    return m_kg * kappa / (1.0 + kappa)
+
+
+def matched_tangential_stiffness_N_m(kn_N_m, kappa):
+    """kt giving the tangential spring of a wall contact the normal spring's period."""
+    return kn_N_m * kappa / (1.0 + kappa)
+
+
+# ---------------------------------------------------------------- normal impact, clipped law
+
+def _acos_ratio(zeta):
+    """acos(zeta) / sqrt(1 - zeta^2), continued as acosh(zeta) / sqrt(zeta^2 - 1) for zeta > 1."""
+    x = zeta - 1.0
+    if abs(x) < CRITICAL_SERIES_BAND:
+        return 1.0 - x / 3.0
+    if zeta < 1.0:
+        return math.acos(zeta) / math.sqrt(1.0 - zeta * zeta)
+    return math.acosh(zeta) / math.sqrt(zeta * zeta - 1.0)
+
+
+def clipped_contact_time_s(k_N_m, c_kg_s, m_eff_kg):
+    """Duration of the clipped law's force, first touch to F = 0 (module docstring)."""
+    w0 = natural_frequency_rad_s(k_N_m, m_eff_kg)
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    return 2.0 * _acos_ratio(zeta) / w0
+
+
+def clipped_restitution_coefficient(k_N_m, c_kg_s, m_eff_kg):
+    """Normal restitution of the clipped law: exp(-zeta w0 t*)."""
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    return math.exp(-2.0 * zeta * _acos_ratio(zeta))
+
+
+def clipped_restitution_of_damping_ratio(zeta):
+    return math.exp(-2.0 * zeta * _acos_ratio(zeta))
+
+
+def damping_for_clipped_restitution_kg_s(e, k_N_m, m_eff_kg):
+    """Dashpot cn giving the clipped law the restitution e (e < exp(-2) needs zeta > 1)."""
+    if not 0.0 < e <= 1.0:
+        raise ValueError(f"restitution must be in (0, 1], got {e}")
+    if e == 1.0:
+        return 0.0
+    zeta = brentq(lambda z: clipped_restitution_of_damping_ratio(z) - e, 0.0, 1e8,
+                  xtol=1e-15, rtol=1e-15, maxiter=500)
+    return 2.0 * zeta * math.sqrt(k_N_m * m_eff_kg)
+
+
+def clipped_separation_time_s(k_N_m, c_kg_s, m_eff_kg):
+    """First touch to the end of geometric overlap under the clipped law: t* + cn / kn."""
+    return clipped_contact_time_s(k_N_m, c_kg_s, m_eff_kg) + c_kg_s / k_N_m
+
+
+# ---------------------------------------------------------------- normal impact, either law
+
+def normal_restitution(k_N_m, c_kg_s, m_eff_kg, clip):
+    if clip:
+        return clipped_restitution_coefficient(k_N_m, c_kg_s, m_eff_kg)
+    return restitution_coefficient(k_N_m, c_kg_s, m_eff_kg)
+
+
+def normal_contact_time_s(k_N_m, c_kg_s, m_eff_kg, clip):
+    """Duration of the contact force (clipped: to F = 0; unclipped: to d = 0)."""
+    if clip:
+        return clipped_contact_time_s(k_N_m, c_kg_s, m_eff_kg)
+    return damped_contact_time_s(k_N_m, c_kg_s, m_eff_kg)
+
+
+def separation_time_s(k_N_m, c_kg_s, m_eff_kg, clip):
+    """First touch to the end of geometric overlap."""
+    if clip:
+        return clipped_separation_time_s(k_N_m, c_kg_s, m_eff_kg)
+    return damped_contact_time_s(k_N_m, c_kg_s, m_eff_kg)
+
+
+def damping_for_restitution_kg_s(e, k_N_m, m_eff_kg, clip):
+    """Dashpot giving restitution e under the clipped or the unclipped law."""
+    if clip:
+        return damping_for_clipped_restitution_kg_s(e, k_N_m, m_eff_kg)
+    from scene.derived import damping_for_restitution_kg_s as textbook
+    return textbook(e, k_N_m, m_eff_kg)
+
+
+# ---------------------------------------------------------------- oblique wall impact
+
+def contact_point_slip_m_s(vt_m_s, omega_y_rad_s, radius_m):
+    """Tangential (x) speed of the contact point of a particle resting on a +z wall."""
+    return vt_m_s - radius_m * omega_y_rad_s
+
+
+def sticking_limit_slip_ratio(friction, kappa):
+    """Largest |u0| / v_n0 that sticks throughout (elastic normal, matched kt)."""
+    return friction * (1.0 + kappa) / kappa
+
+
+def gross_sliding_limit_slip_ratio(friction, kn_N_m, kt_N_m, kappa):
+    """Smallest |u0| / v_n0 that slides throughout (elastic normal spring)."""
+    ratio = kn_N_m / kt_N_m
+    return friction * max(ratio, 2.0 * (1.0 + kappa) / kappa - ratio)
+
+
+def wall_impact_sticking(vn0_m_s, vt0_m_s, omega0_rad_s, radius_m, kappa):
+    """Rebound of an elastic (e = 1) wall impact that sticks throughout with matched kt:
+    the contact-point slip reverses.  Returns {vn, vt, omega_y} after the impact."""
+    u0 = contact_point_slip_m_s(vt0_m_s, omega0_rad_s, radius_m)
+    dvt = -2.0 * u0 * kappa / (1.0 + kappa)
+    return {"vn_m_s": vn0_m_s, "vt_m_s": vt0_m_s + dvt,
+            "omega_y_rad_s": omega0_rad_s - dvt / (kappa * radius_m)}
+
+
+def wall_impact_gross_sliding(vn0_m_s, vt0_m_s, omega0_rad_s, radius_m, kappa, friction,
+                              restitution):
+    """Rebound of a wall impact sliding throughout: tangential impulse mu (1 + e) m v_n0
+    against the slip.  Returns {vn, vt, omega_y} after the impact."""
+    u0 = contact_point_slip_m_s(vt0_m_s, omega0_rad_s, radius_m)
+    dvt = -math.copysign(friction * (1.0 + restitution) * vn0_m_s, u0)
+    return {"vn_m_s": restitution * vn0_m_s, "vt_m_s": vt0_m_s + dvt,
+            "omega_y_rad_s": omega0_rad_s - dvt / (kappa * radius_m)}
+
+
+def tangential_restitution(u0_m_s, u_out_m_s):
+    """-u_out / u0 of the contact-point slip (1: full reversal, 0: rolling off)."""
+    return -u_out_m_s / u0_m_s
+
+
+def rebound_angle_deg(vn_out_m_s, vt_out_m_s):
+    """Angle of the rebound velocity from the wall normal, positive along +t."""
+    return math.degrees(math.atan2(vt_out_m_s, vn_out_m_s))
+
+
+# ---------------------------------------------------------------- sliding to rolling
+
+def rolling_speed_m_s(v0_m_s, omega0_rad_s, radius_m, kappa):
+    """Speed once the contact point sticks: (v0 + kappa R omega0) / (1 + kappa)."""
+    return (v0_m_s + kappa * radius_m * omega0_rad_s) / (1.0 + kappa)
+
+
+def sliding_deceleration_m_s2(friction, gravity_m_s2):
+    return friction * gravity_m_s2
+
+
+def time_to_rolling_s(v0_m_s, omega0_rad_s, radius_m, kappa, friction, gravity_m_s2):
+    """Sliding time: the slip v0 - R omega0 decays at mu g (1 + kappa) / kappa."""
+    u0 = contact_point_slip_m_s(v0_m_s, omega0_rad_s, radius_m)
+    return abs(u0) * kappa / ((1.0 + kappa) * friction * gravity_m_s2)
+
+
+# ---------------------------------------------------------------- statics and energy
+
+def column_base_force_N(n_particles, mass_kg, gravity_m_s2):
+    """A settled column on the base pushes with its weight."""
+    return n_particles * mass_kg * gravity_m_s2
+
+
+def weight_overlap_m(load_N, k_N_m):
+    return load_N / k_N_m
+
+
+def kinetic_energy_J(mass_kg, inertia_kg_m2, vx_m_s, vz_m_s, omega_y_rad_s):
+    return 0.5 * mass_kg * (vx_m_s ** 2 + vz_m_s ** 2) + 0.5 * inertia_kg_m2 * omega_y_rad_s ** 2
