@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
 
-from geometry.pile import wall_segments  # noqa: E402
+from geometry.pile import funnel_top_half_width_m, wall_segments  # noqa: E402
 from postprocess.fits import compare_fits, predict  # noqa: E402
 from rundir.contract import RunDirError, read_run, read_snapshots  # noqa: E402
 from scene.derived import mean_diameter_m  # noqa: E402
@@ -76,16 +76,21 @@ def profile_curve(profile, quantity):
     raise ValueError(f"profile has no column {quantity} or {quantity}_mean")
 
 
-def loaded_range(curves, pad=0.1):
-    """x range (SI) where any curve is nonzero, padded by a fraction of its width."""
+def loaded_range(curves, tail=0.01, pad=0.15):
+    """x range (SI) holding all but a fraction `tail` of every curve's summed force at each end
+    (so a few rolled-out particles far along the base do not set the range), padded by a
+    fraction of its width."""
     lo, hi = np.inf, -np.inf
     for x, y, _ in curves:
-        nz = np.flatnonzero(np.nan_to_num(y) != 0)
-        if len(nz):
-            lo, hi = min(lo, x[nz[0]]), max(hi, x[nz[-1]])
+        w = np.abs(np.nan_to_num(y))
+        if w.sum() <= 0:
+            continue
+        c = np.cumsum(w) / w.sum()
+        lo = min(lo, x[np.searchsorted(c, tail)])
+        hi = max(hi, x[min(np.searchsorted(c, 1.0 - tail), len(x) - 1)])
     if not np.isfinite(lo):
         return None
-    span = hi - lo
+    span = max(hi - lo, 1e-12)
     return lo - pad * span, hi + pad * span
 
 
@@ -248,28 +253,61 @@ def present(df):
     return df[df["z_m"] >= LOST_BELOW_Z_M]
 
 
-def frame(ax, dfs, margin_m):
-    """Equal-aspect axes framing all particles of the given tables."""
-    x = np.concatenate([d["x_m"].to_numpy() for d in dfs])
-    z = np.concatenate([(d["z_m"] + d["radius_m"]).to_numpy() for d in dfs])
-    r = max(float(d["radius_m"].max()) for d in dfs)
-    ax.set_xlim((x.min() - r - margin_m) * MM, (x.max() + r + margin_m) * MM)
-    ax.set_ylim(-margin_m * MM, (z.max() + margin_m) * MM)
+def pile_x_range_m(run, include_funnel=True):
+    """x range worth drawing: the final pile (postprocess.pile rule) and the funnel's top width,
+    plus 10 % of that width each side.  Loners rolled far along the base fall outside it."""
+    from postprocess.pile import pile_mask
+    p = run["particles"]
+    try:
+        sel = p[pile_mask(run)]
+    except ValueError:
+        sel = present(p)
+    lo = float((sel["x_m"] - sel["radius_m"]).min())
+    hi = float((sel["x_m"] + sel["radius_m"]).max())
+    if include_funnel and run["scene"]["construction"]["method"] == "funnel":
+        half = funnel_top_half_width_m(run["scene"]["geometry"])
+        lo, hi = min(lo, -half), max(hi, half)
+    pad = 0.1 * (hi - lo)
+    return lo - pad, hi + pad
+
+
+def frame(ax, dfs, x_range_m, margin_m):
+    """Equal-aspect axes over x_range_m, up to the top of the particles drawn inside it."""
+    tops = []
+    for d in dfs:
+        inside = (d["x_m"] >= x_range_m[0]) & (d["x_m"] <= x_range_m[1])
+        tops.append(float((d["z_m"] + d["radius_m"])[inside].max()) if inside.any() else 0.0)
+    ax.set_xlim(x_range_m[0] * MM, x_range_m[1] * MM)
+    ax.set_ylim(-margin_m * MM, (max(tops) + margin_m) * MM)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("z [mm]")
 
 
-def pick_snapshots(snaps, scene, times_s=None, n=4):
-    """Snapshots nearest to times_s, or n evenly spaced from the gate opening to the last one."""
+def pouring_window_s(snaps, scene):
+    """(gate opening, first snapshot with the funnel empty, or the last snapshot)."""
+    t0 = gate_open_time_s(scene)
+    for t, df in snaps:
+        if t > t0 and not in_funnel_mask(scene, t, df["z_m"].to_numpy()).any():
+            return t0, t
+    return t0, snaps[-1][0]
+
+
+def pick_snapshots(snaps, scene, times_s=None, n=4, phase="all"):
+    """Snapshots nearest to times_s; else n of them: phase "all" spaces them evenly from the
+    gate opening to the last snapshot, "pouring" puts them at 1/(n+1) ... n/(n+1) of the pouring
+    window (gate opening to funnel empty)."""
     if not snaps:
         raise ValueError("the run has no snapshots (snapshots/index.csv)")
     t = np.array([s[0] for s in snaps])
     if times_s:
         idx = [int(np.argmin(np.abs(t - ti))) for ti in times_s]
+    elif phase == "pouring":
+        t0, t1 = pouring_window_s(snaps, scene)
+        idx = [int(np.argmin(np.abs(t - (t0 + (t1 - t0) * (k + 1) / (n + 1))))) for k in range(n)]
     else:
-        after = np.flatnonzero(t >= gate_open_time_s(scene)) if (t >= gate_open_time_s(scene)).any() \
-            else np.arange(len(t))
+        gate = gate_open_time_s(scene)
+        after = np.flatnonzero(t >= gate) if (t >= gate).any() else np.arange(len(t))
         idx = [int(after[k]) for k in np.round(np.linspace(0, len(after) - 1, n)).astype(int)]
     return [snaps[i] for i in idx]
 
@@ -289,30 +327,41 @@ def snapshot_panels(run_dir, out_stem, n_panels=4, times_s=None, color_by="diame
     scene = run["scene"]
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels)]
     n = len(chosen)
+    xr = pile_x_range_m(run)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.4), squeeze=False, sharey=True,
                              layout="constrained")
     if color_by == "diameter":
         vals = [2.0 * df["radius_m"].to_numpy() * MM for _, df in chosen]
         label = "diameter [mm]"
+        d_all = np.concatenate(vals)
+        if np.ptp(d_all) <= 1e-9 * d_all.max():
+            vals = None          # one size: one colour, the size in the title
+            label = f"all {d_all[0]:.3g} mm"
     elif color_by == "speed":
         vals = [speed_m_s(df) for _, df in chosen]
         label = "speed [m/s]"
     else:
         raise ValueError(f"color_by must be diameter or speed, got '{color_by}'")
-    allv = np.concatenate(vals)
-    lo, hi = float(allv.min()), float(allv.max())
-    if hi <= lo:
-        hi = lo + (abs(lo) * 0.01 or 1.0)
-    norm = matplotlib.colors.Normalize(lo, hi)
+    norm = None
+    if vals is not None:
+        allv = np.concatenate(vals)
+        lo, hi = float(allv.min()), float(allv.max())
+        norm = matplotlib.colors.Normalize(lo, hi if hi > lo else lo + (abs(lo) * 0.01 or 1.0))
     coll = None
-    for ax, (t, df), v in zip(axes[0], chosen, vals):
-        coll = draw_discs(ax, df, values=v, norm=norm)
+    for k, (ax, (t, df)) in enumerate(zip(axes[0], chosen)):
+        if vals is None:
+            coll = draw_discs(ax, df, colors="tab:olive")
+        else:
+            coll = draw_discs(ax, df, values=vals[k], norm=norm)
         draw_walls(ax, scene, t)
-        frame(ax, [c[1] for c in chosen], 2 * mean_diameter_m(scene))
+        frame(ax, [c[1] for c in chosen], xr, 2 * mean_diameter_m(scene))
         ax.set_title(f"t = {t:.3g} s")
     for ax in axes[0][1:]:
         ax.set_ylabel("")
-    fig.colorbar(coll, ax=list(axes[0]), label=label, shrink=0.9, aspect=15)
+    if vals is None:
+        fig.suptitle(f"particles: {label}")
+    else:
+        fig.colorbar(coll, ax=list(axes[0]), label=label, shrink=0.9, aspect=15)
     return save_figure(fig, out_stem)
 
 
@@ -326,7 +375,9 @@ def regions_figure(run_dir, out_stem, times_s=None, n_panels=2, threshold_m_s=No
     run, snaps = _read_with_snapshots(run_dir)
     scene = run["scene"]
     v_th = flow_threshold_m_s(scene) if threshold_m_s is None else float(threshold_m_s)
-    chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels)]
+    chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels,
+                                                           phase="pouring")]
+    xr = pile_x_range_m(run)
     fig, axes = plt.subplots(1, len(chosen), figsize=(5.0 * len(chosen), 4.0), squeeze=False)
     palette = {"in funnel": "0.85", "static": "tab:blue", "flowing": "tab:orange"}
     for ax, (t, df) in zip(axes[0], chosen):
@@ -335,7 +386,7 @@ def regions_figure(run_dir, out_stem, times_s=None, n_panels=2, threshold_m_s=No
         kind = np.where(funnel, "in funnel", np.where(flowing, "flowing", "static"))
         draw_discs(ax, df, colors=[palette[k] for k in kind])
         draw_walls(ax, scene, t)
-        frame(ax, [c[1] for c in chosen], 2 * mean_diameter_m(scene))
+        frame(ax, [c[1] for c in chosen], xr, 2 * mean_diameter_m(scene))
         for k, c in palette.items():
             ax.scatter([], [], color=c, label=f"{k} ({int(np.sum(kind == k))})", s=25)
         ax.legend(fontsize=7, loc="upper right", title=f"|v| threshold {v_th:.3g} m/s",
@@ -352,7 +403,9 @@ def velocity_figure(run_dir, out_stem, times_s=None, cap_percentile=75.0):
     free-falling stream) get capped arrows and keep their true speed in the colour."""
     run, snaps = _read_with_snapshots(run_dir)
     scene = run["scene"]
-    chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, 2)]
+    chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, 2,
+                                                           phase="pouring")]
+    xr = pile_x_range_m(run)
     all_speed = np.concatenate([speed_m_s(df) for _, df in chosen])
     v_max = float(all_speed.max())
     if not v_max > 0:
@@ -374,7 +427,7 @@ def velocity_figure(run_dir, out_stem, times_s=None, cap_percentile=75.0):
                       df["vx_m_s"].to_numpy()[mv] * shrink, df["vz_m_s"].to_numpy()[mv] * shrink,
                       s[mv], cmap="plasma", norm=norm, angles="xy", scale_units="xy",
                       scale=cap / (2 * d * MM), width=0.003)
-        frame(ax, [c[1] for c in chosen], 2 * d)
+        frame(ax, [c[1] for c in chosen], xr, 2 * d)
         ax.set_title(f"t = {t:.3g} s")
         ax.quiverkey(q, 0.12, 0.93, cap, f"{cap:.2g} m/s (longer ones capped)", labelpos="E",
                      fontproperties={"size": 7}, color="k")
@@ -410,7 +463,7 @@ def force_chain_figure(run_dir, out_stem, max_line_width=3.0):
                            colors="tab:red", capstyle="round")
     ax.add_collection(lines)
     draw_walls(ax, run["scene"], float(run["info"].get("simulated_time_s") or 0.0))
-    frame(ax, [p], 2 * mean_diameter_m(run["scene"]))
+    frame(ax, [p], pile_x_range_m(run, include_funnel=False), 2 * mean_diameter_m(run["scene"]))
     ax.set_title(f"force chains, line width proportional to fn (max {fmax * 1e3:.3g} mN)")
     fig.tight_layout()
     return save_figure(fig, out_stem)
@@ -436,7 +489,7 @@ def _cmd_profile(a):
     for lab, dirs in _labelled(a.runs, "--runs").items():
         profiles, _, w = collect(dirs, a.bin_width_m, a.align)
         groups[lab] = mean_profile(profiles, w, a.align)
-    profile_figure(groups, a.out_stem, a.quantity, a.layout, a.title)
+    profile_figure(groups, a.out_stem, a.quantity, a.layout, a.title, a.x_range_m)
 
 
 def _cmd_apex_height(a):
@@ -464,6 +517,8 @@ def main(argv=None):
     sp.add_argument("--bin-width-m", type=float, default=None)
     sp.add_argument("--align", choices=["apex", "apex_fit", "base"], default="apex")
     sp.add_argument("--title", default=None)
+    sp.add_argument("--x-range-m", type=float, nargs=2, default=None, metavar=("LO", "HI"),
+                    help="x range to draw [m] (default: where the force is)")
     sa = sub.add_parser("apex-height", help="force under the apex against height, with fits")
     sa.add_argument("--series", action="append", required=True,
                     help="LABEL=summary.csv[,...] (one row per height)")

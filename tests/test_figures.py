@@ -77,3 +77,20 @@ def test_runs_without_snapshots_or_pair_contacts_are_refused(tmp_path):
         figures.snapshot_panels(bare, tmp_path / "s")
     with pytest.raises(Exception, match="no pair_contacts.csv"):
         figures.force_chain_figure(bare, tmp_path / "f")
+
+
+def test_pouring_window_and_snapshot_choice(runs):
+    from rundir.contract import read_run, read_snapshots
+    run = read_run(runs[0])
+    snaps = read_snapshots(runs[0])
+    gate = run["scene"]["construction"]["settle_time_s"]
+    # synthetic snapshots: particles in the funnel in all but the last one
+    assert figures.pouring_window_s(snaps, run["scene"]) == (gate, snaps[-1][0])
+    times = [t for t, _ in figures.pick_snapshots(snaps, run["scene"], n=3)]
+    assert times == [s[0] for s in snaps]
+    assert [t for t, _ in figures.pick_snapshots(snaps, run["scene"], times_s=[0.0])] == [snaps[0][0]]
+    lo, hi = figures.pile_x_range_m(run, include_funnel=False)
+    x = run["particles"]["x_m"]
+    width = x.max() - x.min() + 2 * run["particles"]["radius_m"].max()
+    assert lo == pytest.approx(x.min() - 0.0007 - 0.1 * width)
+    assert hi == pytest.approx(x.max() + 0.0007 + 0.1 * width)
