@@ -30,7 +30,8 @@ from geometry.pile import funnel_top_half_width_m, wall_segments  # noqa: E402
 from postprocess.fits import compare_fits, predict  # noqa: E402
 from rundir.contract import RunDirError, read_run, read_snapshots  # noqa: E402
 from scene.derived import mean_diameter_m  # noqa: E402
-from scene.protocol import LOST_BELOW_Z_M, funnel_lift_m, gate_open_time_s, in_funnel_mask  # noqa: E402
+from scene.protocol import (LOST_BELOW_Z_M, funnel_lift_m, gate_open_time_s,  # noqa: E402
+                            in_funnel_mask)
 
 MM = 1e3
 # quantity -> (axis label, unit shown, factor from SI to the unit shown)
@@ -39,7 +40,8 @@ QUANTITY_AXES = {
     "line_load_N_m": ("base normal line load", "N/m", 1.0),
     "stress_Pa": ("base normal stress", "Pa", 1.0),
 }
-OFFSET_LABELS = {"x_rel_apex_m": "x - x_apex [mm]", "x_rel_apex_fit_m": "x - x_apex (flank fits) [mm]",
+OFFSET_LABELS = {"x_rel_apex_m": "x - x_apex [mm]",
+                 "x_rel_apex_fit_m": "x - x_apex (flank fits) [mm]",
                  "x_m": "x [mm]"}
 # static/flowing threshold, in units of sqrt(g d) (the speed of a fall over one diameter ~ 1.4)
 FLOW_SPEED_FRACTION = 0.1

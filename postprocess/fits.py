@@ -9,12 +9,13 @@ Models, least squares on y itself (so residual sums are comparable):
   power         y = a x^b          (b < 1: the rate of increase falls as x grows, as the paper's
                                     conclusion says of multi-sized piles); started from the
                                     log-log line, then refined on y
-Reported per model: parameters and standard errors, 95 % CIs (t with n - k dof), rss, rmse, r2
-(1 - rss / sum (y - mean y)^2), aic = n ln(rss / n) + 2 K and aicc = aic + 2 K (K + 1) / (n - K - 1)
-with K = k + 1 (k parameters plus the residual variance).  The best model has the smallest aicc
-when aicc is finite for every model (n >= 5), else the smallest aic; column ``criterion`` says
-which.  Fitting the per-run points (every seed at every height) rather than the per-height means
-gives more points and a usable aicc.
+Reported per model: parameters and standard errors (for the power law, se(a) holds b fixed),
+95 % CIs (t with n - k dof), rss, rmse, r2 (1 - rss / sum (y - mean y)^2),
+aic = n ln(rss / n) + 2 K and aicc = aic + 2 K (K + 1) / (n - K - 1) with K = k + 1 (k
+parameters plus the residual variance).  The best model has the smallest aicc when aicc is
+finite for every model (n >= 5), else the smallest aic; column ``criterion`` says which.
+Fitting the per-run points (every seed at every height) rather than the per-height means gives
+more points and a usable aicc.
 """
 import argparse
 import sys

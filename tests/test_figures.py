@@ -88,7 +88,8 @@ def test_pouring_window_and_snapshot_choice(runs):
     assert figures.pouring_window_s(snaps, run["scene"]) == (gate, snaps[-1][0])
     times = [t for t, _ in figures.pick_snapshots(snaps, run["scene"], n=3)]
     assert times == [s[0] for s in snaps]
-    assert [t for t, _ in figures.pick_snapshots(snaps, run["scene"], times_s=[0.0])] == [snaps[0][0]]
+    first = figures.pick_snapshots(snaps, run["scene"], times_s=[0.0])
+    assert [t for t, _ in first] == [snaps[0][0]]
     lo, hi = figures.pile_x_range_m(run, include_funnel=False)
     x = run["particles"]["x_m"]
     width = x.max() - x.min() + 2 * run["particles"]["radius_m"].max()

@@ -71,4 +71,5 @@ def test_cli_fits_per_group(tmp_path):
     assert len(out) == 6
     b = out[(out["group"] == "b") & (out["model"] == "power")]["b"].item()
     assert b == pytest.approx(0.6, rel=1e-6)
-    assert fits.main([str(tmp_path / "t.csv"), "--y", "nope", "--out", str(tmp_path / "g.csv")]) == 2
+    assert fits.main([str(tmp_path / "t.csv"), "--y", "nope",
+                      "--out", str(tmp_path / "g.csv")]) == 2
