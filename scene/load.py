@@ -45,6 +45,12 @@ def parse_override(text):
     if "=" not in text:
         raise SceneError(f"override '{text}' must look like section.field=value")
     key, raw = text.split("=", 1)
+    raw = raw.strip()
+    for number in (int, float):   # YAML 1.1 reads 5e-10 (no dot) as a string
+        try:
+            return key.strip(), number(raw)
+        except ValueError:
+            pass
     return key.strip(), yaml.safe_load(raw)
 
 

@@ -104,3 +104,13 @@ def test_launcher_refuses_bad_scene_before_any_work(tmp_path):
     assert "contact.particle_particle.kn_N_m" in r.stderr
     assert not out.exists()
     assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_override_parsing_reads_numbers_without_a_dot():
+    from scene.load import parse_override
+    assert parse_override("end.kinetic_energy_per_particle_J=5e-10") == (
+        "end.kinetic_energy_per_particle_J", 5e-10)
+    assert parse_override("particles.count=300") == ("particles.count", 300)
+    assert parse_override("contact.clip_attractive_normal=false") == (
+        "contact.clip_attractive_normal", False)
+    assert parse_override("construction.method=rain") == ("construction.method", "rain")
