@@ -1,0 +1,110 @@
+import shlex
+
+
+def figures_of_kind(*kinds):
+    names = [f for f, spec in config["figures"].items() if spec["kind"] in kinds]
+    return "|".join(names) if names else "^$"
+
+
+def fig(w):
+    return config["figures"][w.fig]
+
+
+def group_labels(w):
+    spec = fig(w)
+    return spec.get("labels") or spec["groups"]
+
+
+def profile_args(w, input):
+    pairs = zip(group_labels(w), input.profiles)
+    return " ".join(shlex.quote(f"{label}={path}") for label, path in pairs)
+
+
+def table_args(w, input):
+    pairs = zip(group_labels(w), input.profiles)
+    return " ".join(shlex.quote(f"{label}={path}") for label, path in pairs)
+
+
+rule figure_profiles:
+    """Mean base normal-force profiles of several variants, overlaid or in panels."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{g}/profile.csv" for g in fig(w)["groups"]],
+    output:
+        png="results/figures/{engine}/{fig}.png",
+        pdf="results/figures/{engine}/{fig}.pdf",
+        table="results/figures/{engine}/{fig}.csv",
+    params:
+        layout=lambda w: "panels" if fig(w)["kind"] == "profile_panels" else "overlay",
+        profiles=lambda w, input: profile_args(w, input),
+        stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
+    wildcard_constraints:
+        fig=figures_of_kind("profiles", "profile_panels"),
+    log:
+        "logs/figures/{engine}/{fig}.log",
+    benchmark:
+        "results/benchmarks/figures/{engine}/{fig}.tsv"
+    shell:
+        "(python -m postprocess.figures profile --profile {params.profiles} "
+        "--layout {params.layout} --out-stem {params.stem} && "
+        "python workflow/scripts/figure_table.py --out {output.table} {params.profiles}) > {log} 2>&1"
+
+
+def series_args(w, kind):
+    out = []
+    for label, variants in fig(w)["series"].items():
+        paths = ",".join(f"results/tables/{w.engine}/{v}/{kind}.csv" for v in variants)
+        out.append(shlex.quote(f"{label}={paths}"))
+    return " ".join(out)
+
+
+rule figure_apex_vs_height:
+    """Fig. 8: force under the apex against pile height, with fits over every seed."""
+    input:
+        lambda w: [f"results/tables/{w.engine}/{v}/{k}.csv" for vs in fig(w)["series"].values()
+                   for v in vs for k in ("summary", "runs")],
+    output:
+        png="results/figures/{engine}/{fig}.png",
+        pdf="results/figures/{engine}/{fig}.pdf",
+        fits="results/figures/{engine}/{fig}_fits.csv",
+        table="results/figures/{engine}/{fig}.csv",
+    params:
+        series=lambda w: series_args(w, "summary"),
+        runs=lambda w: series_args(w, "runs"),
+        tables=lambda w: " ".join(shlex.quote(f"{label}:{v}=results/tables/{w.engine}/{v}/summary.csv")
+                                  for label, vs in fig(w)["series"].items() for v in vs),
+        stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
+    wildcard_constraints:
+        fig=figures_of_kind("apex_vs_height"),
+    log:
+        "logs/figures/{engine}/{fig}.log",
+    benchmark:
+        "results/benchmarks/figures/{engine}/{fig}.tsv"
+    shell:
+        "(python -m postprocess.figures apex-height --series {params.series} "
+        "--runs-table {params.runs} --fits-out {output.fits} --out-stem {params.stem} && "
+        "python workflow/scripts/figure_table.py --out {output.table} {params.tables}) > {log} 2>&1"
+
+
+FIGURE_COMMAND = {"snapshots": "snapshots", "regions": "regions", "velocity": "velocity",
+                  "force_chains": "force-chains"}
+
+
+rule figure_of_one_run:
+    """Pictures of one pile: formation snapshots, static/flowing regions, velocity field,
+    force chains."""
+    input:
+        run=lambda w: run_dir(w.engine, *fig(w)["run"]),
+    output:
+        png="results/figures/{engine}/{fig}.png",
+        pdf="results/figures/{engine}/{fig}.pdf",
+    params:
+        command=lambda w: FIGURE_COMMAND[fig(w)["kind"]],
+        stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
+    wildcard_constraints:
+        fig=figures_of_kind(*FIGURE_COMMAND),
+    log:
+        "logs/figures/{engine}/{fig}.log",
+    benchmark:
+        "results/benchmarks/figures/{engine}/{fig}.tsv"
+    shell:
+        "python -m postprocess.figures {params.command} {input.run} --out-stem {params.stem} > {log} 2>&1"

@@ -1,0 +1,18 @@
+rule ensemble:
+    """A variant's seeds on one engine -> apex-aligned mean profile, metric summary, per-run table."""
+    input:
+        runs=lambda w: seed_runs(w.engine, w.variant),
+    output:
+        profile="results/tables/{engine}/{variant}/profile.csv",
+        summary="results/tables/{engine}/{variant}/summary.csv",
+        runs="results/tables/{engine}/{variant}/runs.csv",
+    params:
+        bin_width_m=config["bin_width_m"],
+    log:
+        "logs/ensemble/{engine}/{variant}.log",
+    benchmark:
+        "results/benchmarks/ensemble/{engine}/{variant}.tsv"
+    shell:
+        "python -m postprocess.ensemble {input.runs} --label {wildcards.variant} "
+        "--bin-width-m {params.bin_width_m} --profile-out {output.profile} "
+        "--summary-out {output.summary} --runs-out {output.runs} > {log} 2>&1"

@@ -1,0 +1,27 @@
+"""Concatenate the tables behind a figure into one CSV with a label column.
+
+    python workflow/scripts/figure_table.py --out fig.csv LABEL=table.csv [LABEL=table.csv ...]
+"""
+import argparse
+import sys
+
+import pandas as pd
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("tables", nargs="+", metavar="LABEL=CSV")
+    args = ap.parse_args(argv)
+    frames = []
+    for item in args.tables:
+        label, path = item.split("=", 1)
+        df = pd.read_csv(path)
+        df.insert(0, "label", label)
+        frames.append(df)
+    pd.concat(frames, ignore_index=True).to_csv(args.out, index=False)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
