@@ -1,0 +1,199 @@
+"""Render a scene into a LIGGGHTS work directory for decks/liggghts/pile.liggghts.
+
+    python -m decks.liggghts.render config/scenes/smoke_mono.yaml --seed 1 --out RUNWORK
+    cd RUNWORK && liggghts -in /work/main/decks/liggghts/pile.liggghts -var vars vars.liggghts
+
+writes
+    vars.liggghts    every number the deck uses, as index-style variables (so -var NAME VALUE on
+                     the command line wins over the file)
+    particles.data   the initial particles of geometry.pile.initial_particles(scene, seed),
+                     for read_data (atom style granular: id type diameter density x y z)
+    meshes/*.stl     the walls (geometry.stl.write_stl_meshes), extruded over y
+    post/            empty; the deck writes its output here
+
+The scene is the single source of the numbers: this module only translates names and units
+(all SI, as in the scene).  Nothing here is physics of its own except the translation table.
+"""
+import argparse
+import hashlib
+import sys
+from pathlib import Path
+
+from geometry.pile import initial_particles
+from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
+from scene.derived import diameter_range_m
+from scene.load import SceneError, load_scene, parse_override, scene_hash
+from scene.protocol import LOST_BELOW_Z_M
+
+DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
+
+# LIGGGHTS atom types: particles are material 1, every wall is material 2, so that the
+# property/global peratomtypepair matrices carry the particle-particle (1-1) and the
+# particle-wall (1-2) coefficients separately.
+PARTICLE_TYPE = 1
+WALL_TYPE = 2
+
+# Verlet skin when the scene does not set numerics.neighbor_skin_m: a quarter of the largest
+# diameter keeps neighbour rebuilds rare at pouring speeds without fattening the lists.
+DEFAULT_SKIN_DIAMETERS = 0.25
+
+# Order of the funnel meshes in the deck's single mesh wall (LIGGGHTS allows one mesh wall fix);
+# index 0, the base, is how the deck and the adapter tell base contacts apart.
+MESH_ORDER = ("base", "funnel_left", "funnel_right")
+
+
+def on_off(flag):
+    return "on" if flag else "off"
+
+
+def number(value):
+    """A number as LIGGGHTS reads it back exactly (repr round-trips a Python float)."""
+    if isinstance(value, bool):
+        raise TypeError("booleans are rendered as on/off or yes/no")
+    return repr(float(value)) if isinstance(value, float) else str(value)
+
+
+def scene_variables(scene, seed):
+    """{name: value string} of every variable the deck reads, translated from the scene."""
+    c = scene["contact"]
+    pp, pw = c["particle_particle"], c["particle_wall"]
+    g, con, end, num = scene["geometry"], scene["construction"], scene["end"], scene["numerics"]
+    d_min, d_max = diameter_range_m(scene)
+    skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    v = {
+        # setup
+        "dt_s": number(num["dt_s"]),
+        "gravity_m_s2": number(scene["gravity_m_s2"]),
+        "n_particles": number(scene["particles"]["count"]),
+        "d_max_m": number(d_max),
+        "neighbor_skin_m": number(skin),
+        # materials: 1 = particle, 2 = wall
+        "kn_pp_N_m": number(pp["kn_N_m"]),
+        "kt_pp_N_m": number(pp["kt_N_m"]),
+        "cn_pp_kg_s": number(pp["cn_kg_s"]),
+        "ct_pp_kg_s": number(pp["ct_kg_s"]),
+        "friction_pp": number(pp["friction"]),
+        "kn_pw_N_m": number(pw["kn_N_m"]),
+        "kt_pw_N_m": number(pw["kt_N_m"]),
+        "cn_pw_kg_s": number(pw["cn_kg_s"]),
+        "ct_pw_kg_s": number(pw["ct_kg_s"]),
+        "friction_pw": number(pw["friction"]),
+        "limit_force": on_off(c["clip_attractive_normal"]),
+        # walls
+        "base_length_m": number(g["base_length_m"]),
+        "outlet_gap_m": number(g["outlet_gap_m"]),
+        "funnel_height_m": number(g["funnel_height_m"]),
+        "funnel_outlet_width_m": number(g["funnel_outlet_width_m"]),
+        "funnel_wall_angle_deg": number(g["funnel_wall_angle_deg"]),
+        "mesh_half_depth_m": number(STL_DEPTH_MARGIN * g["slab_thickness_m"]),
+        # protocol (scene/protocol.py)
+        "settle_time_s": number(con["settle_time_s"]),
+        "funnel_rise_speed_m_s": number(con["funnel_rise_speed_m_s"]),
+        "lost_below_z_m": number(LOST_BELOW_Z_M),
+        "ke_per_particle_limit_J": number(end["kinetic_energy_per_particle_J"]),
+        "min_time_s": number(end["min_time_s"]),
+        "max_time_s": number(end["max_time_s"]),
+        "check_interval_s": number(end["check_interval_s"]),
+        # output
+        "output_interval_s": number(num["output_interval_s"]),
+        "snapshots": "1" if num.get("snapshots", False) else "0",   # 1/0: LIGGGHTS if compares numbers only
+        # files
+        "data_file": "particles.data",
+        "mesh_dir": "meshes",
+        "post_dir": "post",
+    }
+    return v
+
+
+def vars_text(scene, seed):
+    lines = [
+        f"# LIGGGHTS variables for decks/liggghts/pile.liggghts, rendered by decks/liggghts/render.py",
+        f"# scene {scene['name']} (sha256 {scene_hash(scene)}), seed {seed}.  SI units.",
+        "# index-style: a -var NAME VALUE on the liggghts command line takes precedence.",
+    ]
+    for name, value in scene_variables(scene, seed).items():
+        lines.append(f"variable {name:<24s} index {value}")
+    return "\n".join(lines) + "\n"
+
+
+def particles_data_text(scene, seed):
+    """read_data file of the initial particles (centres at y = 0, at rest)."""
+    p = initial_particles(scene, seed)
+    rho = scene["particles"]["density_kg_m3"]
+    g = scene["geometry"]
+    d_min, d_max = diameter_range_m(scene)
+    # a box that holds the particles and the walls at t = 0; the deck resets it with
+    # change_box from its variables (so that overriding max_time_s grows it too)
+    half_x = 0.5 * g["base_length_m"] + 4 * d_max
+    half_y = STL_DEPTH_MARGIN * g["slab_thickness_m"] + d_max
+    z_lo = LOST_BELOW_Z_M - 4 * d_max
+    z_hi = g["outlet_gap_m"] + g["funnel_height_m"] + 4 * d_max
+    lines = [
+        f"LIGGGHTS data: scene {scene['name']}, seed {seed}, initial particles of "
+        f"geometry.pile.initial_particles",
+        "",
+        f"{len(p['id'])} atoms",
+        "2 atom types",
+        "",
+        f"{number(-half_x)} {number(half_x)} xlo xhi",
+        f"{number(-half_y)} {number(half_y)} ylo yhi",
+        f"{number(z_lo)} {number(z_hi)} zlo zhi",
+        "",
+        "Atoms",
+        "",
+    ]
+    for i, x, z, d in zip(p["id"], p["x_m"], p["z_m"], p["diameter_m"]):
+        lines.append(f"{int(i)} {PARTICLE_TYPE} {number(float(d))} {number(float(rho))} "
+                     f"{number(float(x))} 0.0 {number(float(z))}")
+    return "\n".join(lines) + "\n"
+
+
+def render(scene, seed, out_dir):
+    """Write vars.liggghts, particles.data, meshes/*.stl and an empty post/ into out_dir."""
+    if scene["construction"]["method"] != "funnel":
+        raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel piles "
+                         f"only, got '{scene['construction']['method']}'")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "vars.liggghts").write_text(vars_text(scene, seed))
+    (out / "particles.data").write_text(particles_data_text(scene, seed))
+    meshes = write_stl_meshes(scene, out / "meshes")
+    missing = [m for m in MESH_ORDER if m not in meshes]
+    if missing:
+        raise SceneError(f"geometry has no {missing} wall for the LIGGGHTS deck")
+    (out / "post").mkdir(exist_ok=True)
+    return out
+
+
+def deck_sha256(work_dir):
+    """sha256 of what decides a LIGGGHTS run: the deck text followed by the rendered vars."""
+    h = hashlib.sha256()
+    h.update(DECK_PATH.read_bytes())
+    h.update((Path(work_dir) / "vars.liggghts").read_bytes())
+    return h.hexdigest()
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="Render a scene into a LIGGGHTS work directory.")
+    ap.add_argument("scene")
+    ap.add_argument("--seed", type=int, help="initial-particle seed (default: the scene's)")
+    ap.add_argument("--out", required=True, help="work directory to write")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    args = ap.parse_args(argv)
+    try:
+        overrides = dict(parse_override(s) for s in args.set)
+        if args.seed is not None:
+            overrides["seed"] = args.seed
+        scene = load_scene(args.scene, overrides)
+        from decks.liggghts.adapter import check
+        check(scene)
+        render(scene, scene["seed"], args.out)
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"rendered {args.out}: cd {args.out} && liggghts -in {DECK_PATH} -var vars vars.liggghts")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

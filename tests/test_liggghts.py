@@ -1,0 +1,311 @@
+"""The LIGGGHTS path: rendering, the deck, the adapter, the run-directory contract.
+
+Unit tests (no LIGGGHTS needed) check the translation scene -> variables / data file and the
+dump -> contract conversions on hand-computed cases.  Integration tests run the real liggghts
+binary on tiny scenes (seconds each); under CI=1 a missing binary fails them.
+"""
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from decks.liggghts import adapter, render
+from geometry.pile import initial_particles
+from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICLE_COLUMNS,
+                             RUN_JSON_FIELDS, TIMESERIES_COLUMNS, EngineFailure, read_run,
+                             read_run_info)
+from rundir.launch import launch
+from scene.load import SceneError, load_scene
+from scene.protocol import LOST_BELOW_Z_M
+from tests.conftest import ROOT, require_binary
+
+SMOKE = ROOT / "config" / "scenes" / "smoke_mono.yaml"
+PROBES = ROOT / "decks" / "liggghts" / "probes"
+
+# A pile of 40 that reaches the end criterion in 0.7 s of simulated time.  Mono spheres that
+# leave the heap roll on the flat frictional base at constant speed (this contact law has no
+# rolling resistance), carrying about 1e-8 J per particle, so the threshold sits above that and
+# the base is long enough that none rolls off before the end.  A rolling sphere still presses on
+# the base with exactly its weight, so the weight balance holds.
+TINY_PILE = {"particles.count": 40, "geometry.base_length_m": 1.0, "end.min_time_s": 0.7,
+             "end.max_time_s": 0.9, "end.kinetic_energy_per_particle_J": 3.0e-8}
+# A run cut short: the gate opens at 0.05 s, the funnel is still emptying at 0.1 s.
+SHORT_RUN = {"particles.count": 40, "end.min_time_s": 0.06, "end.max_time_s": 0.1}
+
+
+def read_vars(path):
+    """{name: value text} of a rendered vars.liggghts."""
+    out = {}
+    for line in Path(path).read_text().splitlines():
+        m = re.match(r"variable\s+(\S+)\s+index\s+(\S+)\s*$", line)
+        if m:
+            out[m.group(1)] = m.group(2)
+    return out
+
+
+def read_atoms(path):
+    lines = Path(path).read_text().splitlines()
+    start = lines.index("Atoms") + 2
+    return np.array([[float(v) for v in line.split()] for line in lines[start:] if line.strip()])
+
+
+# ------------------------------------------------------------------ unit tests
+
+def test_rendered_vars_are_exactly_the_scene_numbers(tmp_path):
+    scene = load_scene(SMOKE)
+    render.render(scene, 1, tmp_path)
+    v = read_vars(tmp_path / "vars.liggghts")
+    pp, pw = scene["contact"]["particle_particle"], scene["contact"]["particle_wall"]
+    expected = {
+        "dt_s": scene["numerics"]["dt_s"], "gravity_m_s2": scene["gravity_m_s2"],
+        "kn_pp_N_m": pp["kn_N_m"], "kt_pp_N_m": pp["kt_N_m"], "cn_pp_kg_s": pp["cn_kg_s"],
+        "ct_pp_kg_s": pp["ct_kg_s"], "friction_pp": pp["friction"],
+        "kn_pw_N_m": pw["kn_N_m"], "kt_pw_N_m": pw["kt_N_m"], "cn_pw_kg_s": pw["cn_kg_s"],
+        "ct_pw_kg_s": pw["ct_kg_s"], "friction_pw": pw["friction"],
+        "outlet_gap_m": scene["geometry"]["outlet_gap_m"],
+        "base_length_m": scene["geometry"]["base_length_m"],
+        "funnel_height_m": scene["geometry"]["funnel_height_m"],
+        "settle_time_s": scene["construction"]["settle_time_s"],
+        "funnel_rise_speed_m_s": scene["construction"]["funnel_rise_speed_m_s"],
+        "ke_per_particle_limit_J": scene["end"]["kinetic_energy_per_particle_J"],
+        "min_time_s": scene["end"]["min_time_s"], "max_time_s": scene["end"]["max_time_s"],
+        "check_interval_s": scene["end"]["check_interval_s"],
+        "output_interval_s": scene["numerics"]["output_interval_s"],
+        "lost_below_z_m": LOST_BELOW_Z_M, "n_particles": scene["particles"]["count"],
+        "d_max_m": 1.4e-3, "mesh_half_depth_m": 2 * 1.4e-3,
+    }
+    for name, value in expected.items():
+        assert float(v[name]) == value, name
+    assert v["limit_force"] == "on"
+    assert v["snapshots"] == "1"
+    unclipped = load_scene(SMOKE, {"contact.clip_attractive_normal": False,
+                                   "numerics.snapshots": False})
+    render.render(unclipped, 1, tmp_path / "unclipped")
+    v2 = read_vars(tmp_path / "unclipped" / "vars.liggghts")
+    assert (v2["limit_force"], v2["snapshots"]) == ("off", "0")
+
+
+def test_particles_data_holds_the_initial_particles(tmp_path):
+    scene = load_scene(SMOKE)
+    render.render(scene, 7, tmp_path)
+    atoms = read_atoms(tmp_path / "particles.data")
+    ref = initial_particles(scene, 7)
+    assert atoms.shape == (150, 7)
+    np.testing.assert_array_equal(atoms[:, 0], ref["id"])
+    assert set(atoms[:, 1]) == {render.PARTICLE_TYPE}
+    np.testing.assert_array_equal(atoms[:, 2], ref["diameter_m"])
+    assert set(atoms[:, 3]) == {scene["particles"]["density_kg_m3"]}
+    np.testing.assert_array_equal(atoms[:, 4], ref["x_m"])
+    assert set(atoms[:, 5]) == {0.0}                     # centres in the x-z plane
+    np.testing.assert_array_equal(atoms[:, 6], ref["z_m"])
+    assert sorted(p.name for p in (tmp_path / "meshes").iterdir()) == [
+        "base.stl", "funnel_left.stl", "funnel_right.stl", "gate.stl"]
+
+
+def test_deck_reads_only_variables_it_is_given(tmp_path):
+    """Every ${name} and v_name in the deck is defined by the rendered vars or by the deck."""
+    render.render(load_scene(SMOKE), 1, tmp_path)
+    given = set(read_vars(tmp_path / "vars.liggghts")) | {"vars"}
+    deck = render.DECK_PATH.read_text()
+    code = "\n".join(line.split("#")[0] if not line.lstrip().startswith(("dump_modify", "write_dump"))
+                     else line for line in deck.splitlines())
+    defined = set(re.findall(r"^\s*variable\s+(\S+)", code, re.M)) | given
+    used = set(re.findall(r"\$\{(\w+)\}", code)) | set(re.findall(r"\bv_(\w+)", code))
+    assert used - defined == set()
+
+
+def test_check_refuses_what_the_deck_cannot_run():
+    with pytest.raises(SceneError, match="particles.inertia"):
+        adapter.check(load_scene(SMOKE, {"particles.inertia": "disc"}))
+    with pytest.raises(SceneError, match="construction.method"):
+        adapter.check(load_scene(SMOKE, {"construction.method": "rain"}))
+    adapter.check(load_scene(SMOKE))
+
+
+def test_deck_sha256_covers_deck_and_vars(tmp_path):
+    scene = load_scene(SMOKE)
+    render.render(scene, 1, tmp_path / "a")
+    render.render(load_scene(SMOKE, {"numerics.dt_s": 2.0e-6}), 1, tmp_path / "b")
+    sha_a = render.deck_sha256(tmp_path / "a")
+    assert re.fullmatch(r"[0-9a-f]{64}", sha_a)
+    assert sha_a != render.deck_sha256(tmp_path / "b")
+    render.render(scene, 1, tmp_path / "c")
+    assert render.deck_sha256(tmp_path / "c") == sha_a
+
+
+def test_log_parsing():
+    log = ("LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, compiled 2022-01-26-19:42:32 by buildd)\n"
+           "stressdip-end status=failed reason=clogged step=1200 time_s=0.0026400 n_kept=38 "
+           "n_in_funnel=2 ke_per_particle_J=1.5e-13\n")
+    assert adapter.version_from_log(log) == "LIGGGHTS-PUBLIC 3.8.0"
+    assert adapter.end_record(log) == {
+        "status": "failed", "reason": "clogged", "steps": 1200, "simulated_time_s": 0.00264,
+        "n_kept": 38, "n_in_funnel": 2, "ke_per_particle_J": 1.5e-13}
+    assert adapter.liggghts_error(log) is None
+    assert adapter.liggghts_error("x\nERROR on proc 0: assertion failed (a.h:1)\n") == \
+        "ERROR on proc 0: assertion failed (a.h:1)"
+
+
+def test_base_contacts_keep_mesh_zero_and_flip_the_force():
+    """Force on the particle (fx, fz) -> force on the base (ft = -fx, fn = +fz); a particle on
+    both base triangles is one row; contacts with mesh 1 (a funnel plate) are not base contacts."""
+    wall = pd.DataFrame(
+        [[0.001, 0, 0, 0.001, 0, 7e-4, 0, 0, 3, 1e-6, 0, 2e-5],
+         [0.001, 0, 0, 0.001, 0, 7e-4, 0, 1, 3, 2e-6, 0, 1e-5],
+         [-0.01, 0, 0, -0.01, 0, 7e-4, 0, 1, 5, -4e-6, 0, 3.5e-5],
+         [0.004, 0, 0.021, 0.0047, 0, 0.021, 1, 0, 7, 9e-6, 0, 9e-6]],
+        columns=adapter.WALL_LOCAL)
+    particles = pd.DataFrame({"id": [3, 5, 7], "radius_m": [7e-4, 6e-4, 7e-4]})
+    base = adapter.base_contacts_table(wall, particles)
+    assert list(base.columns) == list(BASE_CONTACT_COLUMNS)
+    assert base["particle_id"].tolist() == [3, 5]
+    np.testing.assert_allclose(base["fn_N"], [3e-5, 3.5e-5], rtol=0, atol=1e-20)
+    np.testing.assert_allclose(base["ft_N"], [-3e-6, 4e-6], rtol=0, atol=1e-20)
+    np.testing.assert_allclose(base["x_m"], [0.001, -0.01])
+    np.testing.assert_allclose(base["radius_m"], [7e-4, 6e-4])
+
+
+def test_pair_contacts_compression_positive():
+    """j straight above i, pressing it down with 2 N and pulling it sideways with 0.3 N."""
+    pair = pd.DataFrame([[0, 0, 0, 0, 0, 1e-3, 1, 2, 0, 0.3, 0.0, -2.0, 0, 0, 5e-4]],
+                        columns=adapter.PAIR_LOCAL)
+    t = adapter.pair_contacts_table(pair)
+    assert list(t.columns) == list(PAIR_CONTACT_COLUMNS)
+    assert (t["id_i"][0], t["id_j"][0]) == (1, 2)
+    assert t["fn_N"][0] == pytest.approx(2.0, abs=1e-15)
+    assert t["ft_N"][0] == pytest.approx(0.3, abs=1e-15)
+    assert (t["x_m"][0], t["z_m"][0]) == (0.0, 5e-4)
+
+
+def test_bad_mpi_rank_count_is_refused(monkeypatch):
+    monkeypatch.setenv(adapter.MPI_RANKS_ENV, "two")
+    with pytest.raises(EngineFailure, match="STRESSDIP_MPI_RANKS"):
+        adapter.mpi_ranks_from_env()
+    monkeypatch.setenv(adapter.MPI_RANKS_ENV, "2")
+    assert adapter.mpi_ranks_from_env() == 2
+
+
+# ------------------------------------------------------------------ integration tests
+
+def run_by_hand(work, *var_args, mpi_ranks=1, timeout=120):
+    """cd work && liggghts -in pile.liggghts -var vars vars.liggghts [-var NAME VALUE ...]"""
+    cmd = ["liggghts", "-in", str(render.DECK_PATH), "-var", "vars", "vars.liggghts"]
+    for name, value in var_args:
+        cmd += ["-var", name, str(value)]
+    if mpi_ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(mpi_ranks)] + cmd
+    proc = subprocess.run(["stdbuf", "-oL"] + cmd, cwd=work, capture_output=True, text=True,
+                          timeout=timeout)
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+def test_tiny_pile_writes_the_contract(tmp_path):
+    require_binary("liggghts")
+    scene = load_scene(SMOKE, TINY_PILE)
+    out = tmp_path / "liggghts"
+    launch("liggghts", scene, out, quiet=True)
+    run = read_run(out)
+    info = run["info"]
+    assert set(RUN_JSON_FIELDS) <= set(info)
+    assert info["status"] == "ok" and info["reason"] is None
+    assert info["engine"] == {"name": "liggghts", "version": "LIGGGHTS-PUBLIC 3.8.0"}
+    assert info["seed"] == scene["seed"] and info["dt_s"] == scene["numerics"]["dt_s"]
+    assert info["steps"] == round(0.7 / 2.2e-6)
+    assert info["simulated_time_s"] == pytest.approx(info["steps"] * 2.2e-6, rel=1e-9)
+    assert info["wall_time_s"] > 0
+    assert re.fullmatch(r"[0-9a-f]{64}", info["deck_sha256"])
+    assert info["n_lost"] == 0
+    for f in ("log.liggghts", "vars.liggghts", "pile.liggghts"):
+        assert (out / f).is_file()
+    assert not adapter.work_dir_for(out).exists()
+
+    particles, base = run["particles"], run["base_contacts"]
+    assert list(particles.columns) == list(PARTICLE_COLUMNS)
+    assert sorted(particles["id"]) == list(range(1, 41))
+    assert list(run["timeseries"].columns) == list(TIMESERIES_COLUMNS)
+    assert run["timeseries"]["n_lost"].max() == 0
+    assert run["timeseries"]["n_in_funnel"].iloc[-1] == 0
+    assert list(run["pair_contacts"].columns) == list(PAIR_CONTACT_COLUMNS)
+    assert (run["pair_contacts"]["fn_N"] > 0).all()
+    # all particles rest on the base or on each other: the base carries the whole weight
+    weight = (particles["mass_kg"] * scene["gravity_m_s2"]).sum()
+    assert base["fn_N"].sum() == pytest.approx(weight, rel=5e-3)
+    assert (base["fn_N"] > 0).all()
+    np.testing.assert_allclose(particles["mass_kg"], 2500.0 * np.pi / 6 * 1.4e-3 ** 3, rtol=1e-12)
+
+
+def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):
+    require_binary("liggghts")
+    render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
+    rc, log = run_by_hand(tmp_path, ("dt_s", "2.0e-6"), ("max_time_s", "0.08"))
+    assert rc == 0, log[-2000:]
+    end = adapter.end_record(log)
+    # the override wins over the rendered 2.2e-6 s and 0.1 s: 0.08 s / 2.0e-6 s steps
+    assert end["steps"] == 40000
+    assert end["simulated_time_s"] == pytest.approx(0.08, rel=1e-9)
+    assert (end["status"], end["reason"]) == ("failed", "did_not_settle")
+    final = adapter.read_dump(tmp_path / "post" / "particles_final.txt")
+    assert len(final) == 40
+    # quasi-2D: centres stay at y = 0, spin only about y
+    assert (final["y"] == 0).all() and (final["vy"] == 0).all()
+    spin_y = final["omegay"].abs().max()
+    assert spin_y > 1.0
+    assert final[["omegax", "omegaz"]].abs().to_numpy().max() < 1e-9 * spin_y
+    snaps = adapter.snapshot_list(tmp_path / "post", 2.0e-6)
+    assert [round(t, 9) for t, _ in snaps] == pytest.approx([0.0, 0.02, 0.04, 0.06, 0.08])
+
+
+def test_run_that_does_not_settle_is_recorded_as_failed(tmp_path):
+    require_binary("liggghts")
+    scene = load_scene(SMOKE, SHORT_RUN)
+    out = tmp_path / "liggghts"
+    with pytest.raises(EngineFailure, match="did not settle"):
+        launch("liggghts", scene, out, quiet=True)
+    info = read_run_info(out)
+    assert (info["status"], info["reason"]) == ("failed", "did not settle")
+    assert info["steps"] == round(0.1 / 2.2e-6)
+    assert any("stressdip-end" in line for line in info["diagnostics"]["log_tail"])
+    # the work directory stays for a rerun by hand
+    assert (adapter.work_dir_for(out) / "vars.liggghts").is_file()
+
+
+def test_liggghts_error_is_reported(tmp_path):
+    require_binary("liggghts")
+    render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
+    rc, log = run_by_hand(tmp_path, ("data_file", "missing.data"))
+    assert rc != 0
+    assert "missing.data" in adapter.liggghts_error(log)
+    assert adapter.end_record(log) is None
+
+
+def test_mpi_two_ranks_run_the_same_deck(tmp_path):
+    require_binary("liggghts")
+    require_binary("mpirun")
+    render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
+    rc, log = run_by_hand(tmp_path, ("max_time_s", "0.07"), mpi_ranks=2)
+    assert rc == 0, log[-2000:]
+    assert "1 by 1 by 2 MPI processor grid" in log or "2 by 1 by 1 MPI processor grid" in log
+    end = adapter.end_record(log)
+    assert end["steps"] == round(0.07 / 2.2e-6) and end["n_kept"] == 40
+    assert len(adapter.read_dump(tmp_path / "post" / "particles_final.txt")) == 40
+
+
+def test_dimension2_granular_runs_but_not_with_mesh_walls(tmp_path):
+    """Why the deck is 3D with a y-slab: LIGGGHTS 3.8 runs 2D granular particles against a plane
+    wall, but stops at setup as soon as a mesh wall (the funnel needs them) is present."""
+    require_binary("liggghts")
+    for f in PROBES.iterdir():
+        shutil.copy(f, tmp_path)
+    ok = subprocess.run(["stdbuf", "-oL", "liggghts", "-in", "dimension2.liggghts", "-var",
+                         "use_mesh", "0", "-log", "none"], cwd=tmp_path, capture_output=True,
+                        text=True, timeout=60)
+    assert ok.returncode == 0 and "probe-end dimension=2 use_mesh=0 completed" in ok.stdout
+    mesh = subprocess.run(["stdbuf", "-oL", "liggghts", "-in", "dimension2.liggghts", "-var",
+                           "use_mesh", "1", "-log", "none"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=60)
+    assert mesh.returncode != 0
+    assert "assertion failed" in adapter.liggghts_error(mesh.stdout + mesh.stderr)
