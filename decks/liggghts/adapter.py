@@ -53,7 +53,9 @@ def engine_version():
     if shutil.which(BINARY) is None:
         return None
     try:
-        out = subprocess.run([BINARY, "-h"], capture_output=True, text=True, timeout=30).stdout
+        # "-log none": liggghts -h would otherwise leave a log.liggghts in the current folder
+        out = subprocess.run([BINARY, "-log", "none", "-h"], capture_output=True, text=True,
+                             timeout=30).stdout
     except (OSError, subprocess.TimeoutExpired):
         return None
     return version_from_log(out)
