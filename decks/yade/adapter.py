@@ -9,6 +9,7 @@ the initial particles (geometry.pile.initial_particles) and the wall facets into
 runs the YADE script decks/yade/pile.py in YADE's own python, and converts its CSV output to the
 contract.  The mapping is written down in decks/yade/README.md.
 """
+import argparse
 import hashlib
 import json
 import math
@@ -208,6 +209,14 @@ def log_tail(path, lines=40):
         return ""
 
 
+def fastest_particles(particles, n=5):
+    """The n fastest particles of a final state, for a run that did not settle (rolling
+    particles on the base have z = r and vx = -omega_y r)."""
+    p = particles.assign(speed_m_s=(particles["vx_m_s"] ** 2 + particles["vz_m_s"] ** 2) ** 0.5)
+    cols = ["id", "x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"]
+    return p.nlargest(n, "speed_m_s")[cols].to_dict(orient="records")
+
+
 def run_yade(work, quiet):
     """Run pile.py in YADE; stdout and stderr go to the log (and the terminal unless quiet)."""
     exe = shutil.which(YADE_COMMAND)
@@ -249,7 +258,7 @@ def run(scene, out_dir, quiet=False):
     check(scene)
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
-    work = staging_dir(out_dir.parent / f"{out_dir.name}.yade-work")
+    work = staging_dir(out_dir.parent / f"{out_dir.name}.yade-work").resolve()
     base_info = {"engine": {"name": "yade", "version": engine_version()}, "seed": scene["seed"],
                  "dt_s": scene["numerics"]["dt_s"]}
     try:
@@ -270,7 +279,9 @@ def run(scene, out_dir, quiet=False):
         if res["ending"] != "settled":
             raise EngineFailure(
                 f"did not settle by end.max_time_s = {scene['end']['max_time_s']} s",
-                {"kinetic_energy_per_particle_J": res["kinetic_energy_per_particle_J"]}, info)
+                {"kinetic_energy_per_particle_J": res["kinetic_energy_per_particle_J"],
+                 "fastest_particles": fastest_particles(o["particles"]),
+                 "log_tail": log_tail(work / LOG_NAME, 5)}, info)
         if res["n_remaining"] == 0:
             raise EngineFailure("every particle was lost", {"n_lost": res["n_lost"]}, info)
         clogged = in_funnel_mask(scene, res["simulated_time_s"], o["particles"]["z_m"].to_numpy())
@@ -288,3 +299,32 @@ def run(scene, out_dir, quiet=False):
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return out_dir
+
+
+def main(argv=None):
+    """Write the run input of a scene, to run pile.py by hand:
+    python -m decks.yade.adapter SCENE.yaml input.json [--seed N] [--set FIELD=VALUE ...]
+    yade -n -x -j1 decks/yade/pile.py input.json OUTDIR"""
+    from scene.load import load_scene, parse_override
+    ap = argparse.ArgumentParser(description="Write the YADE run input JSON of a scene.")
+    ap.add_argument("scene")
+    ap.add_argument("input_json")
+    ap.add_argument("--seed", type=int)
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    args = ap.parse_args(argv)
+    try:
+        overrides = dict(parse_override(x) for x in args.set)
+        if args.seed is not None:
+            overrides["seed"] = args.seed
+        scene = load_scene(args.scene, overrides)
+        check(scene)
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    Path(args.input_json).write_text(json.dumps(run_input(scene), indent=1))
+    print(f"wrote {args.input_json}; run: yade -n -x -j1 {YADE_SCRIPT} {args.input_json} OUTDIR")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

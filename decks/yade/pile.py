@@ -195,6 +195,22 @@ def pair_contact_rows(yade_to_pid):
     return sorted(rows, key=lambda r: (r["id_i"], r["id_j"]))
 
 
+def contact_force_totals(yade_to_pid, wall_ids):
+    """Sum of the contact forces on the remaining particles (O.forces, last step) and the number
+    of particle contacts with walls other than the base.  With none, Newton's third law makes
+    the z sum equal to the sum of base_contacts fn_N: a check on the base-force extraction."""
+    fx = fz = 0.0
+    for bid in yade_to_pid:
+        f = O.forces.f(bid)
+        fx += f[0]
+        fz += f[2]
+    n_other = 0
+    for name, wid in wall_ids.items():
+        if name != "base" and O.bodies[wid] is not None:
+            n_other += sum(1 for i in O.interactions.withBody(wid) if i.isReal)
+    return {"particle_contact_force_sum_N": [fx, fz], "n_contacts_with_other_walls": n_other}
+
+
 def pair_values_found(yade_to_pid):
     """The contact parameters YADE built, per contact kind: {kind: {name: [min, max]}} over all
     real interactions, to check against the scene's pair values."""
@@ -333,6 +349,7 @@ def main(input_path, out_dir):
               "loop_wall_time_s": loop_wall_s, "n_lost": n_lost, "n_remaining": len(yade_to_pid),
               "kinetic_energy_per_particle_J": ke_last,
               "pair_values": pair_values_found(yade_to_pid)}
+    result.update(contact_force_totals(yade_to_pid, wall_ids))
     with open(os.path.join(out_dir, "result.json"), "w") as fh:
         json.dump(result, fh, indent=2)
     print("ended: %s at t = %.6f s after %d steps (%.1f s loop wall time)"
