@@ -123,6 +123,8 @@ def test_check_refuses_what_the_deck_cannot_run():
         adapter.check(load_scene(SMOKE, {"particles.inertia": "disc"}))
     with pytest.raises(SceneError, match="construction.method"):
         adapter.check(load_scene(SMOKE, {"construction.method": "rain"}))
+    with pytest.raises(SceneError, match="end.check_interval_s"):
+        adapter.check(load_scene(SMOKE, {"end.check_interval_s": 1.0e-6}))
     adapter.check(load_scene(SMOKE))
 
 

@@ -46,6 +46,10 @@ def check(scene):
     if scene["construction"]["method"] != "funnel":
         raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel "
                          f"piles only, got '{scene['construction']['method']}'")
+    # the deck advances in chunks of round(check_interval_s / dt_s) steps
+    if round(scene["end"]["check_interval_s"] / scene["numerics"]["dt_s"]) < 1:
+        raise SceneError("scene field end.check_interval_s is shorter than numerics.dt_s; the "
+                         "LIGGGHTS deck checks the end criterion every whole number of steps")
 
 
 def engine_version():
