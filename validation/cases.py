@@ -61,9 +61,9 @@ GRAZING_SWEEP_QUICK_DEG = (80.0, 89.5)
 ROLLING_SPEED_M_S = 0.05
 ROLLING_AFTER_ONSET_S = 4.0e-3   # rolling time after the analytic onset, averaged over
 ROLLING_WINDOW_FRACTION = 0.75   # ... its last 75 %
-COLUMN_PARTICLES = 5
+COLUMN_PARTICLES = 3
 COLUMN_GAP_DIAMETERS = 0.02
-COLUMN_TIME_S = 0.02
+COLUMN_TIME_S = 0.03
 COLUMN_AVERAGE_FRACTION = 0.1    # base force averaged over the last 10 % of the run
 CONVERGENCE_DT_FRACTIONS = (1 / 10, 1 / 20, 1 / 50, 1 / 100, 1 / 200, 1 / 400)
 CONVERGENCE_DT_FRACTIONS_QUICK = (1 / 10, 1 / 20, 1 / 50, 1 / 100)
@@ -158,6 +158,12 @@ def contact_pair(pp, pw):
     return {"particle_particle": dict(pp), "particle_wall": dict(pw)}
 
 
+def single_law(law):
+    """Contact values of a case with one kind of contact only: the unused kind gets the same
+    law (YADE's per-material series rule can then reach it, see decks/yade/adapter.py)."""
+    return contact_pair(law, law)
+
+
 def particles(states, mat):
     """states: list of (x, z, vx, vz, omega_y) -> the particles dict of identical particles."""
     keys = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s")
@@ -205,11 +211,10 @@ def normal_impact(target, mat, clip, restitution=None, cn_kg_s=None, dt_fraction
         states = [(-(r + 0.5 * gap), 0.0, 0.5 * v0, 0.0, 0.0),
                   (r + 0.5 * gap, 0.0, -0.5 * v0, 0.0, 0.0)]
         walls = []
-        contact = contact_pair(law, mat.pw)
     else:
         states = [(0.0, r + gap, 0.0, -v0, 0.0)]
         walls = [base_wall()]
-        contact = contact_pair(mat.pp, law)
+    contact = single_law(law)
     t_touch = gap / v0
     t_end = t_touch + A.separation_time_s(law["kn_N_m"], cn_kg_s, m_eff, clip) + \
         free_flight_s(tc, dt)
@@ -275,7 +280,7 @@ def wall_impact(mat, variant, vn0, vt0, omega0, case, sweep_name, sweep_value,
     kappa = INERTIA_FACTOR[inertia]
     return _finish(case, name, "wall_oblique", variant, sweep_name, sweep_value,
                    particles([(0.0, r + gap, vt0, -vn0, omega0)], mat), [base_wall()],
-                   contact_pair(mat.pp, law), inertia, 0.0, True, tc, dt, t_end,
+                   single_law(law), inertia, 0.0, True, tc, dt, t_end,
                    {"law": law, "mass_kg": m, "radius_m": r, "kappa": kappa,
                     "inertia_kg_m2": kappa * m * r * r, "vn0_m_s": vn0, "vt0_m_s": vt0,
                     "omega0_rad_s": omega0})
@@ -314,7 +319,7 @@ def sliding_to_rolling(mat, inertia):
     t_end = t_roll + ROLLING_AFTER_ONSET_S
     return _finish("5", f"rolling/{inertia}/dt=tc/{1.0 / DT_FRACTION:.4g}", "rolling", inertia,
                    "kappa", kappa, particles([(0.0, z0, ROLLING_SPEED_M_S, 0.0, 0.0)], mat),
-                   [base_wall()], contact_pair(mat.pp, law), inertia, g, True, tc, dt, t_end,
+                   [base_wall()], single_law(law), inertia, g, True, tc, dt, t_end,
                    {"law": law, "mass_kg": m, "radius_m": r, "kappa": kappa,
                     "gravity_m_s2": g, "v0_m_s": ROLLING_SPEED_M_S, "t_roll_s": t_roll,
                     "kt_N_m": law["kt_N_m"]})
