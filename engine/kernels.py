@@ -1,8 +1,9 @@
 """Numba kernels of the 2D engine: contact law, walls, neighbour list, velocity Verlet steps.
 
-Every kernel takes all its parameters as arguments (no module state) and is compiled with
-cache=True.  Conventions are LIGGGHTS' (`pair_style gran model hooke/stiffness tangential
-history`, absolute damping, fix nve/sphere); engine/README.md lists what was matched and where.
+Every kernel takes all its parameters as arguments (no module state besides the column
+numbers below) and is compiled with cache=True.  Conventions are LIGGGHTS' (`pair_style gran
+model hooke/stiffness tangential history`, absolute damping, fix nve/sphere);
+engine/README.md lists what was matched and where.
 
 Geometry of a contact (pair i-j or particle i on a wall, the wall playing j):
   en = (x_i - x_j) / |x_i - x_j|          unit normal, from j to i
@@ -12,11 +13,22 @@ Geometry of a contact (pair i-j or particle i on a wall, the wall playing j):
   u  = (v_i - v_j) . t + c_i w_i + c_j w_j relative tangential speed of the contact points,
                                            c = r - delta/2 (LIGGGHTS' contact radius), w = omega_y
 The force on i is Fn en + Ft t (on j the opposite); the torques (y) are c_i Ft on i, c_j Ft on j.
+
+Data layout, for speed: one row of 8 float64 per particle (one cache line) holding everything
+a contact or a step reads, a row of 4 for the force and torque, pair and candidate indices as
+uint32 (numba then skips its negative-index wraparound code).
 """
 import math
 
 import numpy as np
 from numba import njit
+
+# columns of the particle state P (N, 8)
+X, Z, VX, VZ, W, R, INV_M, INV_I = 0, 1, 2, 3, 4, 5, 6, 7
+# columns of the force array F (N, 4): force x, force z, torque y
+FX, FZ, TY = 0, 1, 2
+# columns of the current walls (n_walls, 8): segment a-b, 1/|b-a|^2, vertical speed, active
+AX, AZ, BX, BZ, INV_LEN_SQ, VZ_WALL, ACTIVE = 0, 1, 2, 3, 4, 5, 6
 
 # failure kinds written to fail[0] by the kernels
 FAIL_NONE = 0
@@ -31,28 +43,30 @@ def spring_dashpot_coulomb(delta_m, vn_m_s, u_m_s, shear_m, kn_N_m, kt_N_m, cn_k
     Normal: Fn = kn delta - cn vn (dashpot on the approach speed), set to 0 where negative when
     clip_attractive (LIGGGHTS limitForce).  Tangential (LIGGGHTS tangential_model_history):
     the stored displacement, already projected on the current tangent, grows by u dt; Ft = -kt s;
-    if kt |s| > mu |Fn| the force is scaled onto the Coulomb cap and s = -Ft / kt (no dashpot
-    while sliding), else the dashpot -ct u is added (so a sticking contact may exceed the cap
-    by its dashpot part, as in LIGGGHTS).  dt_history_s = 0 evaluates without updating history.
+    if kt |s| > mu |Fn| the force is scaled onto the Coulomb cap, Ft *= mu |Fn| / (kt |s|), and
+    s = -Ft / kt (no dashpot while sliding), else the dashpot -ct u is added (so a sticking
+    contact may exceed the cap by its dashpot part, as in LIGGGHTS).  dt_history_s = 0
+    evaluates without touching the history (LIGGGHTS' setup pass).
     """
     fn = kn_N_m * delta_m - cn_kg_s * vn_m_s
-    if clip_attractive and fn < 0.0:
-        fn = 0.0
+    if clip_attractive:
+        fn = max(fn, 0.0)
     s = shear_m + u_m_s * dt_history_s
     ft = -kt_N_m * s
     ft_shear = kt_N_m * abs(s)
     ft_friction = friction * abs(fn)
     if ft_shear > ft_friction:
-        ft *= ft_friction / ft_shear
+        ratio = ft_friction / ft_shear
+        ft *= ratio
         if dt_history_s > 0.0:
-            s = -ft / kt_N_m
+            s *= ratio
     else:
         ft -= ct_kg_s * u_m_s
     return fn, ft, s
 
 
 @njit(cache=True)
-def pair_forces(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius, fx, fz, ty,
+def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                 kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
                 overlap_limit_fraction, fail):
     """Add the forces and torques of every touching pair of the list; update its history.
@@ -63,50 +77,55 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius, fx, fz
     radius sets fail = (FAIL_OVERLAP, i, j).
     """
     overlap_max = 0.0
+    worst = 0.0
+    worst_k = -1
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
-        dx = x[i] - x[j]
-        dz = z[i] - z[j]
-        ri = radius[i]
-        rj = radius[j]
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        ri = P[i, R]
+        rj = P[j, R]
         rsum = ri + rj
         rsq = dx * dx + dz * dz
         if rsq >= rsum * rsum:
             pair_h[k, 0] = 0.0
             pair_h[k, 1] = 0.0
             continue
-        dist = math.sqrt(rsq)
-        inv = 1.0 / dist
+        inv = 1.0 / math.sqrt(rsq)
         ex = dx * inv
         ez = dz * inv
-        delta = rsum - dist
-        if delta > overlap_max:
-            overlap_max = delta
-        if delta > overlap_limit_fraction * min(ri, rj):
-            fail[0] = FAIL_OVERLAP
-            fail[1] = i
-            fail[2] = j
+        delta = rsum - rsq * inv
+        overlap_max = max(overlap_max, delta)
+        # too deep: beyond the limit fraction of the smaller radius (no division needed)
+        excess = delta - overlap_limit_fraction * min(ri, rj)
+        if excess > worst:
+            worst = excess
+            worst_k = k
         ci = ri - 0.5 * delta
         cj = rj - 0.5 * delta
-        vrx = vx[i] - vx[j]
-        vrz = vz[i] - vz[j]
+        vrx = P[i, VX] - P[j, VX]
+        vrz = P[i, VZ] - P[j, VZ]
         vn = vrx * ex + vrz * ez
         # tangent t = (-ez, ex)
-        u = ez * -vrx + ex * vrz + ci * w[i] + cj * w[j]
-        shear = ez * -pair_h[k, 0] + ex * pair_h[k, 1]
+        u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
+        shear = ex * pair_h[k, 1] - ez * pair_h[k, 0]
         fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
                                            ct_kg_s, friction, clip_attractive, dt_history_s)
         pair_h[k, 0] = -s * ez
         pair_h[k, 1] = s * ex
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
-        fx[i] += fxi
-        fz[i] += fzi
-        fx[j] -= fxi
-        fz[j] -= fzi
-        ty[i] += ci * ft
-        ty[j] += cj * ft
+        F[i, FX] += fxi
+        F[i, FZ] += fzi
+        F[i, TY] += ci * ft
+        F[j, FX] -= fxi
+        F[j, FZ] -= fzi
+        F[j, TY] += cj * ft
+    if worst_k >= 0:
+        fail[0] = FAIL_OVERLAP
+        fail[1] = pair_i[worst_k]
+        fail[2] = pair_j[worst_k]
     return overlap_max
 
 
@@ -116,20 +135,17 @@ def closest_point_on_segment(px, pz, ax, az, bx, bz, inv_len_sq):
     abx = bx - ax
     abz = bz - az
     s = ((px - ax) * abx + (pz - az) * abz) * inv_len_sq
-    if s < 0.0:
-        s = 0.0
-    elif s > 1.0:
-        s = 1.0
+    s = min(max(s, 0.0), 1.0)
     return ax + s * abx, az + s * abz
 
 
 @njit(cache=True)
-def wall_forces(n, x, z, vx, vz, w, radius, fx, fz, ty, wall_mask, wall_h, wall_f,
-                wax, waz, wbx, wbz, w_inv_len_sq, w_vz, w_active,
+def wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
                 kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
                 overlap_limit_fraction, fail):
-    """Forces of the walls (segments a-b at their current place, vertical speed w_vz) on the
-    particles whose candidate bit (wall_mask, set at neighbour-list builds) is set.
+    """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
+    vertical speed, active flag) on the particle-wall candidates (cand_i[m], cand_k[m]) listed
+    at the last neighbour-list build.
 
     wall_h[i, k] is the tangential displacement of particle i on wall k, wall_f[i, k] the
     (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the gate
@@ -138,103 +154,94 @@ def wall_forces(n, x, z, vx, vz, w, radius, fx, fz, ty, wall_mask, wall_h, wall_
     """
     overlap_max = 0.0
     power = 0.0
-    n_walls = wax.shape[0]
-    for i in range(n):
-        mask = wall_mask[i]
-        if mask == 0:
+    for m in range(n_cand):
+        i = cand_i[m]
+        k = cand_k[m]
+        ri = P[i, R]
+        xi = P[i, X]
+        zi = P[i, Z]
+        cx, cz = closest_point_on_segment(xi, zi, walls_now[k, AX], walls_now[k, AZ],
+                                          walls_now[k, BX], walls_now[k, BZ],
+                                          walls_now[k, INV_LEN_SQ])
+        dx = xi - cx
+        dz = zi - cz
+        rsq = dx * dx + dz * dz
+        if rsq >= ri * ri or walls_now[k, ACTIVE] == 0.0:
+            wall_h[i, k, 0] = 0.0
+            wall_h[i, k, 1] = 0.0
+            wall_f[i, k, 0] = 0.0
+            wall_f[i, k, 1] = 0.0
+            wall_f[i, k, 2] = 0.0
             continue
-        ri = radius[i]
-        for k in range(n_walls):
-            if (mask >> k) & 1 == 0:
-                continue
-            if not w_active[k]:
-                wall_h[i, k, 0] = 0.0
-                wall_h[i, k, 1] = 0.0
-                wall_f[i, k, 0] = 0.0
-                wall_f[i, k, 1] = 0.0
-                wall_f[i, k, 2] = 0.0
-                continue
-            cx, cz = closest_point_on_segment(x[i], z[i], wax[k], waz[k], wbx[k], wbz[k],
-                                              w_inv_len_sq[k])
-            dx = x[i] - cx
-            dz = z[i] - cz
-            rsq = dx * dx + dz * dz
-            if rsq >= ri * ri:
-                wall_h[i, k, 0] = 0.0
-                wall_h[i, k, 1] = 0.0
-                wall_f[i, k, 0] = 0.0
-                wall_f[i, k, 1] = 0.0
-                wall_f[i, k, 2] = 0.0
-                continue
-            dist = math.sqrt(rsq)
-            inv = 1.0 / dist
-            ex = dx * inv
-            ez = dz * inv
-            delta = ri - dist
-            if delta > overlap_max:
-                overlap_max = delta
-            if delta > overlap_limit_fraction * ri:
-                fail[0] = FAIL_OVERLAP
-                fail[1] = i
-                fail[2] = -1 - k
-            ci = ri - 0.5 * delta
-            vrx = vx[i]
-            vrz = vz[i] - w_vz[k]
-            vn = vrx * ex + vrz * ez
-            u = ez * -vrx + ex * vrz + ci * w[i]
-            shear = ez * -wall_h[i, k, 0] + ex * wall_h[i, k, 1]
-            fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                               ct_kg_s, friction, clip_attractive, dt_history_s)
-            wall_h[i, k, 0] = -s * ez
-            wall_h[i, k, 1] = s * ex
-            fxi = fn * ex - ft * ez
-            fzi = fn * ez + ft * ex
-            fx[i] += fxi
-            fz[i] += fzi
-            ty[i] += ci * ft
-            wall_f[i, k, 0] = fn
-            wall_f[i, k, 1] = fxi
-            wall_f[i, k, 2] = fzi
-            power += fzi * w_vz[k]
+        inv = 1.0 / math.sqrt(rsq)
+        ex = dx * inv
+        ez = dz * inv
+        delta = ri - rsq * inv
+        overlap_max = max(overlap_max, delta)
+        if delta > overlap_limit_fraction * ri:
+            fail[0] = FAIL_OVERLAP
+            fail[1] = i
+            fail[2] = -1 - k
+        ci = ri - 0.5 * delta
+        vw = walls_now[k, VZ_WALL]
+        vrx = P[i, VX]
+        vrz = P[i, VZ] - vw
+        vn = vrx * ex + vrz * ez
+        u = ex * vrz - ez * vrx + ci * P[i, W]
+        shear = ex * wall_h[i, k, 1] - ez * wall_h[i, k, 0]
+        fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
+                                           ct_kg_s, friction, clip_attractive, dt_history_s)
+        wall_h[i, k, 0] = -s * ez
+        wall_h[i, k, 1] = s * ex
+        fxi = fn * ex - ft * ez
+        fzi = fn * ez + ft * ex
+        F[i, FX] += fxi
+        F[i, FZ] += fzi
+        F[i, TY] += ci * ft
+        wall_f[i, k, 0] = fn
+        wall_f[i, k, 1] = fxi
+        wall_f[i, k, 2] = fzi
+        power += fzi * vw
     return overlap_max, power
 
 
 @njit(cache=True)
-def place_walls(t_s, w0ax, w0az, w0bx, w0bz, w_moves, w_off_s, gate_open_s, rise_m_s,
-                wax, waz, wbx, wbz, w_vz, w_active):
-    """Walls at time t: funnel walls lifted by rise * max(0, t - gate_open) and moving at the
-    rise speed once the gate opened; a wall is active while t < its switch-off time."""
+def place_walls(t_s, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now):
+    """Walls at time t into walls_now: walls0 rows (ax, az, bx, bz) at t = 0; moving walls
+    lifted by rise * max(0, t - gate_open) and rising at that speed once the gate opened; a
+    wall is active while t < its switch-off time.  Returns the lift."""
     lifting = t_s > gate_open_s
     lift = (t_s - gate_open_s) * rise_m_s if lifting else 0.0
-    for k in range(w0ax.shape[0]):
-        dz = lift if w_moves[k] else 0.0
-        wax[k] = w0ax[k]
-        wbx[k] = w0bx[k]
-        waz[k] = w0az[k] + dz
-        wbz[k] = w0bz[k] + dz
-        w_vz[k] = rise_m_s if (w_moves[k] and lifting) else 0.0
-        w_active[k] = t_s < w_off_s[k]
+    for k in range(walls0.shape[0]):
+        dz = lift if wall_moves[k] else 0.0
+        ax = walls0[k, 0]
+        az = walls0[k, 1] + dz
+        bx = walls0[k, 2]
+        bz = walls0[k, 3] + dz
+        walls_now[k, AX] = ax
+        walls_now[k, AZ] = az
+        walls_now[k, BX] = bx
+        walls_now[k, BZ] = bz
+        walls_now[k, INV_LEN_SQ] = 1.0 / ((bx - ax) ** 2 + (bz - az) ** 2)
+        walls_now[k, VZ_WALL] = rise_m_s if (wall_moves[k] and lifting) else 0.0
+        walls_now[k, ACTIVE] = 1.0 if t_s < wall_off_s[k] else 0.0
     return lift
 
 
 @njit(cache=True)
-def cell_grid(n, x, z, cell_m):
+def cell_grid(n, P, cell_m):
     """Origin and size of a uniform cell grid over the particles' bounding box; the cell is
-    enlarged if needed so that the grid never has more than ~4 cells per particle."""
-    xmin = x[0]
-    xmax = x[0]
-    zmin = z[0]
-    zmax = z[0]
+    enlarged if needed so that the grid never has more than 16 cells per particle (+4096)."""
+    xmin = P[0, X]
+    xmax = P[0, X]
+    zmin = P[0, Z]
+    zmax = P[0, Z]
     for i in range(1, n):
-        if x[i] < xmin:
-            xmin = x[i]
-        if x[i] > xmax:
-            xmax = x[i]
-        if z[i] < zmin:
-            zmin = z[i]
-        if z[i] > zmax:
-            zmax = z[i]
-    max_cells = 4 * n + 64
+        xmin = min(xmin, P[i, X])
+        xmax = max(xmax, P[i, X])
+        zmin = min(zmin, P[i, Z])
+        zmax = max(zmax, P[i, Z])
+    max_cells = 16 * n + 4096
     while True:
         ncx = int((xmax - xmin) / cell_m) + 1
         ncz = int((zmax - zmin) / cell_m) + 1
@@ -245,20 +252,20 @@ def cell_grid(n, x, z, cell_m):
 
 
 @njit(cache=True)
-def build_pair_list(n, x, z, radius, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity):
+def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity):
     """Verlet list of the pairs i < j whose gap is below the skin, sorted by (i, j), with the
     tangential history of pairs already in the old list (also sorted by (i, j)) carried over.
 
     Cells of size 2 r_max + skin; a counting sort puts particles in cells, each particle scans
     the 3x3 block of cells around it.  O(N).  Returns (pair_i, pair_j, pair_h, n_pairs).
     """
-    xmin, zmin, cell, ncx, ncz = cell_grid(n, x, z, 2.0 * r_max_m + skin_m)
+    xmin, zmin, cell, ncx, ncz = cell_grid(n, P, 2.0 * r_max_m + skin_m)
     n_cells = ncx * ncz
     cell_of = np.empty(n, np.int64)
     start = np.zeros(n_cells + 1, np.int64)
     for i in range(n):
-        cx = int((x[i] - xmin) / cell)
-        cz = int((z[i] - zmin) / cell)
+        cx = int((P[i, X] - xmin) / cell)
+        cz = int((P[i, Z] - zmin) / cell)
         c = cz * ncx + cx
         cell_of[i] = c
         start[c + 1] += 1
@@ -272,17 +279,17 @@ def build_pair_list(n, x, z, radius, skin_m, r_max_m, old_i, old_j, old_h, n_old
         fill[c] += 1
 
     capacity = max(capacity, 4 * n + 16)
-    new_i = np.empty(capacity, np.int32)
-    new_j = np.empty(capacity, np.int32)
+    new_i = np.empty(capacity, np.uint32)
+    new_j = np.empty(capacity, np.uint32)
     found = np.empty(64, np.int64)
     n_new = 0
     for i in range(n):
         c = cell_of[i]
         cz0 = c // ncx
         cx0 = c - cz0 * ncx
-        xi = x[i]
-        zi = z[i]
-        reach = radius[i] + skin_m
+        xi = P[i, X]
+        zi = P[i, Z]
+        reach = P[i, R] + skin_m
         n_found = 0
         for cz in range(max(cz0 - 1, 0), min(cz0 + 2, ncz)):
             for cx in range(max(cx0 - 1, 0), min(cx0 + 2, ncx)):
@@ -291,9 +298,9 @@ def build_pair_list(n, x, z, radius, skin_m, r_max_m, old_i, old_j, old_h, n_old
                     j = members[m]
                     if j <= i:
                         continue
-                    dx = xi - x[j]
-                    dz = zi - z[j]
-                    lim = reach + radius[j]
+                    dx = xi - P[j, X]
+                    dz = zi - P[j, Z]
+                    lim = reach + P[j, R]
                     if dx * dx + dz * dz < lim * lim:
                         if n_found == found.shape[0]:
                             bigger = np.empty(2 * n_found, np.int64)
@@ -311,8 +318,8 @@ def build_pair_list(n, x, z, radius, skin_m, r_max_m, old_i, old_j, old_h, n_old
             found[b + 1] = v
         if n_new + n_found > capacity:
             capacity = 2 * (n_new + n_found)
-            bi = np.empty(capacity, np.int32)
-            bj = np.empty(capacity, np.int32)
+            bi = np.empty(capacity, np.uint32)
+            bj = np.empty(capacity, np.uint32)
             bi[:n_new] = new_i[:n_new]
             bj[:n_new] = new_j[:n_new]
             new_i = bi
@@ -326,32 +333,33 @@ def build_pair_list(n, x, z, radius, skin_m, r_max_m, old_i, old_j, old_h, n_old
     # merge of two lists sorted by (i, j): carry the history of surviving pairs
     p = 0
     for k in range(n_new):
-        ki = new_i[k]
-        kj = new_j[k]
-        while p < n_old and (old_i[p] < ki or (old_i[p] == ki and old_j[p] < kj)):
+        ki = np.int64(new_i[k])
+        kj = np.int64(new_j[k])
+        while p < n_old and (np.int64(old_i[p]) < ki or
+                             (np.int64(old_i[p]) == ki and np.int64(old_j[p]) < kj)):
             p += 1
-        if p < n_old and old_i[p] == ki and old_j[p] == kj:
+        if p < n_old and np.int64(old_i[p]) == ki and np.int64(old_j[p]) == kj:
             new_h[k, 0] = old_h[p, 0]
             new_h[k, 1] = old_h[p, 1]
     return new_i, new_j, new_h, n_new
 
 
 @njit(cache=True)
-def build_wall_candidates(n, x, z, radius, skin_m, wax, waz, wbx, wbz, w_inv_len_sq, w_active,
-                          wall_mask, wall_h, wall_f):
+def build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f):
     """Bit k of wall_mask[i] set when particle i is within the skin of active wall k; the
     history and force of dropped candidates are cleared (they are apart anyway)."""
-    n_walls = wax.shape[0]
+    n_walls = walls_now.shape[0]
     for i in range(n):
         mask = 0
         for k in range(n_walls):
             near = False
-            if w_active[k]:
-                cx, cz = closest_point_on_segment(x[i], z[i], wax[k], waz[k], wbx[k], wbz[k],
-                                                  w_inv_len_sq[k])
-                dx = x[i] - cx
-                dz = z[i] - cz
-                reach = radius[i] + skin_m
+            if walls_now[k, ACTIVE] != 0.0:
+                cx, cz = closest_point_on_segment(P[i, X], P[i, Z], walls_now[k, AX],
+                                                  walls_now[k, AZ], walls_now[k, BX],
+                                                  walls_now[k, BZ], walls_now[k, INV_LEN_SQ])
+                dx = P[i, X] - cx
+                dz = P[i, Z] - cz
+                reach = P[i, R] + skin_m
                 near = dx * dx + dz * dz < reach * reach
             if near:
                 mask |= 1 << k
@@ -365,20 +373,29 @@ def build_wall_candidates(n, x, z, radius, skin_m, wax, waz, wbx, wbz, w_inv_len
 
 
 @njit(cache=True)
-def inverse_length_sq(wax, waz, wbx, wbz, out):
-    for k in range(wax.shape[0]):
-        lx = wbx[k] - wax[k]
-        lz = wbz[k] - waz[k]
-        out[k] = 1.0 / (lx * lx + lz * lz)
+def wall_candidate_list(n, wall_mask, n_walls):
+    """(cand_i, cand_k, count) of the set bits of wall_mask, in particle order."""
+    count = 0
+    for i in range(n):
+        for k in range(n_walls):
+            if ((wall_mask[i] >> k) & 1) == 1:
+                count += 1
+    cand_i = np.empty(max(count, 1), np.uint32)
+    cand_k = np.empty(max(count, 1), np.uint32)
+    m = 0
+    for i in range(n):
+        for k in range(n_walls):
+            if ((wall_mask[i] >> k) & 1) == 1:
+                cand_i[m] = i
+                cand_k[m] = k
+                m += 1
+    return cand_i, cand_k, count
 
 
 @njit(cache=True)
-def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2,
-            x, z, vx, vz, w, fx, fz, ty, radius, inv_mass, inv_inertia,
-            pair_i, pair_j, pair_h, n_pairs, x_ref, z_ref, lift_ref, skin_m, r_max_m,
-            wall_mask, wall_h, wall_f,
-            w0ax, w0az, w0bx, w0bz, w_moves, w_off_s, gate_open_s, rise_m_s,
-            wax, waz, wbx, wbz, w_inv_len_sq, w_vz, w_active,
+def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
+            pair_i, pair_j, pair_h, n_pairs, wall_mask, cand_i, cand_k, n_cand, wall_h, wall_f,
+            walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
             kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
             clip_attractive, overlap_limit_fraction, fail, stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
@@ -388,92 +405,88 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2,
         forces at the new positions with the half-step velocities
         v += dt/2 a;  w += dt/2 tau/I
 
-    stats (float64): [0] largest overlap seen (max-accumulated), [1] work of the moving walls
-    [J] (accumulated), [2] list builds (accumulated).  Stops after the step in which a failure
-    is flagged (fail[0] != 0, fail[3] = that step).  Returns
-    (steps done, pair_i, pair_j, pair_h, n_pairs, lift_ref).
+    REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
+    (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
+    (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
+    fail[3] = that step).  Returns the lists, which a rebuild replaces: (steps done, pair_i,
+    pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, lift_ref).
     """
-    n = x.shape[0]
+    n = P.shape[0]
+    n_walls = walls0.shape[0]
     half = 0.5 * dt_s
     half_skin = 0.5 * skin_m
     done = 0
     for s in range(n_steps):
         d2max = 0.0
         for i in range(n):
-            vx[i] += half * (fx[i] * inv_mass[i] + gx_m_s2)
-            vz[i] += half * (fz[i] * inv_mass[i] + gz_m_s2)
-            w[i] += half * ty[i] * inv_inertia[i]
-            x[i] += dt_s * vx[i]
-            z[i] += dt_s * vz[i]
-            ddx = x[i] - x_ref[i]
-            ddz = z[i] - z_ref[i]
-            d2 = ddx * ddx + ddz * ddz
-            if d2 > d2max:
-                d2max = d2
+            vx = P[i, VX] + half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+            vz = P[i, VZ] + half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+            P[i, W] += half * F[i, TY] * P[i, INV_I]
+            P[i, VX] = vx
+            P[i, VZ] = vz
+            x = P[i, X] + dt_s * vx
+            z = P[i, Z] + dt_s * vz
+            P[i, X] = x
+            P[i, Z] = z
+            ddx = x - REF[i, 0]
+            ddz = z - REF[i, 1]
+            d2max = max(d2max, ddx * ddx + ddz * ddz)
         step = step0 + s + 1
         t = step * dt_s
-        lift = place_walls(t, w0ax, w0az, w0bx, w0bz, w_moves, w_off_s, gate_open_s, rise_m_s,
-                           wax, waz, wbx, wbz, w_vz, w_active)
-        inverse_length_sq(wax, waz, wbx, wbz, w_inv_len_sq)
+        lift = place_walls(t, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now)
         if math.sqrt(d2max) + (lift - lift_ref) > half_skin:
             pair_i, pair_j, pair_h, n_pairs = build_pair_list(
-                n, x, z, radius, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs,
-                pair_i.shape[0])
-            build_wall_candidates(n, x, z, radius, skin_m, wax, waz, wbx, wbz, w_inv_len_sq,
-                                  w_active, wall_mask, wall_h, wall_f)
+                n, P, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs, pair_i.shape[0])
+            build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f)
+            cand_i, cand_k, n_cand = wall_candidate_list(n, wall_mask, n_walls)
             for i in range(n):
-                x_ref[i] = x[i]
-                z_ref[i] = z[i]
+                REF[i, 0] = P[i, X]
+                REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
         for i in range(n):
-            fx[i] = 0.0
-            fz[i] = 0.0
-            ty[i] = 0.0
-        ov_w, power = wall_forces(n, x, z, vx, vz, w, radius, fx, fz, ty, wall_mask, wall_h,
-                                  wall_f, wax, waz, wbx, wbz, w_inv_len_sq, w_vz, w_active,
+            F[i, FX] = 0.0
+            F[i, FZ] = 0.0
+            F[i, TY] = 0.0
+        ov_w, power = wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
                                   kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, dt_s,
                                   overlap_limit_fraction, fail)
-        ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius, fx, fz, ty,
+        ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                            kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
                            overlap_limit_fraction, fail)
         for i in range(n):
-            vx[i] += half * (fx[i] * inv_mass[i] + gx_m_s2)
-            vz[i] += half * (fz[i] * inv_mass[i] + gz_m_s2)
-            w[i] += half * ty[i] * inv_inertia[i]
+            P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+            P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+            P[i, W] += half * F[i, TY] * P[i, INV_I]
         stats[0] = max(stats[0], ov_w, ov_p)
         stats[1] += power * dt_s
         done += 1
         if fail[0] != FAIL_NONE:
             fail[3] = step
             break
-    return done, pair_i, pair_j, pair_h, n_pairs, lift_ref
+    return done, pair_i, pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, lift_ref
 
 
 @njit(cache=True)
-def setup_forces(x, z, vx, vz, w, fx, fz, ty, radius,
-                 pair_i, pair_j, pair_h, n_pairs, wall_mask, wall_h, wall_f,
-                 wax, waz, wbx, wbz, w_inv_len_sq, w_vz, w_active,
-                 kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
+def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, wall_h, wall_f,
+                 walls_now, kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
                  clip_attractive, overlap_limit_fraction, fail):
     """Forces of the initial state without touching the history (LIGGGHTS' setup pass)."""
-    n = x.shape[0]
-    for i in range(n):
-        fx[i] = 0.0
-        fz[i] = 0.0
-        ty[i] = 0.0
-    ov_w, _ = wall_forces(n, x, z, vx, vz, w, radius, fx, fz, ty, wall_mask, wall_h, wall_f,
-                          wax, waz, wbx, wbz, w_inv_len_sq, w_vz, w_active,
+    for i in range(P.shape[0]):
+        F[i, FX] = 0.0
+        F[i, FZ] = 0.0
+        F[i, TY] = 0.0
+    ov_w, _ = wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
                           kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, 0.0,
                           overlap_limit_fraction, fail)
-    ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius, fx, fz, ty,
+    ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                        kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
                        overlap_limit_fraction, fail)
     return max(ov_w, ov_p)
 
 
 @njit(cache=True)
-def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius,
+def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P,
                        kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive):
     """Touching pairs of the current state: (k, contact x, contact z, Fn, |Ft|) per row,
     evaluated with the stored history and the current velocities, history left unchanged."""
@@ -482,9 +495,9 @@ def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius,
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
-        dx = x[i] - x[j]
-        dz = z[i] - z[j]
-        rsum = radius[i] + radius[j]
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        rsum = P[i, R] + P[j, R]
         rsq = dx * dx + dz * dz
         if rsq >= rsum * rsum:
             continue
@@ -492,18 +505,18 @@ def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius,
         ex = dx / dist
         ez = dz / dist
         delta = rsum - dist
-        ci = radius[i] - 0.5 * delta
-        cj = radius[j] - 0.5 * delta
-        vrx = vx[i] - vx[j]
-        vrz = vz[i] - vz[j]
+        ci = P[i, R] - 0.5 * delta
+        cj = P[j, R] - 0.5 * delta
+        vrx = P[i, VX] - P[j, VX]
+        vrz = P[i, VZ] - P[j, VZ]
         vn = vrx * ex + vrz * ez
-        u = ez * -vrx + ex * vrz + ci * w[i] + cj * w[j]
-        shear = ez * -pair_h[k, 0] + ex * pair_h[k, 1]
+        u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
+        shear = ex * pair_h[k, 1] - ez * pair_h[k, 0]
         fn, ft, _ = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
                                            ct_kg_s, friction, clip_attractive, 0.0)
         out[m, 0] = k
-        out[m, 1] = x[i] - ci * ex
-        out[m, 2] = z[i] - ci * ez
+        out[m, 1] = P[i, X] - ci * ex
+        out[m, 2] = P[i, Z] - ci * ez
         out[m, 3] = fn
         out[m, 4] = abs(ft)
         m += 1
@@ -511,24 +524,24 @@ def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, x, z, vx, vz, w, radius,
 
 
 @njit(cache=True)
-def elastic_energy(n_pairs, pair_i, pair_j, x, z, radius, kn_pp, wall_mask,
-                   wax, waz, wbx, wbz, w_inv_len_sq, w_active, kn_pw):
+def elastic_energy(n_pairs, pair_i, pair_j, P, kn_pp, wall_mask, walls_now, kn_pw):
     """Normal spring energy sum kn delta^2 / 2 of the current state (pairs and walls)."""
     e = 0.0
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
-        dx = x[i] - x[j]
-        dz = z[i] - z[j]
-        delta = radius[i] + radius[j] - math.sqrt(dx * dx + dz * dz)
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        delta = P[i, R] + P[j, R] - math.sqrt(dx * dx + dz * dz)
         if delta > 0.0:
             e += 0.5 * kn_pp * delta * delta
-    for i in range(x.shape[0]):
-        for k in range(wax.shape[0]):
-            if (wall_mask[i] >> k) & 1 and w_active[k]:
-                cx, cz = closest_point_on_segment(x[i], z[i], wax[k], waz[k], wbx[k], wbz[k],
-                                                  w_inv_len_sq[k])
-                delta = radius[i] - math.sqrt((x[i] - cx) ** 2 + (z[i] - cz) ** 2)
+    for i in range(P.shape[0]):
+        for k in range(walls_now.shape[0]):
+            if ((wall_mask[i] >> k) & 1) == 1 and walls_now[k, ACTIVE] != 0.0:
+                cx, cz = closest_point_on_segment(P[i, X], P[i, Z], walls_now[k, AX],
+                                                  walls_now[k, AZ], walls_now[k, BX],
+                                                  walls_now[k, BZ], walls_now[k, INV_LEN_SQ])
+                delta = P[i, R] - math.sqrt((P[i, X] - cx) ** 2 + (P[i, Z] - cz) ** 2)
                 if delta > 0.0:
                     e += 0.5 * kn_pw * delta * delta
     return e

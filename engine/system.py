@@ -56,9 +56,8 @@ class WallSchedule:
         return cls(np.zeros(n_walls, np.bool_), np.full(n_walls, math.inf))
 
 
-PER_PARTICLE = ("x", "z", "vx", "vz", "w", "fx", "fz", "ty", "radius", "mass", "inv_mass",
-                "inv_inertia", "x_ref", "z_ref", "wall_mask", "wall_h", "wall_f", "pid",
-                "x0", "z0")
+# per-particle arrays, permuted together by remove_and_sort
+PER_PARTICLE = ("P", "F", "REF", "mass", "wall_mask", "wall_h", "wall_f", "pid", "x0", "z0")
 
 
 class System:
@@ -72,25 +71,27 @@ class System:
     def __init__(self, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg, ids,
                  inertia_factor, walls, schedule, pp, pw, clip_attractive_normal, gravity_m_s2,
                  dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION):
-        f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).copy()
-        self.x, self.z = f64(x_m), f64(z_m)
-        self.vx, self.vz, self.w = f64(vx_m_s), f64(vz_m_s), f64(omega_y_rad_s)
-        self.radius, self.mass = f64(radius_m), f64(mass_kg)
-        n = len(self.x)
-        for name in ("z", "vx", "vz", "w", "radius", "mass"):
-            if len(getattr(self, name)) != n:
-                raise ValueError(f"particle array {name} has {len(getattr(self, name))} "
-                                 f"entries, x has {n}")
+        cols = [np.asarray(a, dtype=np.float64).ravel() for a in
+                (x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg)]
+        n = len(cols[0])
+        for name, a in zip(("z", "vx", "vz", "omega_y", "radius", "mass"), cols[1:]):
+            if len(a) != n:
+                raise ValueError(f"particle array {name} has {len(a)} entries, x has {n}")
         if n == 0:
             raise ValueError("no particles")
-        if np.any(self.radius <= 0) or np.any(self.mass <= 0):
+        radius, mass = cols[5], cols[6]
+        if np.any(radius <= 0) or np.any(mass <= 0):
             raise ValueError("particle radii and masses must be positive")
+        self.P = np.zeros((n, 8))
+        for c, a in zip((K.X, K.Z, K.VX, K.VZ, K.W, K.R), cols[:6]):
+            self.P[:, c] = a
+        self.P[:, K.INV_M] = 1.0 / mass
+        self.P[:, K.INV_I] = 1.0 / (inertia_factor * mass * radius ** 2)
+        self.F = np.zeros((n, 4))
+        self.mass = mass.copy()
         self.pid = np.asarray(ids, dtype=np.int64).copy()
-        self.inv_mass = 1.0 / self.mass
-        self.inv_inertia = 1.0 / (inertia_factor * self.mass * self.radius ** 2)
-        self.fx, self.fz, self.ty = np.zeros(n), np.zeros(n), np.zeros(n)
-        self.x0, self.z0 = self.x.copy(), self.z.copy()
-        self.r_max = float(self.radius.max())
+        self.x0, self.z0 = cols[0].copy(), cols[1].copy()
+        self.r_max = float(radius.max())
         self.skin = float(skin_m) if skin_m is not None else DEFAULT_SKIN_DIAMETERS * 2 * self.r_max
         self.dt = float(dt_s)
         self.gx, self.gz = (float(g) for g in gravity_m_s2)
@@ -102,19 +103,15 @@ class System:
         if nw > 62:
             raise ValueError(f"at most 62 walls, got {nw}")
         self.walls = list(walls)
-        self.w0ax = np.array([s.x0_m for s in walls], np.float64)
-        self.w0az = np.array([s.z0_m for s in walls], np.float64)
-        self.w0bx = np.array([s.x1_m for s in walls], np.float64)
-        self.w0bz = np.array([s.z1_m for s in walls], np.float64)
-        if nw and np.any(np.hypot(self.w0bx - self.w0ax, self.w0bz - self.w0az) <= 0):
+        self.walls0 = np.array([[s.x0_m, s.z0_m, s.x1_m, s.z1_m] for s in walls],
+                               np.float64).reshape(nw, 4)
+        if nw and np.any(np.hypot(self.walls0[:, 2] - self.walls0[:, 0],
+                                  self.walls0[:, 3] - self.walls0[:, 1]) <= 0):
             raise ValueError("a wall segment has zero length")
         self.schedule = schedule
-        self.w_moves = np.asarray(schedule.moves, np.bool_)
-        self.w_off = np.asarray(schedule.off_s, np.float64)
-        self.wax, self.waz = np.zeros(nw), np.zeros(nw)
-        self.wbx, self.wbz = np.zeros(nw), np.zeros(nw)
-        self.w_inv_len_sq, self.w_vz = np.zeros(nw), np.zeros(nw)
-        self.w_active = np.zeros(nw, np.bool_)
+        self.wall_moves = np.asarray(schedule.moves, np.bool_)
+        self.wall_off = np.asarray(schedule.off_s, np.float64)
+        self.walls_now = np.zeros((nw, 8))
         self.wall_mask = np.zeros(n, np.int64)
         self.wall_h = np.zeros((n, nw, 2))
         self.wall_f = np.zeros((n, nw, 3))
@@ -122,8 +119,8 @@ class System:
         self.step = 0
         self.fail = np.zeros(4, np.int64)
         self.stats = np.zeros(3)          # overlap max (since reset), wall work, list builds
-        self.pair_i = np.zeros(0, np.int32)
-        self.pair_j = np.zeros(0, np.int32)
+        self.pair_i = np.zeros(0, np.uint32)
+        self.pair_j = np.zeros(0, np.uint32)
         self.pair_h = np.zeros((0, 2))
         self.n_pairs = 0
         self.lift_ref = 0.0
@@ -132,11 +129,10 @@ class System:
 
         self._place_walls()
         self._rebuild()
-        ov = K.setup_forces(self.x, self.z, self.vx, self.vz, self.w, self.fx, self.fz, self.ty,
-                            self.radius, self.pair_i, self.pair_j, self.pair_h, self.n_pairs,
-                            self.wall_mask, self.wall_h, self.wall_f, *self._wall_now(),
-                            *pp.args(), *pw.args(), self.clip, self.max_overlap_fraction,
-                            self.fail)
+        ov = K.setup_forces(self.P, self.F, self.pair_i, self.pair_j, self.pair_h, self.n_pairs,
+                            self.cand_i, self.cand_k, self.n_cand, self.wall_h, self.wall_f,
+                            self.walls_now, *pp.args(), *pw.args(), self.clip,
+                            self.max_overlap_fraction, self.fail)
         self.stats[0] = ov
         self._check_fail()
         self.energy_in0 = self.kinetic_energy() + self.elastic_energy()
@@ -144,45 +140,49 @@ class System:
     # -- state ---------------------------------------------------------------------------------
     @property
     def n(self):
-        return len(self.x)
+        return self.P.shape[0]
 
     @property
     def t(self):
         return self.step * self.dt
 
-    def _wall_now(self):
-        return (self.wax, self.waz, self.wbx, self.wbz, self.w_inv_len_sq, self.w_vz,
-                self.w_active)
+    # views of the state columns (read them; write through P)
+    x = property(lambda self: self.P[:, K.X])
+    z = property(lambda self: self.P[:, K.Z])
+    vx = property(lambda self: self.P[:, K.VX])
+    vz = property(lambda self: self.P[:, K.VZ])
+    w = property(lambda self: self.P[:, K.W])
+    radius = property(lambda self: self.P[:, K.R])
 
     def _place_walls(self):
-        lift = K.place_walls(self.t, self.w0ax, self.w0az, self.w0bx, self.w0bz, self.w_moves,
-                             self.w_off, self.schedule.gate_open_s, self.schedule.rise_m_s,
-                             self.wax, self.waz, self.wbx, self.wbz, self.w_vz, self.w_active)
-        K.inverse_length_sq(self.wax, self.waz, self.wbx, self.wbz, self.w_inv_len_sq)
-        return lift
+        return K.place_walls(self.t, self.walls0, self.wall_moves, self.wall_off,
+                             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now)
 
     def _rebuild(self):
         self.pair_i, self.pair_j, self.pair_h, self.n_pairs = K.build_pair_list(
-            self.n, self.x, self.z, self.radius, self.skin, self.r_max, self.pair_i,
-            self.pair_j, self.pair_h, self.n_pairs, self.pair_i.shape[0])
-        K.build_wall_candidates(self.n, self.x, self.z, self.radius, self.skin, self.wax,
-                                self.waz, self.wbx, self.wbz, self.w_inv_len_sq, self.w_active,
-                                self.wall_mask, self.wall_h, self.wall_f)
-        self.x_ref, self.z_ref = self.x.copy(), self.z.copy()
+            self.n, self.P, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
+            self.n_pairs, self.pair_i.shape[0])
+        K.build_wall_candidates(self.n, self.P, self.skin, self.walls_now, self.wall_mask,
+                                self.wall_h, self.wall_f)
+        self._wall_list()
+        self.REF = np.ascontiguousarray(self.P[:, [K.X, K.Z]])
         self.lift_ref = self._place_walls()
 
+    def _wall_list(self):
+        self.cand_i, self.cand_k, self.n_cand = K.wall_candidate_list(
+            self.n, self.wall_mask, len(self.walls))
+
     def kinetic_energy_each(self):
-        return 0.5 * self.mass * (self.vx ** 2 + self.vz ** 2) + \
-            0.5 * self.w ** 2 / self.inv_inertia
+        P = self.P
+        return 0.5 * self.mass * (P[:, K.VX] ** 2 + P[:, K.VZ] ** 2) + \
+            0.5 * P[:, K.W] ** 2 / P[:, K.INV_I]
 
     def kinetic_energy(self):
         return float(np.sum(self.kinetic_energy_each()))
 
     def elastic_energy(self):
-        return K.elastic_energy(self.n_pairs, self.pair_i, self.pair_j, self.x, self.z,
-                                self.radius, self.pp.kn_N_m, self.wall_mask, self.wax, self.waz,
-                                self.wbx, self.wbz, self.w_inv_len_sq, self.w_active,
-                                self.pw.kn_N_m)
+        return K.elastic_energy(self.n_pairs, self.pair_i, self.pair_j, self.P, self.pp.kn_N_m,
+                                self.wall_mask, self.walls_now, self.pw.kn_N_m)
 
     def gravity_work(self):
         return float(np.sum(self.mass * (self.gx * (self.x - self.x0) +
@@ -197,14 +197,13 @@ class System:
         """Run n_steps steps in one kernel call; raise EngineFailure on a blow-up."""
         if n_steps <= 0:
             return
-        done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.lift_ref = K.advance(
-            n_steps, self.step, self.dt, self.gx, self.gz,
-            self.x, self.z, self.vx, self.vz, self.w, self.fx, self.fz, self.ty, self.radius,
-            self.inv_mass, self.inv_inertia, self.pair_i, self.pair_j, self.pair_h,
-            self.n_pairs, self.x_ref, self.z_ref, self.lift_ref, self.skin, self.r_max,
-            self.wall_mask, self.wall_h, self.wall_f,
-            self.w0ax, self.w0az, self.w0bx, self.w0bz, self.w_moves, self.w_off,
-            self.schedule.gate_open_s, self.schedule.rise_m_s, *self._wall_now(),
+        (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.cand_i, self.cand_k,
+         self.n_cand, self.lift_ref) = K.advance(
+            n_steps, self.step, self.dt, self.gx, self.gz, self.P, self.F, self.REF,
+            self.lift_ref, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
+            self.n_pairs, self.wall_mask, self.cand_i, self.cand_k, self.n_cand, self.wall_h,
+            self.wall_f, self.walls0, self.wall_moves, self.wall_off,
+            self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
             *self.pp.args(), *self.pw.args(), self.clip, self.max_overlap_fraction,
             self.fail, self.stats)
         self.step += done
@@ -285,17 +284,17 @@ class System:
         pi[swap], pj[swap] = pj[swap], pi[swap].copy()
         h[swap] *= -1.0
         srt = np.argsort(pi * np.int64(len(order)) + pj, kind="stable")
-        self.pair_i = pi[srt].astype(np.int32)
-        self.pair_j = pj[srt].astype(np.int32)
+        self.pair_i = pi[srt].astype(np.uint32)
+        self.pair_j = pj[srt].astype(np.uint32)
         self.pair_h = np.ascontiguousarray(h[srt])
         self.n_pairs = len(srt)
+        self._wall_list()
 
     # -- reports ----------------------------------------------------------------------------------
     def pair_contacts(self):
         """Touching pairs now: arrays (i, j, contact x, contact z, Fn, |Ft|) (indices, not ids)."""
         rows = K.pair_contact_table(self.n_pairs, self.pair_i, self.pair_j, self.pair_h,
-                                    self.x, self.z, self.vx, self.vz, self.w, self.radius,
-                                    *self.pp.args(), self.clip)
+                                    self.P, *self.pp.args(), self.clip)
         k = rows[:, 0].astype(np.int64)
         return (self.pair_i[k].astype(np.int64), self.pair_j[k].astype(np.int64),
                 rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4])

@@ -130,6 +130,10 @@ SCENE_SCHEMA = {
                 "output_interval_s": POSITIVE,   # time series and snapshot cadence
                 "snapshots": {"type": "boolean"},
                 "neighbor_skin_m": POSITIVE,
+                # a contact deeper than this fraction of the smaller radius is a blow-up
+                # (engines that check it stop the run; ours defaults to 0.3)
+                "max_overlap_fraction": {"type": "number", "exclusiveMinimum": 0,
+                                         "maximum": 1},
             },
         },
         "seed": {"type": "integer", "minimum": 0},

@@ -1,0 +1,255 @@
+"""Our 2D engine as a stressdip adapter: scene -> pile -> run-directory contract.
+
+    python -m rundir.launch --engine ours --scene config/scenes/smoke_mono.yaml --out DIR
+
+The pile starts from geometry.pile.initial_particles(scene, scene["seed"]) between the walls of
+geometry.pile.wall_segments(scene) and follows scene/protocol.py, with step counts as the
+LIGGGHTS deck rounds them (round(time / dt)):
+  - the gate acts up to and including the step that reaches the gate-open time, then is gone;
+    the funnel walls rise at funnel_rise_speed_m_s from that step on;
+  - particles below protocol.LOST_BELOW_Z_M are removed (and counted) at every chunk
+    boundary (at least every check and output interval);
+  - checks at step round(min_time/dt) and every round(check_interval/dt) steps after it, up to
+    round(max_time/dt): mean kinetic energy per remaining particle below the threshold ends
+    the run (failed "clogged" if particles are still above the outlet); at max_time the run
+    failed, "did not settle".
+Time series (and snapshots when numerics.snapshots) every round(output_interval/dt) steps from
+t = 0, and at the final step.  Final contact forces are evaluated at the final positions with
+the final (full-step) velocities and the stored tangential history for pair contacts; base
+contacts report the force of the last step (positions at the end, half-step velocities).
+"""
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION,
+                           DEFAULT_SKIN_DIAMETERS)
+from geometry.pile import initial_particles, wall_segments
+from rundir.contract import EngineFailure, write_run
+from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
+from scene.load import SceneError, validate
+from scene.protocol import LOST_BELOW_Z_M, gate_open_time_s, outlet_height_m, in_funnel_mask
+
+ENGINE_NAME = "ours"
+__version__ = "1.0.0"
+# progress line at most this often [s of wall time]
+PROGRESS_EVERY_S = 1.0
+
+
+def engine_version():
+    import numba
+    return f"{__version__} (numba {numba.__version__})"
+
+
+def check(scene):
+    """Raise SceneError for what this engine cannot run (after the scene's own validation)."""
+    validate(scene)
+    num = scene["numerics"]
+    d_min, d_max = diameter_range_m(scene)
+    skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    if skin > 2 * d_max:
+        raise SceneError(f"scene field numerics.neighbor_skin_m ({skin} m) is above two largest "
+                         f"diameters ({2 * d_max} m): the neighbour list would be needlessly long")
+    walls = wall_segments(scene)
+    if len(walls) > 62:
+        raise SceneError(f"the scene has {len(walls)} walls; the engine takes at most 62")
+    return scene
+
+
+# -- building the system ------------------------------------------------------------------------
+
+def step_count(time_s, dt_s):
+    return int(round(time_s / dt_s))
+
+
+def build_system(scene):
+    """The System of a scene at t = 0 (particles, walls and their schedule, contact laws)."""
+    p, num = scene["particles"], scene["numerics"]
+    dt = num["dt_s"]
+    init = initial_particles(scene, scene["seed"])
+    d = np.asarray(init["diameter_m"], float)
+    n = len(d)
+    walls = wall_segments(scene)
+    funnel = scene["construction"]["method"] == "funnel"
+    # the gate goes, and the funnel starts rising, at the step that reaches the gate-open time
+    t_open = step_count(gate_open_time_s(scene), dt) * dt if funnel else math.inf
+    # a wall acts while t < off: the gate still acts in the force evaluation at t_open
+    off = np.array([t_open + 0.5 * dt if s.name == "gate" else math.inf for s in walls])
+    schedule = WallSchedule(
+        moves=np.array([s.moves_with_funnel for s in walls], np.bool_), off_s=off,
+        gate_open_s=t_open,
+        rise_m_s=float(scene["construction"].get("funnel_rise_speed_m_s", 0.0)) if funnel
+        else 0.0)
+    _, d_max = diameter_range_m(scene)
+    return System(
+        init["x_m"], init["z_m"], np.zeros(n), np.zeros(n), np.zeros(n), d / 2,
+        sphere_mass_kg(d, p["density_kg_m3"]), init["id"], INERTIA_FACTOR[p["inertia"]],
+        walls, schedule, ContactLaw.from_scene(scene["contact"]["particle_particle"]),
+        ContactLaw.from_scene(scene["contact"]["particle_wall"]),
+        scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
+        skin_m=num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max),
+        max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION))
+
+
+# -- tables of the contract -----------------------------------------------------------------------
+
+def particles_frame(s):
+    order = np.argsort(s.pid)
+    return pd.DataFrame({
+        "id": s.pid[order], "x_m": s.x[order], "z_m": s.z[order],
+        "radius_m": s.radius[order], "mass_kg": s.mass[order], "vx_m_s": s.vx[order],
+        "vz_m_s": s.vz[order], "omega_y_rad_s": s.w[order]})
+
+
+def snapshot_frame(s):
+    return particles_frame(s).drop(columns="mass_kg")
+
+
+def base_contacts_frame(s):
+    """Particle-base contacts now: force of the particle on the base (fn_N > 0 pushes down,
+    ft_N its x component), contact point = closest base point."""
+    k = next(i for i, w in enumerate(s.walls) if w.name == "base")
+    wall = s.walls[k]
+    f = s.wall_f[:, k, :]
+    touching = np.flatnonzero(((s.wall_mask >> k) & 1).astype(bool) & (
+        np.hypot(s.x - np.clip(s.x, min(wall.x0_m, wall.x1_m), max(wall.x0_m, wall.x1_m)),
+                 s.z - wall.z0_m) < s.radius))
+    touching = touching[np.argsort(s.pid[touching])]
+    x_c = np.clip(s.x[touching], min(wall.x0_m, wall.x1_m), max(wall.x0_m, wall.x1_m))
+    return pd.DataFrame({
+        "particle_id": s.pid[touching], "x_m": x_c,
+        "fn_N": f[touching, 2], "ft_N": -f[touching, 1], "radius_m": s.radius[touching]})
+
+
+def pair_contacts_frame(s):
+    i, j, cx, cz, fn, ft = s.pair_contacts()
+    a, b = s.pid[i], s.pid[j]
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    df = pd.DataFrame({"id_i": lo, "id_j": hi, "x_m": cx, "z_m": cz, "fn_N": fn, "ft_N": ft})
+    return df.sort_values(["id_i", "id_j"]).reset_index(drop=True)
+
+
+# -- the run --------------------------------------------------------------------------------------
+
+class Progress:
+    """One rewritten stderr line (only on a TTY and when not quiet)."""
+
+    def __init__(self, quiet, t_end_s):
+        self.on = not quiet and sys.stderr.isatty()
+        self.t_end = t_end_s
+        self.last = -math.inf
+
+    def show(self, t_s, ke_J, n_funnel, wall_s, force=False):
+        now = time.perf_counter()
+        if not self.on or (now - self.last < PROGRESS_EVERY_S and not force):
+            return
+        self.last = now
+        eta = wall_s / t_s * (self.t_end - t_s) if t_s > 0 else math.nan
+        sys.stderr.write(f"\r[ours] t = {t_s:.4f} s  KE = {ke_J:.3e} J  in funnel = {n_funnel}"
+                         f"  ETA <= {eta:.0f} s   ")
+        sys.stderr.flush()
+
+    def done(self):
+        if self.on:
+            sys.stderr.write("\n")
+
+
+def warm_up():
+    """Load (or compile) the kernels on a two-particle system so that the timed run excludes
+    JIT compilation."""
+    from geometry.pile import Segment
+    law = ContactLaw(1.0, 1.0, 0.1, 0.1, 0.5)
+    walls = [Segment("base", -1.0, 0.0, 1.0, 0.0, (0.0, 1.0), False),
+             Segment("gate", -1.0, 0.5, 1.0, 0.5, (0.0, 1.0), True)]
+    s = System([0.0, 0.25], [0.2, 0.2], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.1, 0.1],
+               [1.0, 1.0], [1, 2], 0.4, walls,
+               WallSchedule(np.array([False, True]), np.array([math.inf, 0.01]), 0.01, 0.1),
+               law, law, True, (0.0, -1.0), 1e-3)
+    s.advance(20)
+    s.remove_and_sort()
+    s.pair_contacts()
+
+
+def run(scene, out_dir, quiet=False):
+    """Run the scene's pile and write the run directory; EngineFailure on a failed run."""
+    check(scene)
+    warm_up()
+    num, end = scene["numerics"], scene["end"]
+    dt = num["dt_s"]
+    n_out = max(1, step_count(num["output_interval_s"], dt))
+    n_check = max(1, step_count(end["check_interval_s"], dt))
+    n_min = step_count(end["min_time_s"], dt)
+    n_max = step_count(end["max_time_s"], dt)
+    ke_limit = end["kinetic_energy_per_particle_J"]
+    snapshots_on = bool(num.get("snapshots", False))
+    n_total = scene["particles"]["count"]
+
+    s = build_system(scene)
+    info = {"engine": {"name": ENGINE_NAME, "version": engine_version()},
+            "seed": scene["seed"], "dt_s": dt, "deck_sha256": None}
+    rows, snaps = [], []
+    progress = Progress(quiet, end["max_time_s"])
+    wall = 0.0
+
+    def n_in_funnel():
+        return int(np.count_nonzero(in_funnel_mask(scene, s.t, s.z)))
+
+    def record():
+        if rows and rows[-1]["t_s"] == s.t:
+            return
+        rows.append({"t_s": s.t, "kinetic_energy_J": s.kinetic_energy(),
+                     "n_in_funnel": n_in_funnel(), "n_lost": s.n_removed})
+        if snapshots_on:
+            snaps.append((s.t, snapshot_frame(s)))
+
+    def fail(reason, **diag):
+        info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
+        diag.update(step=s.step, t_s=s.t)
+        raise EngineFailure(reason, diagnostics=diag, run_info=info)
+
+    record()
+    next_check = n_min
+    status = None
+    try:
+        while status is None:
+            next_out = (s.step // n_out + 1) * n_out
+            target = min(next_out, next_check, n_max)
+            t0 = time.perf_counter()
+            s.advance(target - s.step)
+            s.remove_and_sort(keep=s.z >= LOST_BELOW_Z_M)
+            wall += time.perf_counter() - t0
+            if s.step % n_out == 0:
+                record()
+            # the deck's order: at a check (and at max_time) settled first, then out of time
+            if s.step == next_check or s.step >= n_max:
+                next_check += n_check
+                if s.kinetic_energy() / s.n < ke_limit and s.step >= n_min:
+                    status = "settled"
+                elif s.step >= n_max:
+                    status = "did not settle"
+            progress.show(s.t, s.kinetic_energy(), n_in_funnel(), wall)
+    except EngineFailure as exc:
+        progress.done()
+        info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
+        info.update(exc.run_info)
+        raise EngineFailure(exc.reason, exc.diagnostics, info) from None
+    progress.show(s.t, s.kinetic_energy(), n_in_funnel(), wall, force=True)
+    progress.done()
+    record()
+    if status == "did not settle":
+        fail("did not settle", kind="protocol",
+             ke_per_particle_J=s.kinetic_energy() / s.n, ke_limit_J=ke_limit)
+    if n_in_funnel() > 0:
+        fail("clogged", kind="protocol", n_in_funnel=n_in_funnel(),
+             particle_ids=[int(i) for i in s.pid[in_funnel_mask(scene, s.t, s.z)][:50]])
+
+    info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
+                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]))
+    assert s.n + s.n_removed == n_total
+    return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
+                     timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
+                     pair_contacts=pair_contacts_frame(s))
