@@ -29,10 +29,15 @@ construction:
   rain_width_m: 0.05
   rain_height_m: 0.03
   rain_spacing_diameters: 1.5
+# End: 1e-10 J, not 1e-12.  Spheres that leave the heap roll on the flat frictional base at constant
+# speed (no rolling resistance in this contact law) until they fall off a base end; they hold the
+# mean KE at ~1e-10..1e-8 J per particle for many seconds, so 1e-12 J is not reached in minutes
+# (LIGGGHTS, seed 1: 1.07e-10 J at 3.8 s, the heap itself at 1.3e-12), hence also max_time_s 8 s.
+# See decks/liggghts/README.md.
 end:
-  kinetic_energy_per_particle_J: 1.0e-12
+  kinetic_energy_per_particle_J: 1.0e-10
   min_time_s: 0.3
-  max_time_s: 4.0
+  max_time_s: 8.0
   check_interval_s: 0.01
 numerics:
   dt_s: 2.2e-6
