@@ -150,6 +150,14 @@ def damping_for_restitution_kg_s(e, k_N_m, m_eff_kg, clip):
     return textbook(e, k_N_m, m_eff_kg)
 
 
+def lagged_dashpot_mass_kg(m_eff_kg, c_kg_s, dt_s):
+    """Leading-order model of the engines' scheme for a dashpot: the force uses the velocity
+    half a step behind (velocity Verlet / leapfrog), c v(t - dt/2) = c v - (c dt/2) a + O(dt^2),
+    which is the exact law with the effective mass m - c dt / 2.  The engines' first-order
+    error on damped impacts is this shift (tests/test_validation_engines.py checks it)."""
+    return m_eff_kg - 0.5 * c_kg_s * dt_s
+
+
 # ---------------------------------------------------------------- oblique wall impact
 
 def contact_point_slip_m_s(vt_m_s, omega_y_rad_s, radius_m):

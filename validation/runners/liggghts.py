@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from geometry.stl import STL_DEPTH_MARGIN, stl_text
-from scene.load import SceneError
 
 NAME = "liggghts"
 BINARY = "liggghts"
@@ -40,13 +39,15 @@ def version():
     return engine_version()
 
 
+# what the pile adapter (decks/liggghts/adapter.check) refuses for the same reason
+DISC_INERTIA_REASON = ("LIGGGHTS 3.8 gives sphere inertia only (fix nve/sphere: I = 2/5 m r^2 in "
+                       "3D; its disc inertia needs dimension 2, which fails with mesh walls; "
+                       "decks/liggghts/adapter.check refuses it for piles too)")
+
+
 def unsupported(scenario):
-    """The pile adapter's own refusal (disc inertia), for the scenario's conventions."""
-    from decks.liggghts.adapter import check
-    try:
-        check({"particles": {"inertia": scenario.inertia}, "construction": {"method": "funnel"}})
-    except SceneError as exc:
-        return str(exc).replace("scene field particles.inertia: ", "")
+    if scenario.inertia != "sphere":
+        return DISC_INERTIA_REASON
     return None
 
 
