@@ -25,7 +25,7 @@ variants:
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
                         contact.particle_wall.cn_kg_s: 0.0313272,
                         numerics.dt_s: 2.2e-6}}
-  multi_h29_noclip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: false}}
+  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: true}}
 
 # Figures: each names the variants it draws.
 figures:
@@ -35,8 +35,8 @@ figures:
   fig8_apex_vs_height: {kind: apex_vs_height, series: {mono: [mono_h13, mono_h17, mono_h20, mono_h27],
                                                        multi: [multi_h15, multi_h19, multi_h23, multi_h29]}}
   rain_control: {kind: profiles, groups: [multi_h29, multi_h29_rain], labels: ["rising funnel", "homogeneous rain"]}
-  damping_sensitivity: {kind: profiles, groups: [multi_h29, multi_h29_noclip, multi_h29_e05],
-                        labels: ["printed damping, clipped", "printed damping, unclipped", "restitution 0.5"]}
+  damping_sensitivity: {kind: profiles, groups: [multi_h29, multi_h29_clip, multi_h29_e05],
+                        labels: ["printed damping (unclipped)", "printed damping, clipped", "restitution 0.5 (unclipped)"]}
   fig2_formation: {kind: snapshots, run: [mono_h27, 1]}
   fig3_regions: {kind: regions, run: [mono_h27, 1]}
   fig4_velocity: {kind: velocity, run: [mono_h27, 1]}

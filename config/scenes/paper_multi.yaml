@@ -7,6 +7,8 @@
 #   Cn,pp = 4.024e3 -> 0.995889 kg/s;  Cn,pw = 2.01e4 -> 4.97450 kg/s  (damping as printed:
 #   zeta ~ 9.7 pp and ~ 34 pw, strongly overdamped; see NOTES.md)
 #   dt = 5.2711e-5 -> 5.32462e-7 s
+# Normal force not clipped: the paper's eq. (4) shows no clamp and the Cundall-Strack law (and
+# LIGGGHTS' default) has none; the clipped law is a sensitivity variant (NOTES.md).
 # Sizes: Section 3's uniform 1.35-1.65 mm (Table 1's 0.71-0.79 read as radii: 1.42-1.58 mm).
 # N = 1055 targets the paper's 29 mm height (N = 1.26 H^2, H in mm, NOTES.md).
 name: paper_multi
@@ -20,7 +22,7 @@ particles:
 contact:
   particle_particle: {kn_N_m: 1471.47, kt_N_m: 736.47, cn_kg_s: 0.995889, ct_kg_s: 0.0, friction: 1.0}
   particle_wall:     {kn_N_m: 1471.47, kt_N_m: 736.47, cn_kg_s: 4.97450, ct_kg_s: 0.0, friction: 1.0}
-  clip_attractive_normal: true
+  clip_attractive_normal: false
 geometry:
   funnel_outlet_width_m: 0.010
   funnel_wall_angle_deg: 30.0

@@ -1,10 +1,13 @@
 # A small mono-sized funnel pile for smoke tests and the LIGGGHTS smoke workflow.
-# The paper's springs (Kn = 1471.47 N/m, Ks = 736.47 N/m, see paper_mono.yaml), but the dashpots
-# are calibrated to a restitution of 0.5 for a 1.4 mm particle (pp: m_eff = m/2, pw: m_eff = m;
-# scene.derived.damping_for_restitution_kg_s) instead of the printed overdamped values, which lets
-# dt be t_c/50 instead of t_c/206.
+# The paper's contact law exactly (paper_mono.yaml: springs, printed overdamped dashpots, no clip),
+# sphere inertia (what LIGGGHTS gives), 150 particles, and dt = 1.0e-6 s: 0.69 of the wall-dashpot
+# stability bound (1.44e-6 s) instead of the paper's 0.37, to keep the LIGGGHTS smoke run short.
+# Why the printed damping and no clip: with a clipped or a moderate dashpot (restitution 0.1-0.5)
+# the spheres, which have no rolling resistance, roll off the heap: 15-40 of 150 were lost and
+# the heap stayed below 7 degrees (our engine, seed 1); the unclipped overdamped dashpot holds
+# contacts together while they open, which is what lets this law build a heap.
 name: smoke_mono
-description: small mono-sized funnel pile (150 particles, restitution 0.5)
+description: small mono-sized funnel pile (150 particles, the paper's contact law)
 gravity_m_s2: 9.8
 particles:
   count: 150
@@ -12,9 +15,9 @@ particles:
   density_kg_m3: 2500.0
   inertia: sphere
 contact:
-  particle_particle: {kn_N_m: 1471.47, kt_N_m: 736.47, cn_kg_s: 0.0221517, ct_kg_s: 0.0, friction: 1.0}
-  particle_wall:     {kn_N_m: 1471.47, kt_N_m: 736.47, cn_kg_s: 0.0313272, ct_kg_s: 0.0, friction: 1.0}
-  clip_attractive_normal: true
+  particle_particle: {kn_N_m: 1471.47, kt_N_m: 736.47, cn_kg_s: 0.995889, ct_kg_s: 0.0, friction: 1.0}
+  particle_wall:     {kn_N_m: 1471.47, kt_N_m: 736.47, cn_kg_s: 4.97450, ct_kg_s: 0.0, friction: 1.0}
+  clip_attractive_normal: false
 geometry:
   funnel_outlet_width_m: 0.010
   funnel_wall_angle_deg: 30.0
@@ -40,7 +43,7 @@ end:
   max_time_s: 8.0
   check_interval_s: 0.01
 numerics:
-  dt_s: 2.2e-6
+  dt_s: 1.0e-6
   output_interval_s: 0.02
   snapshots: true
 seed: 1
