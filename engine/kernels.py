@@ -1,7 +1,9 @@
 """Numba kernels of the 2D engine: contact law, walls, neighbour list, velocity Verlet steps.
 
 Every kernel takes all its parameters as arguments (no module state besides the column
-numbers below) and is compiled with cache=True.  Conventions are LIGGGHTS' (`pair_style gran
+numbers below) and is compiled with cache=True and error_model="numpy" (a division by zero
+gives inf instead of a Python exception: no check per division, so loops vectorize; a blow-up
+then shows as a non-finite state, which the driver reports).  Conventions are LIGGGHTS' (`pair_style gran
 model hooke/stiffness tangential history`, absolute damping, fix nve/sphere);
 engine/README.md lists what was matched and where.
 
@@ -35,7 +37,7 @@ FAIL_NONE = 0
 FAIL_OVERLAP = 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def spring_dashpot_coulomb(delta_m, vn_m_s, u_m_s, shear_m, kn_N_m, kt_N_m, cn_kg_s, ct_kg_s,
                            friction, clip_attractive, dt_history_s):
     """The contact law shared by pairs and walls: (Fn, Ft, new tangential displacement).
@@ -65,37 +67,62 @@ def spring_dashpot_coulomb(delta_m, vn_m_s, u_m_s, shear_m, kn_N_m, kt_N_m, cn_k
     return fn, ft, s
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv):
+    """Compact the pairs of the Verlet list that overlap now into touch_k (their list index)
+    and touch_inv (1/distance); reset the history of the others (LIGGGHTS forgets a contact's
+    history as soon as it opens).  Returns their count.
+
+    Two branch-free loops: the touching test is a coin toss for the branch predictor, and
+    square roots and divisions done back to back pipeline instead of stalling the force loop.
+    """
+    m = 0
+    for k in range(n_pairs):
+        i = pair_i[k]
+        j = pair_j[k]
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        rsum = P[i, R] + P[j, R]
+        rsq = dx * dx + dz * dz
+        t = rsq < rsum * rsum
+        touch_k[m] = k
+        touch_inv[m] = rsq
+        m += 1 if t else 0
+        pair_h[k, 0] = pair_h[k, 0] if t else 0.0
+        pair_h[k, 1] = pair_h[k, 1] if t else 0.0
+    for q in range(m):
+        touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
+    return m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                 kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail):
+                overlap_limit_fraction, fail, touch_k, touch_inv):
     """Add the forces and torques of every touching pair of the list; update its history.
 
     pair_h[k] is the tangential displacement vector (x, z) of pair k, kept in the tangent plane
     (LIGGGHTS projects it on the current tangent every step); it is reset when the pair is apart.
-    Returns the largest overlap; a contact deeper than overlap_limit_fraction of the smaller
-    radius sets fail = (FAIL_OVERLAP, i, j).
+    touch_k, touch_inv: scratch arrays of at least n_pairs entries.  Returns the largest
+    overlap; a contact deeper than overlap_limit_fraction of the smaller radius sets
+    fail = (FAIL_OVERLAP, i, j).
     """
+    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv)
     overlap_max = 0.0
     worst = 0.0
     worst_k = -1
-    for k in range(n_pairs):
+    for q in range(n_touch):
+        k = touch_k[q]
+        inv = touch_inv[q]
         i = pair_i[k]
         j = pair_j[k]
         dx = P[i, X] - P[j, X]
         dz = P[i, Z] - P[j, Z]
         ri = P[i, R]
         rj = P[j, R]
-        rsum = ri + rj
-        rsq = dx * dx + dz * dz
-        if rsq >= rsum * rsum:
-            pair_h[k, 0] = 0.0
-            pair_h[k, 1] = 0.0
-            continue
-        inv = 1.0 / math.sqrt(rsq)
         ex = dx * inv
         ez = dz * inv
-        delta = rsum - rsq * inv
+        delta = ri + rj - (dx * dx + dz * dz) * inv
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
         excess = delta - overlap_limit_fraction * min(ri, rj)
@@ -129,7 +156,7 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
     return overlap_max
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def closest_point_on_segment(px, pz, ax, az, bx, bz, inv_len_sq):
     """Closest point to p on the segment a-b (endpoints included)."""
     abx = bx - ax
@@ -139,7 +166,7 @@ def closest_point_on_segment(px, pz, ax, az, bx, bz, inv_len_sq):
     return ax + s * abx, az + s * abz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
                 kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
                 overlap_limit_fraction, fail):
@@ -205,7 +232,7 @@ def wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
     return overlap_max, power
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def place_walls(t_s, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now):
     """Walls at time t into walls_now: walls0 rows (ax, az, bx, bz) at t = 0; moving walls
     lifted by rise * max(0, t - gate_open) and rising at that speed once the gate opened; a
@@ -228,7 +255,7 @@ def place_walls(t_s, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, wall
     return lift
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def cell_grid(n, P, cell_m):
     """Origin and size of a uniform cell grid over the particles' bounding box; the cell is
     enlarged if needed so that the grid never has more than 16 cells per particle (+4096)."""
@@ -251,7 +278,7 @@ def cell_grid(n, P, cell_m):
     return xmin, zmin, cell_m, ncx, ncz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity):
     """Verlet list of the pairs i < j whose gap is below the skin, sorted by (i, j), with the
     tangential history of pairs already in the old list (also sorted by (i, j)) carried over.
@@ -344,7 +371,7 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
     return new_i, new_j, new_h, n_new
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f):
     """Bit k of wall_mask[i] set when particle i is within the skin of active wall k; the
     history and force of dropped candidates are cleared (they are apart anyway)."""
@@ -372,7 +399,7 @@ def build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f):
         wall_mask[i] = mask
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_candidate_list(n, wall_mask, n_walls):
     """(cand_i, cand_k, count) of the set bits of wall_mask, in particle order."""
     count = 0
@@ -392,10 +419,10 @@ def wall_candidate_list(n, wall_mask, n_walls):
     return cand_i, cand_k, count
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
-            pair_i, pair_j, pair_h, n_pairs, wall_mask, cand_i, cand_k, n_cand, wall_h, wall_f,
-            walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
+            pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, wall_mask, cand_i, cand_k, n_cand, wall_h,
+            wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
             kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
             clip_attractive, overlap_limit_fraction, fail, stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
@@ -405,38 +432,51 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
         forces at the new positions with the half-step velocities
         v += dt/2 a;  w += dt/2 tau/I
 
+    Between two steps of one call the closing half kick and the next opening half kick are
+    done as one kick of dt (the same scheme; one pass over the particles per step instead of
+    three); the call ends with the closing half kick, so P holds full-step velocities.
     REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
-    fail[3] = that step).  Returns the lists, which a rebuild replaces: (steps done, pair_i,
-    pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, lift_ref).
+    fail[3] = that step).  Returns the lists and scratch, which a rebuild replaces: (steps
+    done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand_i, cand_k, n_cand,
+    lift_ref).
     """
     n = P.shape[0]
     n_walls = walls0.shape[0]
     half = 0.5 * dt_s
     half_skin = 0.5 * skin_m
     done = 0
+    kick = half
     for s in range(n_steps):
+        # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0
         for i in range(n):
-            vx = P[i, VX] + half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
-            vz = P[i, VZ] + half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
-            P[i, W] += half * F[i, TY] * P[i, INV_I]
+            vx = P[i, VX] + kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+            vz = P[i, VZ] + kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+            P[i, W] += kick * F[i, TY] * P[i, INV_I]
             P[i, VX] = vx
             P[i, VZ] = vz
             x = P[i, X] + dt_s * vx
             z = P[i, Z] + dt_s * vz
             P[i, X] = x
             P[i, Z] = z
+            F[i, FX] = 0.0
+            F[i, FZ] = 0.0
+            F[i, TY] = 0.0
             ddx = x - REF[i, 0]
             ddz = z - REF[i, 1]
             d2max = max(d2max, ddx * ddx + ddz * ddz)
+        kick = dt_s
         step = step0 + s + 1
         t = step * dt_s
         lift = place_walls(t, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now)
         if math.sqrt(d2max) + (lift - lift_ref) > half_skin:
             pair_i, pair_j, pair_h, n_pairs = build_pair_list(
                 n, P, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs, pair_i.shape[0])
+            if touch_k.shape[0] < pair_i.shape[0]:
+                touch_k = np.empty(pair_i.shape[0], np.int64)
+                touch_inv = np.empty(pair_i.shape[0], np.float64)
             build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f)
             cand_i, cand_k, n_cand = wall_candidate_list(n, wall_mask, n_walls)
             for i in range(n):
@@ -444,31 +484,31 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
-        for i in range(n):
-            F[i, FX] = 0.0
-            F[i, FZ] = 0.0
-            F[i, TY] = 0.0
         ov_w, power = wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
                                   kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, dt_s,
                                   overlap_limit_fraction, fail)
         ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                            kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
-                           overlap_limit_fraction, fail)
-        for i in range(n):
-            P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
-            P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
-            P[i, W] += half * F[i, TY] * P[i, INV_I]
+                           overlap_limit_fraction, fail, touch_k, touch_inv)
         stats[0] = max(stats[0], ov_w, ov_p)
         stats[1] += power * dt_s
         done += 1
         if fail[0] != FAIL_NONE:
             fail[3] = step
             break
-    return done, pair_i, pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, lift_ref
+    if done > 0:
+        # closing half kick: full-step velocities
+        for i in range(n):
+            P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+            P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+            P[i, W] += half * F[i, TY] * P[i, INV_I]
+    return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand_i, cand_k, n_cand,
+            lift_ref)
 
 
-@njit(cache=True)
-def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, wall_h, wall_f,
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand_i, cand_k,
+                 n_cand, wall_h, wall_f,
                  walls_now, kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
                  clip_attractive, overlap_limit_fraction, fail):
     """Forces of the initial state without touching the history (LIGGGHTS' setup pass)."""
@@ -481,11 +521,11 @@ def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, cand_i, cand_k, n_cand, 
                           overlap_limit_fraction, fail)
     ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                        kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
-                       overlap_limit_fraction, fail)
+                       overlap_limit_fraction, fail, touch_k, touch_inv)
     return max(ov_w, ov_p)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P,
                        kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive):
     """Touching pairs of the current state: (k, contact x, contact z, Fn, |Ft|) per row,
@@ -523,7 +563,7 @@ def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P,
     return out[:m]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def elastic_energy(n_pairs, pair_i, pair_j, P, kn_pp, wall_mask, walls_now, kn_pw):
     """Normal spring energy sum kn delta^2 / 2 of the current state (pairs and walls)."""
     e = 0.0

@@ -130,7 +130,8 @@ class System:
         self._place_walls()
         self._rebuild()
         ov = K.setup_forces(self.P, self.F, self.pair_i, self.pair_j, self.pair_h, self.n_pairs,
-                            self.cand_i, self.cand_k, self.n_cand, self.wall_h, self.wall_f,
+                            self.touch_k, self.touch_inv, self.cand_i, self.cand_k,
+                            self.n_cand, self.wall_h, self.wall_f,
                             self.walls_now, *pp.args(), *pw.args(), self.clip,
                             self.max_overlap_fraction, self.fail)
         self.stats[0] = ov
@@ -162,11 +163,18 @@ class System:
         self.pair_i, self.pair_j, self.pair_h, self.n_pairs = K.build_pair_list(
             self.n, self.P, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
             self.n_pairs, self.pair_i.shape[0])
+        self._scratch()
         K.build_wall_candidates(self.n, self.P, self.skin, self.walls_now, self.wall_mask,
                                 self.wall_h, self.wall_f)
         self._wall_list()
         self.REF = np.ascontiguousarray(self.P[:, [K.X, K.Z]])
         self.lift_ref = self._place_walls()
+
+    def _scratch(self):
+        """Scratch of the touching-pair pass, as long as the pair list."""
+        cap = max(len(self.pair_i), 1)
+        self.touch_k = np.empty(cap, np.int64)
+        self.touch_inv = np.empty(cap)
 
     def _wall_list(self):
         self.cand_i, self.cand_k, self.n_cand = K.wall_candidate_list(
@@ -197,11 +205,12 @@ class System:
         """Run n_steps steps in one kernel call; raise EngineFailure on a blow-up."""
         if n_steps <= 0:
             return
-        (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.cand_i, self.cand_k,
-         self.n_cand, self.lift_ref) = K.advance(
+        (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k, self.touch_inv,
+         self.cand_i, self.cand_k, self.n_cand, self.lift_ref) = K.advance(
             n_steps, self.step, self.dt, self.gx, self.gz, self.P, self.F, self.REF,
             self.lift_ref, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
-            self.n_pairs, self.wall_mask, self.cand_i, self.cand_k, self.n_cand, self.wall_h,
+            self.n_pairs, self.touch_k, self.touch_inv, self.wall_mask, self.cand_i, self.cand_k, self.n_cand,
+            self.wall_h,
             self.wall_f, self.walls0, self.wall_moves, self.wall_off,
             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
             *self.pp.args(), *self.pw.args(), self.clip, self.max_overlap_fraction,
@@ -288,6 +297,7 @@ class System:
         self.pair_j = pj[srt].astype(np.uint32)
         self.pair_h = np.ascontiguousarray(h[srt])
         self.n_pairs = len(srt)
+        self._scratch()
         self._wall_list()
 
     # -- reports ----------------------------------------------------------------------------------

@@ -1,0 +1,103 @@
+"""Our engine through its adapter: a tiny funnel pile writes the run-directory contract."""
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from engine import adapter
+from rundir.contract import (EngineFailure, read_run, read_run_info, read_snapshots,
+                             RUN_JSON_FIELDS)
+from rundir.launch import launch
+from scene.derived import sphere_mass_kg
+from scene.load import SceneError, load_scene
+
+SMOKE = "config/scenes/smoke_mono.yaml"
+# 60 particles; a short base so that spheres rolling off the heap (no rolling resistance)
+# leave it soon and the end criterion is reached in about a second of simulated time
+TINY = {"particles.count": 60, "geometry.base_length_m": 0.08}
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    scene = load_scene(SMOKE, TINY)
+    out = tmp_path_factory.mktemp("ours") / "tiny"
+    adapter.run(scene, out, quiet=True)
+    return scene, out
+
+
+def test_tiny_pile_satisfies_the_contract(tiny_run):
+    scene, out = tiny_run
+    run = read_run(out)
+    info = run["info"]
+    assert set(RUN_JSON_FIELDS) <= set(info)
+    assert info["status"] == "ok" and info["reason"] is None
+    assert info["engine"]["name"] == "ours" and info["engine"]["version"]
+    assert info["seed"] == scene["seed"] and info["dt_s"] == scene["numerics"]["dt_s"]
+    assert info["simulated_time_s"] == pytest.approx(info["steps"] * info["dt_s"])
+    assert info["simulated_time_s"] >= scene["end"]["min_time_s"]
+    assert 0 < info["wall_time_s"]
+    p = run["particles"]
+    assert len(p) + info["n_lost"] == 60
+    assert p["id"].is_unique and p["id"].between(1, 60).all()
+    assert (p["z_m"] >= -0.01).all()
+    # the final state is settled
+    ke = 0.5 * p["mass_kg"] * (p["vx_m_s"] ** 2 + p["vz_m_s"] ** 2)
+    assert ke.mean() < scene["end"]["kinetic_energy_per_particle_J"]
+    ts = run["timeseries"]
+    dt_out = scene["numerics"]["output_interval_s"]
+    assert ts["t_s"].iloc[0] == 0.0
+    assert np.allclose(np.diff(ts["t_s"].iloc[:-1]), dt_out)
+    assert ts["n_in_funnel"].iloc[0] == 60 and ts["n_in_funnel"].iloc[-1] == 0
+    assert ts["n_lost"].iloc[-1] == info["n_lost"]
+    snaps = read_snapshots(out)
+    assert len(snaps) == len(ts)
+    assert snaps[0][1]["id"].tolist() == list(range(1, 61))
+    pc = run["pair_contacts"]
+    assert len(pc) > 0 and (pc["id_i"] < pc["id_j"]).all()
+    assert pc["id_i"].isin(p["id"]).all() and pc["id_j"].isin(p["id"]).all()
+
+
+def test_tiny_pile_base_carries_its_weight(tiny_run):
+    scene, out = tiny_run
+    run = read_run(out)
+    p, base = run["particles"], run["base_contacts"]
+    mass = sphere_mass_kg(scene["particles"]["diameter"]["value_m"],
+                          scene["particles"]["density_kg_m3"])
+    assert p["mass_kg"].to_numpy() == pytest.approx(mass)
+    weight = len(p) * mass * scene["gravity_m_s2"]
+    assert base["fn_N"].sum() == pytest.approx(weight, rel=5e-3)
+    assert base["particle_id"].isin(p["id"]).all()
+    # the heap spreads to both sides of the outlet; the x force sums to ~0 at rest
+    assert base["x_m"].min() < 0 < base["x_m"].max()
+    assert abs(base["ft_N"].sum()) < 0.01 * weight
+
+
+def test_same_scene_and_seed_is_bit_identical(tmp_path):
+    scene = load_scene(SMOKE, {"particles.count": 30, "geometry.base_length_m": 0.06,
+                               "numerics.snapshots": False})
+    a = adapter.run(scene, tmp_path / "a", quiet=True)
+    b = adapter.run(scene, tmp_path / "b", quiet=True)
+    for name in ("particles.csv", "base_contacts.csv", "pair_contacts.csv", "timeseries.csv"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+    ia, ib = read_run_info(a), read_run_info(b)
+    assert ia["steps"] == ib["steps"]
+
+
+def test_failed_run_is_recorded(tmp_path):
+    """No time to settle: the launcher records status failed, reason 'did not settle'."""
+    scene = load_scene(SMOKE, {"particles.count": 20, "end.min_time_s": 0.06,
+                               "end.max_time_s": 0.07})
+    with pytest.raises(EngineFailure):
+        launch("ours", scene, tmp_path / "f", quiet=True)
+    info = read_run_info(tmp_path / "f")
+    assert info["status"] == "failed" and info["reason"] == "did not settle"
+    assert info["steps"] == round(0.07 / scene["numerics"]["dt_s"])
+    assert info["diagnostics"]["kind"] == "protocol"
+
+
+def test_check_refuses_what_it_cannot_run():
+    scene = load_scene(SMOKE, {"numerics.neighbor_skin_m": 0.01})
+    with pytest.raises(SceneError, match="neighbor_skin_m"):
+        adapter.check(scene)
+    adapter.check(load_scene(SMOKE))
