@@ -142,6 +142,19 @@ def separation_time_s(k_N_m, c_kg_s, m_eff_kg, clip):
     return damped_contact_time_s(k_N_m, c_kg_s, m_eff_kg)
 
 
+def overdamped_unclipped_overlap_m(k_N_m, c_kg_s, m_eff_kg, v0_m_s, t_s):
+    """Overlap t after first touch under the unclipped law with zeta > 1: it never returns to
+    zero, d = v0 (exp(s1 t) - exp(s2 t)) / (s1 - s2), s = -zeta w0 +- w0 sqrt(zeta^2 - 1)
+    (the dashpot holds the contact shut: the attraction the pile presets' law relies on)."""
+    w0 = natural_frequency_rad_s(k_N_m, m_eff_kg)
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    if zeta <= 1.0:
+        raise ValueError(f"overdamped only (zeta > 1), got zeta = {zeta}")
+    root = w0 * math.sqrt(zeta * zeta - 1.0)
+    s1, s2 = -zeta * w0 + root, -zeta * w0 - root
+    return v0_m_s * (math.exp(s1 * t_s) - math.exp(s2 * t_s)) / (s1 - s2)
+
+
 def damping_for_restitution_kg_s(e, k_N_m, m_eff_kg, clip):
     """Dashpot giving restitution e under the clipped or the unclipped law."""
     if clip:

@@ -8,20 +8,26 @@ validation.reference_ode.
 Every case is a `Scenario`: particle states, walls, contact coefficients, inertia, gravity,
 whether the normal force is clipped, dt as a fraction of the undamped contact time t_c of the
 contact under test, and the duration.  The particle, spring and friction values are those of
-the pile preset BASE_SCENE, the paper's overdamped dashpots and timestep those of PAPER_SCENE;
-only what a case varies (damping for a target restitution, incidence angle, spin, friction of the
-oblique cases) is set here.
+the pile preset BASE_SCENE; "the pile law" is that preset's whole contact law (dashpots, clip)
+at its own dt, the paper's overdamped dashpots and timestep are PAPER_SCENE's.  Where a case
+needs a dt of t_c/50, which the paper's wall dashpot cannot take (leapfrog bound t_c/107), it
+uses "the moderate law": the preset's springs and friction with dashpots for a restitution of
+MODERATE_RESTITUTION (clipped).  Only what a case varies (damping for a target restitution,
+incidence angle, spin, friction of the oblique cases) is set here.
 
   case 1  normal impact of two identical particles: restitution and contact time, e = 0.1..0.9
-          for the clipped and the unclipped law, and the paper's overdamped dashpot
+          for the clipped and the unclipped law, and the paper's overdamped dashpot clipped
+          (it rebounds) and unclipped (the pile presets' law: it never separates, the overlap
+          decays as the closed form says)
   case 2  the same against the base
   case 3  oblique impact on the base, incidence swept from near normal to grazing: matched
           tangential stiffness (closed-form sticking and gross sliding), and the pile's
           stiffness ratio (gross sliding closed form, partial slip by ODE)
   case 4  a spinning particle falling normally onto the base (Chung & Ooi test 6, linear)
-  case 5  sliding to rolling on the base under gravity, sphere and disc inertia
-  case 6  a settled column presses on the base with its weight; grazing impacts with the pile's
-          contact never gain energy
+  case 5  sliding to rolling on the base under gravity, sphere and disc inertia, moderate law
+          at t_c/50 and the pile law at the pile's dt
+  case 6  a settled column presses on the base with its weight (both laws); grazing impacts
+          with the moderate law never gain energy
   case 7  convergence in dt of a damped normal wall impact and a partial-slip oblique impact
 """
 import math
@@ -71,6 +77,10 @@ CONVERGENCE_RESTITUTION = 0.5
 CONVERGENCE_INCIDENCE_DEG = 30.0
 # half length of the base under the cases
 BASE_HALF_LENGTH_M = 0.01
+# restitution of the moderate law (the earlier smoke preset's calibrated alternative)
+MODERATE_RESTITUTION = 0.5
+# the unclipped overdamped impact is read this long after first touch, in undamped t_c
+OVERDAMPED_HOLD_TC = 3.0
 # about 2000 records per run at most
 MAX_RECORDS = 2000
 
@@ -80,8 +90,13 @@ class Material:
     """The particle and contact values every case starts from (one place: BASE_SCENE)."""
     diameter_m: float
     density_kg_m3: float
-    pp: dict
-    pw: dict
+    gravity_m_s2: float
+    pp: dict                  # moderate law, particle-particle (clipped)
+    pw: dict                  # moderate law, particle-wall (clipped)
+    pile_pp: dict             # BASE_SCENE's contact law as it is
+    pile_pw: dict
+    pile_clip: bool
+    pile_dt_s: float
     paper_cn_pp_kg_s: float
     paper_cn_pw_kg_s: float
     paper_dt_s: float
@@ -95,17 +110,41 @@ class Material:
         return sphere_mass_kg(self.diameter_m, self.density_kg_m3)
 
 
+def moderate_law(law, m_eff_kg):
+    """The preset's springs and friction, dashpot for MODERATE_RESTITUTION (clipped), no ct."""
+    out = dict(law)
+    out["cn_kg_s"] = A.damping_for_clipped_restitution_kg_s(MODERATE_RESTITUTION, law["kn_N_m"],
+                                                            m_eff_kg)
+    out["ct_kg_s"] = 0.0
+    return out
+
+
 def base_material():
     base, paper = load_scene(BASE_SCENE), load_scene(PAPER_SCENE)
     d = base["particles"]["diameter"]
     if d["distribution"] != "mono":
         raise ValueError(f"{BASE_SCENE} must be mono-sized for the verification cases")
+    m = sphere_mass_kg(d["value_m"], base["particles"]["density_kg_m3"])
+    c = base["contact"]
     return Material(
         diameter_m=d["value_m"], density_kg_m3=base["particles"]["density_kg_m3"],
-        pp=dict(base["contact"]["particle_particle"]), pw=dict(base["contact"]["particle_wall"]),
+        gravity_m_s2=base["gravity_m_s2"],
+        pp=moderate_law(c["particle_particle"], m / 2.0),
+        pw=moderate_law(c["particle_wall"], m),
+        pile_pp=dict(c["particle_particle"]), pile_pw=dict(c["particle_wall"]),
+        pile_clip=c["clip_attractive_normal"], pile_dt_s=base["numerics"]["dt_s"],
         paper_cn_pp_kg_s=paper["contact"]["particle_particle"]["cn_kg_s"],
         paper_cn_pw_kg_s=paper["contact"]["particle_wall"]["cn_kg_s"],
         paper_dt_s=paper["numerics"]["dt_s"])
+
+
+def law_for(mat, kind, which):
+    """(particle-particle or particle-wall law, clip, dt or None) of 'moderate' or 'pile'."""
+    if which == "pile":
+        return dict(mat.pile_pp if kind == "pp" else mat.pile_pw), mat.pile_clip, mat.pile_dt_s
+    if which == "moderate":
+        return dict(mat.pp if kind == "pp" else mat.pw), True, None
+    raise ValueError(f"unknown law {which!r}")
 
 
 @dataclass(frozen=True)
@@ -216,9 +255,13 @@ def normal_impact(target, mat, clip, restitution=None, cn_kg_s=None, dt_fraction
         walls = [base_wall()]
     contact = single_law(law)
     t_touch = gap / v0
-    t_end = t_touch + A.separation_time_s(law["kn_N_m"], cn_kg_s, m_eff, clip) + \
-        free_flight_s(tc, dt)
     zeta = cn_kg_s / (2.0 * math.sqrt(law["kn_N_m"] * m_eff))
+    if not clip and zeta >= 1.0:
+        # never separates: read the overlap a fixed time after touch
+        t_end = t_touch + OVERDAMPED_HOLD_TC * tc
+    else:
+        t_end = t_touch + A.separation_time_s(law["kn_N_m"], cn_kg_s, m_eff, clip) + \
+            free_flight_s(tc, dt)
     law_name = "clipped" if clip else "unclipped"
     variant = variant or law_name
     sweep = restitution if restitution is not None else zeta
@@ -229,19 +272,22 @@ def normal_impact(target, mat, clip, restitution=None, cn_kg_s=None, dt_fraction
                    particles(states, mat), walls, contact, "sphere", 0.0, clip, tc, dt, t_end,
                    {"m_eff_kg": m_eff, "kn_N_m": law["kn_N_m"], "cn_kg_s": cn_kg_s,
                     "impact_speed_m_s": v0, "damping_ratio": zeta,
-                    "restitution_target": restitution})
+                    "restitution_target": restitution, "touch_s": t_touch})
 
 
 def normal_impact_sweep(target, mat, quick):
     es = RESTITUTION_SWEEP_QUICK if quick else RESTITUTION_SWEEP
     out = [normal_impact(target, mat, clip, restitution=e) for clip in (True, False)
            for e in es]
-    # the paper's dashpot (strongly overdamped, clipped as the pile presets are) at the paper's
-    # dt and, where the leapfrog allows it, at t_c / 50
+    # the paper's dashpot (strongly overdamped): clipped, at the paper's dt and at t_c / 50
+    # (refused where the leapfrog bound forbids it); unclipped (the pile presets' law) at the
+    # paper's dt
     cn = mat.paper_cn_pp_kg_s if target == "pair" else mat.paper_cn_pw_kg_s
     out.append(normal_impact(target, mat, True, cn_kg_s=cn, dt_s=mat.paper_dt_s,
-                             variant="paper overdamped"))
-    out.append(normal_impact(target, mat, True, cn_kg_s=cn, variant="paper overdamped"))
+                             variant="paper overdamped clipped"))
+    out.append(normal_impact(target, mat, True, cn_kg_s=cn, variant="paper overdamped clipped"))
+    out.append(normal_impact(target, mat, False, cn_kg_s=cn, dt_s=mat.paper_dt_s,
+                             variant="paper overdamped unclipped"))
     return out
 
 
@@ -252,9 +298,9 @@ def wall_contact(mat, variant, inertia):
 
     matched: elastic normal spring, kt = kn kappa / (1 + kappa) (closed forms in both regimes);
     pile ratio: elastic normal spring, the pile's kt (partial slip by ODE);
-    pile: the pile's particle-wall law unchanged (damped, mu of the pile)."""
+    moderate: the moderate particle-wall law (damped, clipped, the pile's kt and mu)."""
     law = dict(mat.pw)
-    if variant == "pile":
+    if variant == "moderate":
         return law
     law["cn_kg_s"] = 0.0
     law["ct_kg_s"] = 0.0
@@ -304,22 +350,22 @@ def spinning_impact(mat, spin_ratio, variant="matched"):
 
 # ---------------------------------------------------------------- case 5: sliding to rolling
 
-def sliding_to_rolling(mat, inertia):
+def sliding_to_rolling(mat, inertia, which="moderate"):
     """A particle resting on the base at its weight overlap, launched at ROLLING_SPEED_M_S
-    without spin, under the scene's gravity and the pile's particle-wall law."""
-    base = load_scene(BASE_SCENE)
-    g = base["gravity_m_s2"]
-    law = dict(mat.pw)
+    without spin, under gravity and the moderate law at t_c/50 or the pile law at its dt."""
+    g = mat.gravity_m_s2
+    law, clip, dt = law_for(mat, "pw", which)
     m, r = mat.mass_kg, mat.radius_m
     kappa = INERTIA_FACTOR[inertia]
     tc = contact_time_s(law["kn_N_m"], m)
-    dt = DT_FRACTION * tc
+    dt = dt or DT_FRACTION * tc
     z0 = r - A.weight_overlap_m(m * g, law["kn_N_m"])
     t_roll = A.time_to_rolling_s(ROLLING_SPEED_M_S, 0.0, r, kappa, law["friction"], g)
     t_end = t_roll + ROLLING_AFTER_ONSET_S
-    return _finish("5", f"rolling/{inertia}/dt=tc/{1.0 / DT_FRACTION:.4g}", "rolling", inertia,
-                   "kappa", kappa, particles([(0.0, z0, ROLLING_SPEED_M_S, 0.0, 0.0)], mat),
-                   [base_wall()], single_law(law), inertia, g, True, tc, dt, t_end,
+    return _finish("5", f"rolling/{inertia}/{which} law/dt=tc/{tc / dt:.4g}", "rolling",
+                   f"{inertia}, {which} law", "kappa", kappa,
+                   particles([(0.0, z0, ROLLING_SPEED_M_S, 0.0, 0.0)], mat),
+                   [base_wall()], single_law(law), inertia, g, clip, tc, dt, t_end,
                    {"law": law, "mass_kg": m, "radius_m": r, "kappa": kappa,
                     "gravity_m_s2": g, "v0_m_s": ROLLING_SPEED_M_S, "t_roll_s": t_roll,
                     "kt_N_m": law["kt_N_m"]})
@@ -327,24 +373,25 @@ def sliding_to_rolling(mat, inertia):
 
 # ---------------------------------------------------------------- case 6: statics, passivity
 
-def settled_column(mat, n=COLUMN_PARTICLES):
-    """n particles stacked on the base with small gaps, falling and settling under the pile's
-    laws; the base force at the end is the column's weight."""
-    base = load_scene(BASE_SCENE)
-    g = base["gravity_m_s2"]
+def settled_column(mat, which="moderate", n=COLUMN_PARTICLES):
+    """n particles stacked on the base with small gaps, falling and settling under the moderate
+    law at t_c/50 or the pile law at its dt; the base force at the end is the column's weight."""
+    g = mat.gravity_m_s2
+    pp, clip, dt = law_for(mat, "pp", which)
+    pw, _, _ = law_for(mat, "pw", which)
     m, r = mat.mass_kg, mat.radius_m
     gap = COLUMN_GAP_DIAMETERS * mat.diameter_m
     states = [(0.0, r + gap + k * (2.0 * r + gap), 0.0, 0.0, 0.0) for k in range(n)]
-    tc = contact_time_s(mat.pp["kn_N_m"], m / 2.0)
-    dt = DT_FRACTION * tc
-    return _finish("6", f"column/n={n}/dt=tc/{1.0 / DT_FRACTION:.4g}", "column", "settled column",
-                   "n_particles", n, particles(states, mat), [base_wall()],
-                   contact_pair(mat.pp, mat.pw), "sphere", g, True, tc, dt, COLUMN_TIME_S,
-                   {"n": n, "mass_kg": m, "gravity_m_s2": g})
+    tc = contact_time_s(pp["kn_N_m"], m / 2.0)
+    dt = dt or DT_FRACTION * tc
+    return _finish("6", f"column/n={n}/{which} law/dt=tc/{tc / dt:.4g}", "column",
+                   f"settled column, {which} law", "n_particles", n, particles(states, mat),
+                   [base_wall()], contact_pair(pp, pw), "sphere", g, clip, tc, dt,
+                   COLUMN_TIME_S, {"n": n, "mass_kg": m, "gravity_m_s2": g})
 
 
 def grazing_impact(mat, angle_deg):
-    return oblique_impact(mat, "pile", angle_deg, case="6")
+    return oblique_impact(mat, "moderate", angle_deg, case="6")
 
 
 # ---------------------------------------------------------------- case 7: convergence
@@ -354,7 +401,7 @@ def convergence(mat, quick):
     out = []
     for f in fr:
         s = normal_impact("wall", mat, True, restitution=CONVERGENCE_RESTITUTION, dt_fraction=f,
-                          case="7", variant="convergence clipped")
+                          case="7", variant="clipped")
         out.append(s)
         out.append(oblique_impact(mat, "pile ratio", CONVERGENCE_INCIDENCE_DEG, case="7",
                                   dt_fraction=f))
@@ -369,7 +416,7 @@ CASE_TITLES = {
     "3": "oblique impact on the base",
     "4": "spinning particle onto the base",
     "5": "sliding to rolling",
-    "6": "settled column; grazing impacts never gain energy",
+    "6": "settled column; grazing impacts gain no energy",
     "7": "convergence in dt",
 }
 
@@ -385,8 +432,10 @@ def suite(quick=False):
     out += normal_impact_sweep("wall", mat, quick)
     out += [oblique_impact(mat, v, a) for v in ("matched", "pile ratio") for a in angles]
     out += [spinning_impact(mat, s) for s in spins]
-    out += [sliding_to_rolling(mat, i) for i in ("sphere", "disc")]
-    out += [settled_column(mat)] + [grazing_impact(mat, a) for a in grazing]
+    out += [sliding_to_rolling(mat, i, w) for w in ("moderate", "pile")
+            for i in ("sphere", "disc")]
+    out += [settled_column(mat, w) for w in ("moderate", "pile")]
+    out += [grazing_impact(mat, a) for a in grazing]
     out += convergence(mat, quick)
     names = [s.name for s in out]
     dup = {n for n in names if names.count(n) > 1}

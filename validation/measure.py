@@ -66,6 +66,17 @@ def impact_restitution_and_duration(traj, overlap_and_speed, kn_N_m, cn_kg_s, cl
     return v_out / v_in, t_end - t_touch
 
 
+def overlap_after_touch(traj, overlap_and_speed):
+    """(time since first touch, overlap) at the last record, for a contact that never opens."""
+    t = np.asarray(traj["t_s"])
+    d0, v_in = overlap_and_speed(0)
+    if v_in <= 0 or d0 >= 0:
+        raise ValueError("the particles must approach from apart at the first record")
+    t_touch = t[0] - d0 / v_in
+    d1, _ = overlap_and_speed(len(t) - 1)
+    return t[-1] - t_touch, d1
+
+
 # ---------------------------------------------------------------- oblique impact on a wall
 
 def contact_point_slip_m_s(vx, omega_y, radius_m):

@@ -20,6 +20,7 @@ from validation.cases import COLUMN_AVERAGE_FRACTION, ROLLING_WINDOW_FRACTION
 # quantity: (unit, error kind)
 QUANTITIES = {
     "restitution": ("-", "relative"),
+    "overlap_at_end_m": ("m", "relative"),
     "contact_time_s": ("s", "relative"),
     "vt_out_m_s": ("m/s", "abs / V"),
     "omega_out_rad_s": ("rad/s", "abs / (V/R)"),
@@ -37,8 +38,18 @@ OBLIQUE_QUANTITIES = ("vt_out_m_s", "omega_out_rad_s", "tangential_restitution",
 
 # ---------------------------------------------------------------- references
 
+def never_separates(s):
+    """Unclipped overdamped: the contact never opens (validation.analytic)."""
+    return not s.clip and s.params["damping_ratio"] > 1.0
+
+
 def normal_reference(s):
     p = s.params
+    if never_separates(s):
+        t = s.n_steps * s.dt_s - p["touch_s"]
+        return {"overlap_at_end_m": (A.overdamped_unclipped_overlap_m(
+            p["kn_N_m"], p["cn_kg_s"], p["m_eff_kg"], p["impact_speed_m_s"], t),
+            "closed form, unclipped overdamped: never separates")}
     src = ("closed form, clipped law (to F = 0)" if s.clip
            else "closed form, textbook (to d = 0)")
     return {"restitution": (A.normal_restitution(p["kn_N_m"], p["cn_kg_s"], p["m_eff_kg"],
@@ -129,16 +140,15 @@ def reference(s):
 
 def measured(s, traj):
     r = s.particles["radius_m"]
-    if s.kind == "pair_normal":
-        e, t = M.impact_restitution_and_duration(
-            traj, lambda k: M.pair_normal_overlap_and_speed(traj, r, k),
-            s.params["kn_N_m"], s.params["cn_kg_s"], s.clip)
-        return {"restitution": e, "contact_time_s": t}
-    if s.kind == "wall_normal":
-        wall = s.walls[0]
-        e, t = M.impact_restitution_and_duration(
-            traj, lambda k: M.wall_normal_overlap_and_speed(traj, r, k, wall),
-            s.params["kn_N_m"], s.params["cn_kg_s"], s.clip)
+    if s.kind in ("pair_normal", "wall_normal"):
+        if s.kind == "pair_normal":
+            line = lambda k: M.pair_normal_overlap_and_speed(traj, r, k)
+        else:
+            line = lambda k: M.wall_normal_overlap_and_speed(traj, r, k, s.walls[0])
+        if never_separates(s):
+            return {"overlap_at_end_m": M.overlap_after_touch(traj, line)[1]}
+        e, t = M.impact_restitution_and_duration(traj, line, s.params["kn_N_m"],
+                                                 s.params["cn_kg_s"], s.clip)
         return {"restitution": e, "contact_time_s": t}
     if s.kind == "wall_oblique":
         p = s.params
