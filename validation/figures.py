@@ -167,11 +167,12 @@ def panel_rolling(ax, trajectories, by_name):
             if tr is None:
                 continue
             k = max(1, len(tr["t_s"]) // 40)
+            first = s.inertia == "sphere" and "moderate" in s.variant
             ax.plot(tr["t_s"][::k] / p["t_roll_s"], tr["vx_m_s"][::k, 0] / p["v0_m_s"],
-                    label=LABEL[e] if s.inertia == "sphere" else None, **STYLE[e])
+                    label=LABEL[e] if first else None, **STYLE[e])
     ax.set_xlabel("time / analytic time to rolling [-]")
     ax.set_ylabel("v_x / v_0 [-]")
-    ax.set_title("(f) case 5: sliding to rolling (5/7 sphere, 2/3 disc)")
+    ax.set_title("(f) case 5: sliding to rolling (5/7 sphere, 2/3 disc; both laws)")
     ax.legend(fontsize=7)
 
 
@@ -196,12 +197,14 @@ def panel_energy(ax, df, mat):
         ax.plot(g.sweep_value, g.measured, label=LABEL[e], **STYLE[e])
         col = _rows(df, engine=e, quantity="base_force_N")
         if len(col):
-            texts.append(f"{LABEL[e]}: {col.measured.iloc[0] / col.reference.iloc[0]:.6f}")
-    ax.text(0.03, 0.04, "column base force / weight\n" + "\n".join(texts),
+            texts.append(f"{LABEL[e]}: " + ", ".join(
+                f"{r.measured / r.reference:.7f} ({r.variant.split(', ')[-1]})"
+                for r in col.itertuples()))
+    ax.text(0.03, 0.04, "settled column: base force / weight\n" + "\n".join(texts),
             transform=ax.transAxes, fontsize=7, va="bottom")
     ax.set_xlabel("incidence angle from the normal [deg]")
     ax.set_ylabel("kinetic energy after / before [-]")
-    ax.set_title("(g) case 6: grazing impacts (pile contact law)")
+    ax.set_title("(g) case 6: grazing impacts (moderate law, e = 0.5)")
     ax.legend(fontsize=7, loc="upper left")
 
 

@@ -135,13 +135,18 @@ def run_engine(name, scenarios, refs, log):
 
 # ---------------------------------------------------------------- tables
 
+# the observed order is the slope of log error against log dt over the finest dt (asymptotic)
+ORDER_FIT_POINTS = 4
+
+
 def convergence_table(df):
-    """Case 7: per engine and quantity, the error at each dt and the fitted order."""
+    """Case 7: per engine and quantity, the error at each dt and the order fitted over the
+    ORDER_FIT_POINTS finest dt."""
     conv = df[(df.case == "7") & (df.status == "ok")].copy()
     rows = []
     for (engine, kind, q), g in conv.groupby(["engine", "kind", "quantity"]):
         g = g.sort_values("dt_over_tc")
-        ok = g[(g.error > 0) & np.isfinite(g.error)]
+        ok = g[(g.error > 0) & np.isfinite(g.error)].head(ORDER_FIT_POINTS)
         order = math.nan
         if len(ok) >= 3:
             order = float(np.polyfit(np.log(ok.dt_over_tc), np.log(ok.error), 1)[0])
@@ -259,7 +264,8 @@ def markdown(df, summary, conv, agree, info, args):
             lines.append(f"| {r.case} | {r.engines} | {r.n} | {r.max_rel_difference:.1e} | "
                          f"{r.median_rel_difference:.1e} | {r.worst} |")
     if len(conv):
-        lines += ["", "## Case 7: convergence in dt (observed order of the error)", "",
+        lines += ["", "## Case 7: convergence in dt (observed order of the error: slope of log "
+                  f"error against log dt over the {ORDER_FIT_POINTS} finest dt)", "",
                   "| impact | quantity | engine | order | error at each dt/t_c |", "|---|---|---|---|---|"]
         for (kind, q, e), g in conv.groupby(["kind", "quantity", "engine"]):
             pts = ", ".join(f"1/{1 / r.dt_over_tc:.0f}: {r.error:.2e}" for r in
