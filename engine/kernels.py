@@ -167,43 +167,66 @@ def closest_point_on_segment(px, pz, ax, az, bx, bz, inv_len_sq):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
-                kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail):
-    """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
-    vertical speed, active flag) on the particle-wall candidates (cand_i[m], cand_k[m]) listed
-    at the last neighbour-list build.
-
-    wall_h[i, k] is the tangential displacement of particle i on wall k, wall_f[i, k] the
-    (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the gate
-    after it opens) exerts nothing and holds no history.
-    Returns (largest overlap, power of the moving walls on the particles [W]).
-    """
-    overlap_max = 0.0
-    power = 0.0
-    for m in range(n_cand):
-        i = cand_i[m]
-        k = cand_k[m]
-        ri = P[i, R]
+def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom):
+    """Compact the particle-wall candidates that overlap an active wall now: their index into
+    wall_touch, (dx, dz, 1/distance) from the closest wall point into wall_geom; reset the
+    history and force of the others.  Returns their count.  Branch-free, like touching_pairs."""
+    m = 0
+    for q in range(n_cand):
+        i = cand[q, 0]
+        k = cand[q, 1]
         xi = P[i, X]
         zi = P[i, Z]
+        ri = P[i, R]
         cx, cz = closest_point_on_segment(xi, zi, walls_now[k, AX], walls_now[k, AZ],
                                           walls_now[k, BX], walls_now[k, BZ],
                                           walls_now[k, INV_LEN_SQ])
         dx = xi - cx
         dz = zi - cz
         rsq = dx * dx + dz * dz
-        if rsq >= ri * ri or walls_now[k, ACTIVE] == 0.0:
-            wall_h[i, k, 0] = 0.0
-            wall_h[i, k, 1] = 0.0
-            wall_f[i, k, 0] = 0.0
-            wall_f[i, k, 1] = 0.0
-            wall_f[i, k, 2] = 0.0
-            continue
-        inv = 1.0 / math.sqrt(rsq)
+        t = (rsq < ri * ri) and walls_now[k, ACTIVE] != 0.0
+        wall_touch[m] = q
+        wall_geom[m, 0] = dx
+        wall_geom[m, 1] = dz
+        wall_geom[m, 2] = rsq
+        m += 1 if t else 0
+        wall_h[i, k, 0] = wall_h[i, k, 0] if t else 0.0
+        wall_h[i, k, 1] = wall_h[i, k, 1] if t else 0.0
+        wall_f[i, k, 0] = wall_f[i, k, 0] if t else 0.0
+        wall_f[i, k, 1] = wall_f[i, k, 1] if t else 0.0
+        wall_f[i, k, 2] = wall_f[i, k, 2] if t else 0.0
+    for q in range(m):
+        wall_geom[q, 2] = 1.0 / math.sqrt(wall_geom[q, 2])
+    return m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
+                overlap_limit_fraction, fail, wall_touch, wall_geom):
+    """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
+    vertical speed, active flag) on the particle-wall candidates cand[m] = (i, k) listed at
+    the last neighbour-list build.
+
+    wall_h[i, k] is the tangential displacement of particle i on wall k, wall_f[i, k] the
+    (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the gate
+    after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of at
+    least n_cand rows.  Returns (largest overlap, power of the moving walls on the particles [W]).
+    """
+    n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
+    overlap_max = 0.0
+    power = 0.0
+    for q in range(n_touch):
+        c = wall_touch[q]
+        i = cand[c, 0]
+        k = cand[c, 1]
+        inv = wall_geom[q, 2]
+        dx = wall_geom[q, 0]
+        dz = wall_geom[q, 1]
+        ri = P[i, R]
         ex = dx * inv
         ez = dz * inv
-        delta = ri - rsq * inv
+        delta = ri - (dx * dx + dz * dz) * inv
         overlap_max = max(overlap_max, delta)
         if delta > overlap_limit_fraction * ri:
             fail[0] = FAIL_OVERLAP
@@ -401,28 +424,29 @@ def build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f):
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_candidate_list(n, wall_mask, n_walls):
-    """(cand_i, cand_k, count) of the set bits of wall_mask, in particle order."""
+    """Candidate rows (i, k) of the set bits of wall_mask, in particle order, with the
+    scratch of the touching-wall pass: (cand, n_cand, wall_touch, wall_geom)."""
     count = 0
     for i in range(n):
         for k in range(n_walls):
             if ((wall_mask[i] >> k) & 1) == 1:
                 count += 1
-    cand_i = np.empty(max(count, 1), np.uint32)
-    cand_k = np.empty(max(count, 1), np.uint32)
+    cap = max(count, 1)
+    cand = np.empty((cap, 2), np.uint32)
     m = 0
     for i in range(n):
         for k in range(n_walls):
             if ((wall_mask[i] >> k) & 1) == 1:
-                cand_i[m] = i
-                cand_k[m] = k
+                cand[m, 0] = i
+                cand[m, 1] = k
                 m += 1
-    return cand_i, cand_k, count
+    return cand, count, np.empty(cap, np.int64), np.empty((cap, 3), np.float64)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
-            pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, wall_mask, cand_i, cand_k, n_cand, wall_h,
-            wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
+            pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
+            wall_mask, cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
             kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
             clip_attractive, overlap_limit_fraction, fail, stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
@@ -439,8 +463,8 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
     fail[3] = that step).  Returns the lists and scratch, which a rebuild replaces: (steps
-    done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand_i, cand_k, n_cand,
-    lift_ref).
+    done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
+    wall_geom, lift_ref).
     """
     n = P.shape[0]
     n_walls = walls0.shape[0]
@@ -478,15 +502,15 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 touch_k = np.empty(pair_i.shape[0], np.int64)
                 touch_inv = np.empty(pair_i.shape[0], np.float64)
             build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f)
-            cand_i, cand_k, n_cand = wall_candidate_list(n, wall_mask, n_walls)
+            cand, n_cand, wall_touch, wall_geom = wall_candidate_list(n, wall_mask, n_walls)
             for i in range(n):
                 REF[i, 0] = P[i, X]
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
-        ov_w, power = wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
+        ov_w, power = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
                                   kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, dt_s,
-                                  overlap_limit_fraction, fail)
+                                  overlap_limit_fraction, fail, wall_touch, wall_geom)
         ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                            kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
                            overlap_limit_fraction, fail, touch_k, touch_inv)
@@ -502,13 +526,14 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
             P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
             P[i, W] += half * F[i, TY] * P[i, INV_I]
-    return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand_i, cand_k, n_cand,
+    return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
+            wall_geom,
             lift_ref)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand_i, cand_k,
-                 n_cand, wall_h, wall_f,
+def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand,
+                 wall_touch, wall_geom, wall_h, wall_f,
                  walls_now, kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
                  clip_attractive, overlap_limit_fraction, fail):
     """Forces of the initial state without touching the history (LIGGGHTS' setup pass)."""
@@ -516,9 +541,9 @@ def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand
         F[i, FX] = 0.0
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
-    ov_w, _ = wall_forces(n_cand, cand_i, cand_k, P, F, wall_h, wall_f, walls_now,
+    ov_w, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
                           kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, 0.0,
-                          overlap_limit_fraction, fail)
+                          overlap_limit_fraction, fail, wall_touch, wall_geom)
     ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                        kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
                        overlap_limit_fraction, fail, touch_k, touch_inv)

@@ -130,8 +130,8 @@ class System:
         self._place_walls()
         self._rebuild()
         ov = K.setup_forces(self.P, self.F, self.pair_i, self.pair_j, self.pair_h, self.n_pairs,
-                            self.touch_k, self.touch_inv, self.cand_i, self.cand_k,
-                            self.n_cand, self.wall_h, self.wall_f,
+                            self.touch_k, self.touch_inv, self.cand, self.n_cand,
+                            self.wall_touch, self.wall_geom, self.wall_h, self.wall_f,
                             self.walls_now, *pp.args(), *pw.args(), self.clip,
                             self.max_overlap_fraction, self.fail)
         self.stats[0] = ov
@@ -177,7 +177,7 @@ class System:
         self.touch_inv = np.empty(cap)
 
     def _wall_list(self):
-        self.cand_i, self.cand_k, self.n_cand = K.wall_candidate_list(
+        self.cand, self.n_cand, self.wall_touch, self.wall_geom = K.wall_candidate_list(
             self.n, self.wall_mask, len(self.walls))
 
     def kinetic_energy_each(self):
@@ -206,11 +206,11 @@ class System:
         if n_steps <= 0:
             return
         (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k, self.touch_inv,
-         self.cand_i, self.cand_k, self.n_cand, self.lift_ref) = K.advance(
+         self.cand, self.n_cand, self.wall_touch, self.wall_geom, self.lift_ref) = K.advance(
             n_steps, self.step, self.dt, self.gx, self.gz, self.P, self.F, self.REF,
             self.lift_ref, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
-            self.n_pairs, self.touch_k, self.touch_inv, self.wall_mask, self.cand_i, self.cand_k, self.n_cand,
-            self.wall_h,
+            self.n_pairs, self.touch_k, self.touch_inv, self.wall_mask, self.cand, self.n_cand,
+            self.wall_touch, self.wall_geom, self.wall_h,
             self.wall_f, self.walls0, self.wall_moves, self.wall_off,
             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
             *self.pp.args(), *self.pw.args(), self.clip, self.max_overlap_fraction,

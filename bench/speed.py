@@ -1,0 +1,192 @@
+"""Speed of our 2D engine: ns per particle-step on the preset piles and against N.
+
+    .venv/bin/python -m bench.speed                      # ours: smoke_mono, paper_mono, N-scaling
+    .venv/bin/python -m bench.speed --liggghts           # also LIGGGHTS (serial), with the ratio
+    .venv/bin/python -m bench.speed --only scaling --sizes 1000 10000
+    .venv/bin/python -m bench.speed --smoke-time 0.31 --paper-time 0.3
+
+Prints a table and writes results/bench/speed.csv (--out).  A measurement, not a test: run it on
+an otherwise idle machine; nothing here asserts a speed.
+
+Piles: the scene runs through rundir.launch for the first --*-time seconds of simulated time
+(end.max_time_s set to that; the run then "did not settle", which is expected here), snapshots
+off.  ns/particle-step = wall_time_s of run.json (time-stepping only for ours, JIT compile
+excluded; the liggghts process for LIGGGHTS) / (steps x particles of the scene).  With
+--liggghts both engines run the scene with sphere inertia (the LIGGGHTS deck has no disc
+inertia), one after the other, so the ratio compares like with like on the same machine.
+The smoke pile, run to its end (--smoke-time 0), takes ~15 s of ours.
+
+N-scaling: a wide block of N particles (1.4 mm, the smoke scene's contact law) settling under
+gravity between a base and two side walls, through engine.api.run_particles; the first
+--warmup-steps are not timed, then --steps (fewer at large N) are.
+"""
+import argparse
+import csv
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from engine import adapter                                  # noqa: E402
+from engine.api import run_particles                        # noqa: E402
+from geometry.pile import Segment                           # noqa: E402
+from rundir.contract import EngineFailure, read_run_info    # noqa: E402
+from rundir.launch import launch                            # noqa: E402
+from scene.derived import sphere_mass_kg                    # noqa: E402
+from scene.load import load_scene                           # noqa: E402
+
+SCENES = {"smoke_mono": ROOT / "config/scenes/smoke_mono.yaml",
+          "paper_mono": ROOT / "config/scenes/paper_mono.yaml"}
+COLUMNS = ["case", "engine", "n_particles", "simulated_time_s", "steps", "wall_time_s",
+           "cpu_time_s", "ns_per_particle_step", "ratio_liggghts_over_ours", "note"]
+
+
+def pile_overrides(sim_time_s, sphere):
+    over = {"numerics.snapshots": False}
+    if sim_time_s > 0:
+        over.update({"end.max_time_s": sim_time_s, "end.min_time_s": 0.999 * sim_time_s})
+    if sphere:
+        over["particles.inertia"] = "sphere"
+    return over
+
+
+def time_pile(engine, scene, work):
+    """Run a scene with one engine; (run.json, cpu seconds of this process)."""
+    c0 = time.process_time()
+    try:
+        launch(engine, scene, work, quiet=True)
+    except EngineFailure:
+        pass                      # a window shorter than the pile: 'did not settle' is expected
+    info = read_run_info(work)
+    if not info.get("steps") or info.get("wall_time_s") is None:
+        raise RuntimeError(f"{engine} run of {scene['name']} recorded no timing: "
+                           f"{info.get('reason')}")
+    return info, time.process_time() - c0
+
+
+def pile_rows(name, sim_time_s, with_liggghts, work_dir):
+    scene = load_scene(SCENES[name], pile_overrides(sim_time_s, with_liggghts))
+    n = scene["particles"]["count"]
+    rows = []
+    for engine in (["ours", "liggghts"] if with_liggghts else ["ours"]):
+        info, cpu = time_pile(engine, scene, Path(work_dir) / f"{name}-{engine}")
+        ns = info["wall_time_s"] * 1e9 / (info["steps"] * n)
+        note = info.get("reason") or "settled"
+        rows.append({"case": name, "engine": engine, "n_particles": n,
+                     "simulated_time_s": info["simulated_time_s"], "steps": info["steps"],
+                     "wall_time_s": info["wall_time_s"],
+                     "cpu_time_s": cpu if engine == "ours" else None,
+                     "ns_per_particle_step": ns, "ratio_liggghts_over_ours": None,
+                     "note": note})
+    if with_liggghts:
+        rows[1]["ratio_liggghts_over_ours"] = (rows[1]["ns_per_particle_step"] /
+                                               rows[0]["ns_per_particle_step"])
+    return rows
+
+
+def settling_block(n, radius_m=0.7e-3, density_kg_m3=2500.0, seed=7):
+    """n particles on a square lattice of nearly touching neighbours (4 contacts each once
+    gravity closes the gaps, like the coordination of a 2D pile), 4 times wider than high, on
+    the base of a box; a small jitter in x breaks the lattice's symmetry."""
+    cols = int(math.ceil(math.sqrt(4 * n)))
+    rows = int(math.ceil(n / cols))
+    s = 2.0004 * radius_m           # gaps of 0.0004 r: closed by gravity within ~300 steps
+    k = np.arange(n)
+    rng = np.random.default_rng(seed)
+    x = (k % cols - (cols - 1) / 2) * s + rng.uniform(-1e-4, 1e-4, n) * radius_m
+    z = radius_m + (k // cols) * s
+    half = (cols / 2 + 1) * s
+    walls = [Segment("base", -half, 0.0, half, 0.0, (0.0, 1.0), False),
+             Segment("left", -half, 0.0, -half, (rows + 2) * s, (1.0, 0.0), False),
+             Segment("right", half, 0.0, half, (rows + 2) * s, (-1.0, 0.0), False)]
+    m = sphere_mass_kg(2 * radius_m, density_kg_m3)
+    p = {"x_m": x, "z_m": z, "vx_m_s": np.zeros(n), "vz_m_s": np.zeros(n),
+         "omega_y_rad_s": np.zeros(n), "radius_m": np.full(n, radius_m),
+         "mass_kg": np.full(n, m)}
+    return p, walls
+
+
+def scaling_row(n, warmup_steps, steps, scene):
+    """ns/particle-step of the settling block (time-stepping only, after warmup steps)."""
+    p, walls = settling_block(n)
+    dt = scene["numerics"]["dt_s"]
+    args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)
+    clip = scene["contact"]["clip_attractive_normal"]
+    if warmup_steps:
+        out = run_particles(p, *args, warmup_steps * dt, warmup_steps * dt,
+                            clip_attractive_normal=clip)
+        for k in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
+            p[k] = out[k][-1]
+    c0 = time.process_time()
+    out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip)
+    cpu = time.process_time() - c0
+    return {"case": f"block N={n}", "engine": "ours", "n_particles": n,
+            "simulated_time_s": steps * dt, "steps": out["steps"],
+            "wall_time_s": out["wall_time_s"], "cpu_time_s": cpu,
+            "ns_per_particle_step": out["wall_time_s"] * 1e9 / (out["steps"] * n),
+            "ratio_liggghts_over_ours": None,
+            "note": f"after {warmup_steps} untimed steps; cpu_time_s includes setup"}
+
+
+def print_table(rows):
+    head = f"{'case':<16}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'wall [s]':>10}" \
+           f"{'ns/p-step':>11}{'ratio':>8}  note"
+    print(head)
+    print("-" * len(head))
+    for r in rows:
+        ratio = f"{r['ratio_liggghts_over_ours']:.1f}" if r["ratio_liggghts_over_ours"] else ""
+        print(f"{r['case']:<16}{r['engine']:<10}{r['n_particles']:>8}"
+              f"{r['simulated_time_s']:>11.4g}{r['steps']:>10}{r['wall_time_s']:>10.2f}"
+              f"{r['ns_per_particle_step']:>11.1f}{ratio:>8}  {r['note']}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", choices=["piles", "scaling"], help="run one part only")
+    ap.add_argument("--liggghts", action="store_true",
+                    help="also run LIGGGHTS serially on the same piles and print the ratio")
+    ap.add_argument("--smoke-time", type=float, default=0.31,
+                    help="simulated seconds of smoke_mono (0: to its end)")
+    ap.add_argument("--paper-time", type=float, default=0.3,
+                    help="simulated seconds of paper_mono")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 100000])
+    ap.add_argument("--steps", type=int, nargs="+", default=[20000, 4000, 2000],
+                    help="timed steps per size (last value repeats)")
+    ap.add_argument("--warmup-steps", type=int, default=2000)
+    ap.add_argument("--out", default=str(ROOT / "results/bench/speed.csv"))
+    args = ap.parse_args(argv)
+
+    adapter.warm_up()             # load the compiled kernels before anything is timed
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="stressdip-bench-") as work:
+        if args.only in (None, "piles"):
+            for name, t in (("smoke_mono", args.smoke_time), ("paper_mono", args.paper_time)):
+                rows += pile_rows(name, t, args.liggghts, work)
+                print_table(rows[-2:] if args.liggghts else rows[-1:])
+        if args.only in (None, "scaling"):
+            scene = load_scene(SCENES["smoke_mono"])
+            for k, n in enumerate(args.sizes):
+                steps = args.steps[min(k, len(args.steps) - 1)]
+                rows.append(scaling_row(n, args.warmup_steps, steps, scene))
+                print_table(rows[-1:])
+    print()
+    print_table(rows)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with out.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        w.writerows(rows)
+    print(f"\nwritten {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
