@@ -130,3 +130,15 @@ def test_settled_column_presses_with_its_weight(engine_runs):
     s, r, _ = runs["column"]
     err, ref, meas = errors(s, r)
     assert err["base_force_N"] < 1e-4, f"{name}: {meas['base_force_N']} vs {ref['base_force_N']}"
+
+
+def test_yade_builds_the_scenarios_contact_values(engine_runs):
+    """YADE combines per-material values; the combination must give the scenario's values."""
+    name, runs = engine_runs
+    if name != "yade":
+        pytest.skip("YADE only")
+    from validation.runners.yade import pair_value_mismatch
+    for label in ("pair clipped", "wall clipped", "column"):
+        s, r, _ = runs[label]
+        assert r["pair_values"], f"{label}: no contact found"
+        assert pair_value_mismatch(s, r["pair_values"]) is None

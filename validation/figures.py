@@ -172,7 +172,7 @@ def panel_rolling(ax, trajectories, by_name):
                     label=LABEL[e] if first else None, **STYLE[e])
     ax.set_xlabel("time / analytic time to rolling [-]")
     ax.set_ylabel("v_x / v_0 [-]")
-    ax.set_title("(f) case 5: sliding to rolling (5/7 sphere, 2/3 disc; both laws)")
+    ax.set_title("(f) case 5: sliding to rolling (both laws)")
     ax.legend(fontsize=7)
 
 

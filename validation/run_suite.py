@@ -120,8 +120,12 @@ def run_engine(name, scenarios, refs, log):
                 rows += scenario_rows(s, name, version, refs[s.name], status="failed",
                                       note=r["error"][-500:])
                 continue
+            note = ""
+            if name == "yade":
+                bad = mod.pair_value_mismatch(s, r.get("pair_values"))
+                note = f"YADE built other contact values: {bad}" if bad else ""
             try:
-                rows += scenario_rows(s, name, version, refs[s.name], result=r)
+                rows += scenario_rows(s, name, version, refs[s.name], result=r, note=note)
             except (ValueError, KeyError) as exc:
                 rows += scenario_rows(s, name, version, refs[s.name], status="failed",
                                       note=f"reading failed: {exc}")

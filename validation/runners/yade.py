@@ -133,5 +133,22 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
     return out
 
 
+PAIR_VALUE_RTOL = 1e-9
+
+
+def pair_value_mismatch(scenario, pair_values):
+    """Where the contact parameters YADE built (found on its interactions) differ from the
+    scenario's, as a message; None when they agree (or no contact formed)."""
+    bad = []
+    for kind, found in (pair_values or {}).items():
+        want = scenario.contact[kind]
+        for name, (lo, hi) in found.items():
+            w = want[name]
+            for v in (lo, hi):
+                if abs(v - w) > PAIR_VALUE_RTOL * max(abs(w), 1e-300):
+                    bad.append(f"{kind}.{name}: YADE {v:.12g}, scenario {w:.12g}")
+    return "; ".join(sorted(set(bad))) or None
+
+
 def run_batch(scenarios):
     return run_inputs([run_input(s.name, **s.run_kwargs()) for s in scenarios])
