@@ -8,6 +8,7 @@ import pytest
 from decks.yade.adapter import yade_materials
 from geometry.pile import Segment
 from scene.derived import contact_time_s
+from scene.load import load_scene
 from validation import analytic as A
 from validation import cases as C
 from validation import measure as M
@@ -29,21 +30,30 @@ def test_suite_names_are_unique_and_cover_every_case(full_suite):
 
 
 def test_values_come_from_the_pile_preset(full_suite):
+    base = load_scene(C.BASE_SCENE)
     mat = C.base_material()
-    assert mat.diameter_m == 1.4e-3 and mat.pp["kn_N_m"] == 1471.47
+    assert mat.diameter_m == base["particles"]["diameter"]["value_m"]
+    assert mat.pile_pw == base["contact"]["particle_wall"]
+    assert mat.pile_clip == base["contact"]["clip_attractive_normal"]
+    kn = {base["contact"][k]["kn_N_m"] for k in ("particle_particle", "particle_wall")}
     for s in full_suite:
         assert s.particles["mass_kg"][0] == pytest.approx(mat.mass_kg)
         for law in s.contact.values():
-            assert law["kn_N_m"] == 1471.47
+            assert law["kn_N_m"] in kn
+    # the moderate law differs from the preset only in its dashpots
+    for k in ("kn_N_m", "kt_N_m", "friction"):
+        assert mat.pw[k] == mat.pile_pw[k]
+    assert A.clipped_restitution_coefficient(mat.pw["kn_N_m"], mat.pw["cn_kg_s"], mat.mass_kg) \
+        == pytest.approx(C.MODERATE_RESTITUTION)
 
 
 def test_dt_is_the_stated_fraction_of_the_contact_time(full_suite):
     mat = C.base_material()
     s = C.normal_impact("pair", mat, True, restitution=0.5)
-    assert s.tc_s == pytest.approx(contact_time_s(1471.47, mat.mass_kg / 2))
+    assert s.tc_s == pytest.approx(contact_time_s(mat.pp["kn_N_m"], mat.mass_kg / 2))
     assert s.dt_s == pytest.approx(s.tc_s / 50)
     w = C.normal_impact("wall", mat, True, restitution=0.5)
-    assert w.tc_s == pytest.approx(contact_time_s(1471.47, mat.mass_kg))
+    assert w.tc_s == pytest.approx(contact_time_s(mat.pw["kn_N_m"], mat.mass_kg))
     paper = [s for s in full_suite if s.variant.startswith("paper overdamped")
              and s.dt_fraction < 0.01]
     assert len(paper) == 4 and {s.dt_s for s in paper} == {mat.paper_dt_s}

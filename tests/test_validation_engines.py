@@ -84,9 +84,14 @@ def test_cases_1_2_5_within_one_percent_at_tc_over_50(engine_runs, label):
     s, r, refusal = runs[label]
     assert s.dt_fraction == pytest.approx(1 / 50) or "pile law" in label
     if refusal:
-        # the conventions an engine lacks, and only those
+        # the conventions an engine lacks, and only those: YADE's are its pile adapter's
         if name == "yade":
-            assert not s.clip and "clips" in refusal
+            from decks.yade.adapter import check
+            from scene.load import SceneError
+            from validation.runners.yade import scene_like
+            with pytest.raises(SceneError):
+                check(scene_like(s.contact, s.clip, s.inertia, 2500.0))
+            assert s.clip is False or "series" in refusal
         elif name == "liggghts":
             assert s.inertia == "disc" and "sphere inertia only" in refusal
         else:
