@@ -1,13 +1,22 @@
 rule verification_suite:
-    """Every engine against the closed-form contact cases: table and figure."""
+    """Every engine against the closed-form contact cases: tables and figure (validation/)."""
     input:
-        sources=SHARED_SOURCES + sorted(str(p) for p in Path("validation").glob("*.py")),
+        sources=SHARED_SOURCES
+        + sorted(str(p) for p in Path("validation").rglob("*.py"))
+        + sorted(str(p) for p in Path("decks").glob("*/verify/*")),
+        engines=ENGINE_SOURCES["ours"] + ENGINE_SOURCES["liggghts"] + ENGINE_SOURCES["yade"],
+        scenes=["config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"],
     output:
         table="results/validation/verification.csv",
+        summary="results/validation/summary.csv",
+        markdown="results/validation/verification.md",
         png="results/validation/verification.png",
+        pdf="results/validation/verification.pdf",
+    params:
+        out="results/validation",
     log:
         "logs/validation/suite.log",
     benchmark:
         "results/benchmarks/validation/suite.tsv"
     shell:
-        "python -m validation.run_suite --out results/validation > {log} 2>&1"
+        "python -m validation.run_suite --out {params.out} > {log} 2>&1"
