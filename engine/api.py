@@ -13,7 +13,11 @@ contact    a scene's contact dict: {particle_particle: {kn_N_m, kt_N_m, cn_kg_s,
 inertia    "sphere" (I = 2/5 m r^2) or "disc" (I = 1/2 m r^2)
 gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 
-Returns a dict of arrays recorded at t = 0 and every record_interval_s up to t_end_s:
+Optional: max_overlap_fraction (blow-up limit, default 0.3 of the smaller radius), skin_m
+(Verlet skin, default 0.2 largest diameters).
+
+Runs round(t_end_s / dt_s) steps and returns a dict of arrays recorded at t = 0, every
+round(record_interval_s / dt_s) steps and at the last step:
   t_s (n_rec,); x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s (n_rec, N);
   wall_fn_N (n_rec, N): normal force of each particle on the walls (sum over walls) of the
       force evaluation of the recorded step;
@@ -123,19 +127,26 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
                                                            record_interval_s)):
         if not (math.isfinite(v) and v > 0):
             raise InputError(f"{name} must be a positive number, got {v!r}")
+    for w in walls:
+        if not all(hasattr(w, a) for a in ("name", "x0_m", "z0_m", "x1_m", "z1_m")):
+            raise InputError(f"walls must be geometry.pile.Segment objects, got {w!r}")
+    if skin_m is not None and not (math.isfinite(skin_m) and skin_m > 0):
+        raise InputError(f"skin_m must be a positive number, got {skin_m!r}")
+    if not 0 < max_overlap_fraction <= 1:
+        raise InputError(f"max_overlap_fraction must be in (0, 1], got {max_overlap_fraction!r}")
     pp, pw = contact_laws(contact)
     check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, pp, pw, n > 1, len(walls) > 0))
     rec_every = max(1, int(round(record_interval_s / dt_s)))
     n_steps = int(round(t_end_s / dt_s))
     ids = np.asarray(particles.get("id", np.arange(1, n + 1)), dtype=np.int64)
+    if ids.shape != (n,) or len(np.unique(ids)) != n:
+        raise InputError(f"particles.id must be {n} unique integers")
 
     sysm = System(arrays["x_m"], arrays["z_m"], arrays["vx_m_s"], arrays["vz_m_s"],
                   arrays["omega_y_rad_s"], arrays["radius_m"], arrays["mass_kg"], ids,
                   INERTIA_FACTOR[inertia], walls, WallSchedule.static(len(walls)), pp, pw,
                   clip_attractive_normal, gravity_vector(gravity_m_s2), dt_s, skin_m=skin_m,
                   max_overlap_fraction=max_overlap_fraction)
-    if len(np.unique(ids)) != n:
-        raise InputError("particles.id values must be unique")
     records = {k: [] for k in ("t_s", "x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s",
                                "wall_fn_N", "wall_force_N", "overlap_max_m")}
 

@@ -440,7 +440,7 @@ def wall_candidate_list(n, wall_mask, n_walls):
                 cand[m, 0] = i
                 cand[m, 1] = k
                 m += 1
-    return cand, count, np.empty(cap, np.int64), np.empty((cap, 3), np.float64)
+    return cand, count, np.empty(cap, np.uint32), np.empty((cap, 3), np.float64)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -499,7 +499,7 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             pair_i, pair_j, pair_h, n_pairs = build_pair_list(
                 n, P, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs, pair_i.shape[0])
             if touch_k.shape[0] < pair_i.shape[0]:
-                touch_k = np.empty(pair_i.shape[0], np.int64)
+                touch_k = np.empty(pair_i.shape[0], np.uint32)
                 touch_inv = np.empty(pair_i.shape[0], np.float64)
             build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f)
             cand, n_cand, wall_touch, wall_geom = wall_candidate_list(n, wall_mask, n_walls)

@@ -173,7 +173,7 @@ class System:
     def _scratch(self):
         """Scratch of the touching-pair pass, as long as the pair list."""
         cap = max(len(self.pair_i), 1)
-        self.touch_k = np.empty(cap, np.int64)
+        self.touch_k = np.empty(cap, np.uint32)
         self.touch_inv = np.empty(cap)
 
     def _wall_list(self):
