@@ -126,8 +126,8 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
         excess = delta - overlap_limit_fraction * min(ri, rj)
-        if excess > worst:
-            worst = excess
+        if not excess <= worst:             # deeper, or NaN (coincident centres)
+            worst = excess if excess > worst else math.inf
             worst_k = k
         ci = ri - 0.5 * delta
         cj = rj - 0.5 * delta
@@ -228,7 +228,7 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
         ez = dz * inv
         delta = ri - (dx * dx + dz * dz) * inv
         overlap_max = max(overlap_max, delta)
-        if delta > overlap_limit_fraction * ri:
+        if not delta <= overlap_limit_fraction * ri:        # deeper, or NaN
             fail[0] = FAIL_OVERLAP
             fail[1] = i
             fail[2] = -1 - k

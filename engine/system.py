@@ -182,8 +182,9 @@ class System:
 
     def kinetic_energy_each(self):
         P = self.P
-        return 0.5 * self.mass * (P[:, K.VX] ** 2 + P[:, K.VZ] ** 2) + \
-            0.5 * P[:, K.W] ** 2 / P[:, K.INV_I]
+        with np.errstate(over="ignore", invalid="ignore"):   # a blow-up is reported, not warned
+            return 0.5 * self.mass * (P[:, K.VX] ** 2 + P[:, K.VZ] ** 2) + \
+                0.5 * P[:, K.W] ** 2 / P[:, K.INV_I]
 
     def kinetic_energy(self):
         return float(np.sum(self.kinetic_energy_each()))

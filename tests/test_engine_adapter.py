@@ -107,3 +107,17 @@ def test_check_refuses_what_it_cannot_run():
     with pytest.raises(SceneError, match="neighbor_skin_m"):
         adapter.check(scene)
     adapter.check(load_scene(SMOKE))
+
+
+def test_clogged_funnel_is_a_failed_run(tmp_path):
+    """An outlet narrower than a particle and a funnel that does not rise: the particles come
+    to rest in the funnel, the run fails 'clogged' at the first check."""
+    scene = load_scene(SMOKE, {"particles.count": 30, "construction.funnel_rise_speed_m_s": 0.0,
+                               "geometry.funnel_outlet_width_m": 1.0e-3,
+                               "end.min_time_s": 0.1, "end.max_time_s": 1.0})
+    with pytest.raises(EngineFailure):
+        launch("ours", scene, tmp_path / "c", quiet=True)
+    info = read_run_info(tmp_path / "c")
+    assert info["status"] == "failed" and info["reason"] == "clogged"
+    assert info["diagnostics"]["n_in_funnel"] == 30
+    assert info["steps"] == round(0.1 / scene["numerics"]["dt_s"])

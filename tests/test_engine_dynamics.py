@@ -218,3 +218,22 @@ def test_bad_input_is_refused():
     with pytest.raises(InputError, match="particle_wall.friction"):
         bad = {"particle_particle": law(), "particle_wall": dict(law(), friction=-1.0)}
         run_particles(one(z=0.01), [BASE], bad, "sphere", G, 1e-6, 1e-5, 1e-5)
+
+
+def test_coincident_particles_are_refused_at_setup():
+    contact = {"particle_particle": law(), "particle_wall": law()}
+    p = dict(x_m=[0.0, 0.0], z_m=[0.01, 0.01], vx_m_s=[0.0, 0.0], vz_m_s=[0.0, 0.0],
+             omega_y_rad_s=[0.0, 0.0], radius_m=[RADIUS_M] * 2, mass_kg=[MASS_KG] * 2)
+    with pytest.raises(EngineFailure) as info:
+        run_particles(p, [BASE], contact, "sphere", G, 1e-6, 1e-4, 1e-4)
+    d = info.value.diagnostics
+    assert d["kind"] == "overlap" and d["step"] == 0 and sorted(d["particle_ids"]) == [1, 2]
+
+
+def test_non_finite_state_stops_the_run():
+    contact = {"particle_particle": law(), "particle_wall": law()}
+    p = one(z=0.01, vx=1e200)
+    with pytest.raises(EngineFailure) as info:
+        run_particles(p, [BASE], contact, "sphere", G, 1e-6, 1e-4, 1e-4)
+    d = info.value.diagnostics
+    assert d["kind"] == "nan" and d["particle_ids"] == [1]
