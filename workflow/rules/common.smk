@@ -33,4 +33,9 @@ def seed_runs(engine, name):
 
 
 def figure_targets():
-    return expand("results/figures/{engine}/{fig}.png", engine=ENGINE, fig=list(config["figures"]))
+    targets = expand("results/figures/{engine}/{fig}.png", engine=ENGINE, fig=list(config["figures"]))
+    if "fig8_apex_vs_height" in config["figures"]:
+        targets.append(f"results/{ENGINE}/paper_comparison.md")
+    if config.get("compare_engines"):
+        targets += expand("results/figures/engines/{variant}.png", variant=list(config["variants"]))
+    return targets

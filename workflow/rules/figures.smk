@@ -108,3 +108,44 @@ rule figure_of_one_run:
         "results/benchmarks/figures/{engine}/{fig}.tsv"
     shell:
         "python -m postprocess.figures {params.command} {input.run} --out-stem {params.stem} > {log} 2>&1"
+
+
+rule figure_engines:
+    """One variant on several engines: mean profiles with bands, and their metrics side by side."""
+    input:
+        profiles=lambda w: [f"results/tables/{e}/{w.variant}/profile.csv" for e in config["compare_engines"]],
+        summaries=lambda w: [f"results/tables/{e}/{w.variant}/summary.csv" for e in config["compare_engines"]],
+    output:
+        png="results/figures/engines/{variant}.png",
+        pdf="results/figures/engines/{variant}.pdf",
+        table="results/figures/engines/{variant}.csv",
+    params:
+        profiles=lambda w, input: " ".join(shlex.quote(f"{e}={p}") for e, p in zip(config["compare_engines"], input.profiles)),
+        summaries=lambda w, input: " ".join(shlex.quote(f"{e}={p}") for e, p in zip(config["compare_engines"], input.summaries)),
+        stem=lambda w: f"results/figures/engines/{w.variant}",
+    log:
+        "logs/figures/engines/{variant}.log",
+    benchmark:
+        "results/benchmarks/figures/engines/{variant}.tsv"
+    shell:
+        "(python -m postprocess.figures profile --profile {params.profiles} --layout overlay "
+        "--title {wildcards.variant:q} --out-stem {params.stem} && "
+        "python workflow/scripts/figure_table.py --out {output.table} {params.summaries}) > {log} 2>&1"
+
+
+rule paper_comparison:
+    """The paper's statements next to ours (heights, angle, dip, Fig. 8 trend, rain control)."""
+    input:
+        summaries=lambda w: [f"results/tables/{w.engine}/{v}/summary.csv" for v in config["variants"]
+                             if v.startswith(("mono_h", "multi_h"))],
+        fits="results/figures/{engine}/fig8_apex_vs_height_fits.csv",
+    output:
+        csv="results/{engine}/paper_comparison.csv",
+        md="results/{engine}/paper_comparison.md",
+    log:
+        "logs/paper_comparison/{engine}.log",
+    benchmark:
+        "results/benchmarks/paper_comparison/{engine}.tsv"
+    shell:
+        "python -m postprocess.compare_paper --tables results/tables/{wildcards.engine} "
+        "--fits {input.fits} --out-csv {output.csv} --out-md {output.md} > {log} 2>&1"
