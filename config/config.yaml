@@ -6,26 +6,29 @@ seeds: [1, 2, 3, 4, 5]
 # profile bins, in metres (one mono particle diameter)
 bin_width_m: 1.4e-3
 
+# Timestep of the study: 0.69 of the wall-dashpot stability bound (mono 1.0e-6 s of 1.44e-6 s,
+# multi 0.9e-6 s of 1.29e-6 s) instead of the paper's 0.37, which halves the cost; the presets keep
+# the paper's dt.  What this choice costs in accuracy is measured by the speed_error target.
 # Variants: a scene preset plus dotted overrides (see `python -m scene.load --help`).
 # Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
 # (NOTES.md); the measured heights are in results/tables.
 variants:
-  mono_h13: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 244}}
-  mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418}}
-  mono_h20: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 578}}
-  mono_h27: {scene: config/scenes/paper_mono.yaml, set: {}}
-  multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282}}
-  multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453}}
-  multi_h23: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 664}}
-  multi_h29: {scene: config/scenes/paper_multi.yaml, set: {}}
+  mono_h13: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
+  mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
+  mono_h20: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
+  mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
+  multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
+  multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}
+  multi_h23: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 664, numerics.dt_s: 0.9e-6}}
+  multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
   # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
-  multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain}}
+  multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, numerics.dt_s: 0.9e-6}}
   # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
   multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
                         contact.particle_wall.cn_kg_s: 0.0313272,
                         numerics.dt_s: 2.2e-6}}
-  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: true}}
+  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: true, numerics.dt_s: 0.9e-6}}
 
 # Figures: each names the variants it draws.
 figures:

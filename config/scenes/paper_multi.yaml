@@ -38,7 +38,9 @@ construction:
   rain_height_m: 0.04
   rain_spacing_diameters: 1.5
 end:
-  kinetic_energy_per_particle_J: 1.0e-12
+  # spheres rolling on the flat base hold ~2.7e-12 J per particle for seconds (our engine,
+  # paper_mono seed 1: plateau from 2.4 s to 7.2 s), so the heap is at rest well before 1e-12
+  kinetic_energy_per_particle_J: 1.0e-11
   min_time_s: 0.5
   max_time_s: 8.0
   check_interval_s: 0.01
