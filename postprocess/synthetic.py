@@ -28,7 +28,7 @@ from scene.load import load_scene
 from scene.protocol import outlet_height_m
 
 ROOT = Path(__file__).resolve().parent.parent
-BASE_SCENE = ROOT / "config" / "scenes" / "smoke_mono.yaml"
+BASE_SCENE = ROOT / "config" / "scenes" / "crosscheck_mono.yaml"
 LATTICE_ANGLE_RAD = math.radians(30.0)   # lattice bonds to the row below, from the vertical
 SNAPSHOT_SPACING_S = 0.1
 

@@ -23,7 +23,7 @@ from scene.load import SceneError, load_scene
 from scene.protocol import LOST_BELOW_Z_M
 from tests.conftest import ROOT, require_binary
 
-SMOKE = ROOT / "config" / "scenes" / "smoke_mono.yaml"
+SMOKE = ROOT / "config" / "scenes" / "crosscheck_mono.yaml"
 PROBES = ROOT / "decks" / "liggghts" / "probes"
 
 # A pile of 40 that reaches the end criterion in 0.7 s of simulated time.  Mono spheres that
@@ -80,13 +80,14 @@ def test_rendered_vars_are_exactly_the_scene_numbers(tmp_path):
     }
     for name, value in expected.items():
         assert float(v[name]) == value, name
-    assert v["limit_force"] == "on"
+    assert v["limit_force"] == ("on" if scene["contact"]["clip_attractive_normal"] else "off")
     assert v["snapshots"] == "1"
-    unclipped = load_scene(SMOKE, {"contact.clip_attractive_normal": False,
+    for clip, flag in ((False, "off"), (True, "on")):
+        other = load_scene(SMOKE, {"contact.clip_attractive_normal": clip,
                                    "numerics.snapshots": False})
-    render.render(unclipped, 1, tmp_path / "unclipped")
-    v2 = read_vars(tmp_path / "unclipped" / "vars.liggghts")
-    assert (v2["limit_force"], v2["snapshots"]) == ("off", "0")
+        render.render(other, 1, tmp_path / flag)
+        v2 = read_vars(tmp_path / flag / "vars.liggghts")
+        assert (v2["limit_force"], v2["snapshots"]) == (flag, "0")
 
 
 def test_particles_data_holds_the_initial_particles(tmp_path):

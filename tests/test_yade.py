@@ -23,7 +23,7 @@ from rundir.launch import launch
 from scene.load import load_scene
 from scene.protocol import in_funnel_mask
 
-SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
+SMOKE = ROOT / "config/scenes/crosscheck_mono.yaml"
 SMALL_PILE = {"particles.count": 40,
               "contact.particle_particle.cn_kg_s": 0.4, "contact.particle_wall.cn_kg_s": 0.7,
               "contact.particle_particle.ct_kg_s": 0.1, "contact.particle_wall.ct_kg_s": 0.15,

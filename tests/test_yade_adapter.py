@@ -13,7 +13,7 @@ from geometry.pile import initial_particles, wall_segments
 from rundir.contract import RunDirError, read_run, write_run
 from scene.load import SceneError, load_scene
 
-SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
+SMOKE = ROOT / "config/scenes/crosscheck_mono.yaml"
 PAPER = ROOT / "config/scenes/paper_mono.yaml"
 
 
@@ -53,9 +53,15 @@ def test_materials_combine_to_the_scene_pair_values():
                                                          rel=1e-14)
 
 
+def test_check_refuses_the_unclipped_paper_law():
+    with pytest.raises(SceneError, match=r"contact\.clip_attractive_normal"):
+        check(load_scene(PAPER))
+
+
 def test_check_refuses_the_printed_paper_damping():
     # the paper's wall dashpot is 5x the pair dashpot: beyond YADE's series rule (2x at most)
-    scene = load_scene(PAPER)
+    # (clipped here, so that the dashpot, not the clip, is what YADE refuses)
+    scene = load_scene(PAPER, {"contact.clip_attractive_normal": True})
     with pytest.raises(SceneError, match=r"contact\.particle_wall\.cn_kg_s"):
         check(scene)
 
