@@ -22,7 +22,7 @@ import pandas as pd
 
 from decks.liggghts.render import DECK_PATH, MESH_ORDER, deck_sha256, render
 from rundir.contract import EngineFailure, write_run
-from scene.load import SceneError
+from scene.load import SceneError, validate
 
 BINARY = "liggghts"
 MPI_RANKS_ENV = "STRESSDIP_MPI_RANKS"
@@ -37,6 +37,9 @@ REASONS = {"did_not_settle": "did not settle", "clogged": "clogged",
 
 def check(scene):
     """Raise SceneError for what pile.liggghts cannot run, before any work."""
+    # the scene's own checks first (dt against the stability bound above all): LIGGGHTS runs a
+    # dt above it to the end without a word (validation/hard_cases, "dt at the bound")
+    validate(scene)
     if scene["particles"]["inertia"] != "sphere":
         raise SceneError(
             "scene field particles.inertia: LIGGGHTS can only give sphere inertia here "

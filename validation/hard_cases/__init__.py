@@ -1,0 +1,1 @@
+"""Numerical stability on hard cases (README.md here; command: python -m validation.hard_cases)."""

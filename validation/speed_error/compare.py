@@ -1,0 +1,120 @@
+"""Errors of an ensemble against the reference ensemble, each with its statistical noise floor.
+
+Quantities (postprocess conventions; one row per run from postprocess.metrics):
+  profile_rms        RMS over the reference pile's footprint window of the difference of the two
+                     apex-aligned mean base profiles (force_N per bin), divided by the peak of the
+                     reference mean profile in that window.  Window: bins whose centre is within
+                     half the reference's mean footprint width of the apex (rolled-out particles
+                     far out on the base are left out).
+  apex_force_N, apex_force_smoothed_N (the apex bin alone, and the mean of the 5 bins around
+                     it), dip_ratio_mean_smoothed, height_m, angle_of_repose_deg
+                     relative difference of the ensemble means, (mean - mean_ref) / |mean_ref|.
+Noise floor: the 95 % CI half width of the difference of two independent ensemble means (Welch:
+t(0.975, nu) sqrt(s1^2/n1 + s2^2/n2), nu by Welch-Satterthwaite), in the same units as the
+error: divided by |mean_ref| for the scalars; for the profile the RMS over the window of the
+per-bin half widths, divided by the same peak.  An error below its noise floor is "below
+noise": the ensembles cannot tell the setting from the reference.
+"""
+import numpy as np
+import pandas as pd
+from scipy import stats
+from scipy.spatial import cKDTree
+
+from postprocess.ensemble import mean_profile
+from postprocess.metrics import pile_metrics
+from postprocess.profile import base_profile
+from rundir.contract import read_run
+
+SCALARS = ("apex_force_N", "apex_force_smoothed_N", "dip_ratio_mean_smoothed", "height_m",
+           "angle_of_repose_deg")
+QUANTITIES = ("profile_rms",) + SCALARS
+LABELS = {
+    "profile_rms": "mean base profile (RMS / peak)",
+    "apex_force_N": "apex force (apex bin)",
+    "apex_force_smoothed_N": "apex force (5 bins)",
+    "dip_ratio_mean_smoothed": "dip ratio (smoothed)",
+    "height_m": "pile height",
+    "angle_of_repose_deg": "angle of repose",
+}
+
+
+def welch_half_width(sd1, n1, sd2, n2, level=0.95):
+    """Half width of the CI of the difference of two means with unequal variances."""
+    v1, v2 = sd1 ** 2 / n1, sd2 ** 2 / n2
+    se2 = v1 + v2
+    if not (n1 >= 2 and n2 >= 2) or not np.isfinite(se2):
+        return np.nan
+    if se2 == 0:
+        return 0.0
+    nu = se2 ** 2 / (v1 ** 2 / (n1 - 1) + v2 ** 2 / (n2 - 1))
+    return float(stats.t.ppf(0.5 + level / 2, nu) * np.sqrt(se2))
+
+
+def max_overlap_fraction(run):
+    """Deepest overlap of the final state (pairs and base), as a fraction of the mean diameter."""
+    p = run["particles"]
+    xz = p[["x_m", "z_m"]].to_numpy()
+    r = p["radius_m"].to_numpy()
+    pairs = cKDTree(xz).query_pairs(2.0 * r.max(), output_type="ndarray")
+    deepest = 0.0
+    if len(pairs):
+        i, j = pairs[:, 0], pairs[:, 1]
+        gap = np.hypot(*(xz[i] - xz[j]).T) - (r[i] + r[j])
+        deepest = max(deepest, float(-gap.min()))
+    base = r - p["z_m"].to_numpy()          # the base is z = 0
+    on = np.abs(p["x_m"].to_numpy()) <= 0.5 * run["scene"]["geometry"]["base_length_m"]
+    if on.any():
+        deepest = max(deepest, float(base[on].max()))
+    return max(deepest, 0.0) / (2.0 * float(r.mean()))
+
+
+class Ensemble:
+    """The ok runs of one setting and engine: per-run metrics, profiles, costs."""
+
+    def __init__(self, run_dirs, bin_width_m):
+        self.runs = [read_run(d) for d in run_dirs]
+        self.w = bin_width_m
+        self.metrics = pd.DataFrame([pile_metrics(r, bin_width_m) for r in self.runs])
+        self.metrics["max_overlap_fraction_d"] = [max_overlap_fraction(r) for r in self.runs]
+        self.profile = mean_profile([base_profile(r, bin_width_m) for r in self.runs],
+                                    bin_width_m)
+
+    def __len__(self):
+        return len(self.runs)
+
+
+def profile_error(ens, ref):
+    """(error, noise floor) of the mean profile (module docstring)."""
+    half = 0.5 * float(ref.metrics["footprint_width_m"].mean())
+    cols = ["bin", "force_N_mean", "force_N_sd", "n_runs"]
+    both = ref.profile[cols].merge(ens.profile[cols], on="bin", suffixes=("_ref", ""))
+    both = both[np.abs(both["bin"] * ref.w) <= half]
+    peak = float(both["force_N_mean_ref"].max())
+    diff = both["force_N_mean"] - both["force_N_mean_ref"]
+    half_widths = [welch_half_width(a, na, b, nb) for a, na, b, nb in zip(
+        both["force_N_sd_ref"], both["n_runs_ref"], both["force_N_sd"], both["n_runs"])]
+    err = float(np.sqrt(np.mean(diff ** 2))) / peak
+    noise = float(np.sqrt(np.nanmean(np.square(half_widths)))) / peak
+    return err, noise, float(diff.mean() / peak)
+
+
+def scalar_error(ens, ref, name):
+    """(|relative difference|, relative noise floor, signed relative difference)."""
+    a = ref.metrics[name].to_numpy(float)
+    b = ens.metrics[name].to_numpy(float)
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    if len(a) == 0 or len(b) == 0:
+        return np.nan, np.nan, np.nan
+    scale = abs(a.mean())
+    diff = (b.mean() - a.mean()) / scale
+    sd_a = a.std(ddof=1) if len(a) > 1 else np.nan
+    sd_b = b.std(ddof=1) if len(b) > 1 else np.nan
+    return abs(diff), welch_half_width(sd_a, len(a), sd_b, len(b)) / scale, diff
+
+
+def errors(ens, ref):
+    """{quantity: (error, noise floor, signed difference)} of ens against ref."""
+    out = {"profile_rms": profile_error(ens, ref)}
+    for q in SCALARS:
+        out[q] = scalar_error(ens, ref, q)
+    return out

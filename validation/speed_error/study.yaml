@@ -1,0 +1,49 @@
+# Speed against error on the smoke pile (validation/speed_error/README.md).
+#   python -m validation.speed_error study --out results/speed_error      # runs + table + figure
+# Every setting is the reference's knobs with the ones listed changed (settings.py names them).
+# Seeds: the reference has its own seeds (1-8); every other ensemble uses seeds 11-15, disjoint
+# from them, so the two ensembles are independent and the Welch CI of their difference is the
+# noise floor (with shared seeds the runs start from the same particles and would be
+# correlated).
+scene: config/scenes/smoke_mono.yaml
+reference: reference
+# profile bins [m]: one particle diameter
+bin_width_m: 1.4e-3
+seeds:
+  reference: [1, 2, 3, 4, 5, 6, 7, 8]
+  variant: [11, 12, 13, 14, 15]
+  # LIGGGHTS costs ~10x ours per particle-step: 2-3 seeds on a few settings only
+  liggghts: [11, 12]
+settings:
+  # the paper's dt (5.32462e-7 s = 0.36879 of the wall-dashpot bound 1.44381e-6 s), the paper's
+  # springs and dashpots, the engine's skin, the scene's end criterion (1e-10 J per particle;
+  # 1e-11 J is not reached in 8 s: seed 1 at dt 3.61e-7 s "did not settle")
+  reference:
+    group: reference
+    knobs: {dt_fraction: 0.36879}
+  dt_0.50: {group: dt, knobs: {dt_fraction: 0.50}}
+  dt_0.60: {group: dt, knobs: {dt_fraction: 0.60}}
+  dt_0.69: {group: dt, knobs: {dt_fraction: 0.69}}
+  dt_0.90: {group: dt, knobs: {dt_fraction: 0.90}}
+  # softer springs, damping ratios kept (cn ~ sqrt(kn)): the bound grows as 1/sqrt(scale), dt
+  # stays at the reference's fraction of it.  (Softer springs with the printed cn gain nothing:
+  # for zeta >> 1 the bound is 2 m_eff / cn, independent of kn.)
+  stiff_0.1: {group: stiffness, knobs: {stiffness_scale: 0.1}}
+  stiff_0.01: {group: stiffness, knobs: {stiffness_scale: 0.01}}
+  # a calibrated moderate dashpot (restitution 0.5, unclipped; the lead's damping-sensitivity
+  # variant): the bound becomes the tangential spring's, 37x larger
+  restitution_0.5: {group: damping, knobs: {damping: restitution, restitution: 0.5}}
+  # the skin changes no physics (only which pairs are checked): 2 seeds for its cost
+  skin_0.5d: {group: skin, knobs: {neighbor_skin_diameters: 0.5}, seeds: [11, 12]}
+  end_1e-9: {group: end, knobs: {ke_threshold_J: 1.0e-9}}
+  end_1e-8: {group: end, knobs: {ke_threshold_J: 1.0e-8}, liggghts: true}
+  # joint: the cheap knobs together.  dt_fraction is of the per-contact bound scene.load checks;
+  # a particle on the base under a dense packing has a smaller one, 0.70 of it for this law
+  # (validation/hard_cases, "dense packing"), so 0.9 is past it and 0.6 is below it.
+  joint_k0.01_dt0.9: {group: joint, knobs: {stiffness_scale: 0.01, dt_fraction: 0.9},
+                      liggghts: true}
+  joint_k0.1_dt0.9: {group: joint, knobs: {stiffness_scale: 0.1, dt_fraction: 0.9}}
+  joint_k0.01_dt0.6: {group: joint, knobs: {stiffness_scale: 0.01, dt_fraction: 0.6}}
+  # the end criterion and dt, the knobs that left the pile alone one at a time
+  joint_end1e-8_dt0.6: {group: joint, knobs: {ke_threshold_J: 1.0e-8, dt_fraction: 0.6},
+                        liggghts: true, liggghts_seeds: [11, 12, 13]}

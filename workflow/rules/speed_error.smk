@@ -1,0 +1,117 @@
+# Speed against error (validation/speed_error), hard cases (validation/hard_cases) and the
+# LIGGGHTS scaling bench (bench/scale_liggghts.py).  Targets:
+#   speed_error      results/speed_error/{speed_error.csv, speed_error.md, pareto.png, pareto.pdf}
+#   hard_cases       results/hard_cases/{hard_cases.csv, hard_cases.md, quiescent_energy.png, ...}
+#   scale_liggghts   results/bench/scale_liggghts.csv
+# The study (settings, seeds, engines) is validation/speed_error/study.yaml; each pile gets its
+# setting's knobs through params, so editing one setting reruns only its piles.
+import json
+import sys
+
+sys.path.insert(0, workflow.basedir)
+from validation.speed_error.study import load_study as _se_load, runs_of as _se_runs, \
+    knobs_of as _se_knobs
+
+SPEED_ERROR_STUDY = "validation/speed_error/study.yaml"
+_SE = _se_load(SPEED_ERROR_STUDY)
+SPEED_ERROR_SOURCES = sorted(str(p) for p in Path("validation/speed_error").glob("*.py"))
+HARD_CASE_SOURCES = sorted(str(p) for p in Path("validation/hard_cases").glob("*.py"))
+
+
+def speed_error_runs():
+    return [f"runs/speed_error/{name}/{engine}/seed{seed}"
+            for name in _SE["settings"] for engine, seed in _se_runs(_SE, name)]
+
+
+rule speed_error_run:
+    """One pile of the speed-against-error study (a failed pile is a result: exit 0, run.json
+    says why)."""
+    input:
+        scene=_SE["scene"],
+        engine_sources=lambda w: ENGINE_SOURCES[w.engine],
+        shared_sources=SHARED_SOURCES,
+        study_sources=SPEED_ERROR_SOURCES,
+    output:
+        directory("runs/speed_error/{setting}/{engine}/seed{seed}"),
+    params:
+        knobs=lambda w: json.dumps(_se_knobs(_SE, w.setting), sort_keys=True),
+        study=SPEED_ERROR_STUDY,
+    resources:
+        tasks=1,
+    log:
+        "logs/speed_error/{setting}/{engine}/seed{seed}.log",
+    benchmark:
+        "results/benchmarks/speed_error/{setting}/{engine}/seed{seed}.tsv"
+    wildcard_constraints:
+        setting=r"[^/]+",
+        engine="ours|liggghts",
+        seed=r"\d+",
+    shell:
+        "python -m validation.speed_error run --study {params.study} --setting {wildcards.setting} "
+        "--engine {wildcards.engine} --seed {wildcards.seed} --out {output} > {log} 2>&1"
+
+
+rule speed_error:
+    """Cost and error of every setting against the reference: table and Pareto figure."""
+    input:
+        runs=speed_error_runs(),
+        study=SPEED_ERROR_STUDY,
+        sources=SPEED_ERROR_SOURCES,
+    output:
+        table="results/speed_error/speed_error.csv",
+        markdown="results/speed_error/speed_error.md",
+        runs="results/speed_error/runs.csv",
+        png="results/speed_error/pareto.png",
+        pdf="results/speed_error/pareto.pdf",
+    params:
+        out="results/speed_error",
+        runs="runs/speed_error",
+    log:
+        "logs/speed_error/analyse.log",
+    benchmark:
+        "results/benchmarks/speed_error/analyse.tsv"
+    shell:
+        "python -m validation.speed_error analyse --study {input.study} --runs {params.runs} "
+        "--out {params.out} > {log} 2>&1"
+
+
+rule hard_cases:
+    """Numerical stability on hard cases: table (CSV, markdown) and figures."""
+    input:
+        sources=HARD_CASE_SOURCES + SPEED_ERROR_SOURCES + SHARED_SOURCES,
+        engines=ENGINE_SOURCES["ours"] + ENGINE_SOURCES["liggghts"],
+        scenes=["config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"],
+    output:
+        table="results/hard_cases/hard_cases.csv",
+        markdown="results/hard_cases/hard_cases.md",
+        quiescent="results/hard_cases/quiescent_energy.png",
+        overdamped="results/hard_cases/overdamped_wall.png",
+    params:
+        out="results/hard_cases",
+    log:
+        "logs/hard_cases/hard_cases.log",
+    benchmark:
+        "results/benchmarks/hard_cases/hard_cases.tsv"
+    shell:
+        "python -m validation.hard_cases --out {params.out} > {log} 2>&1"
+
+
+rule scale_liggghts:
+    """LIGGGHTS ns per particle-step against N, serial and MPI 1 and 2 ranks."""
+    input:
+        script="bench/scale_liggghts.py",
+        deck="bench/scale_box.liggghts",
+    output:
+        "results/bench/scale_liggghts.csv",
+    params:
+        sizes="1000 10000 100000",
+        steps=300,
+    resources:
+        tasks=2,
+    log:
+        "logs/bench/scale_liggghts.log",
+    benchmark:
+        "results/benchmarks/bench/scale_liggghts.tsv"
+    shell:
+        "python -m bench.scale_liggghts --sizes {params.sizes} --steps {params.steps} "
+        "--out {output} > {log} 2>&1"
