@@ -20,6 +20,7 @@ properties:
       properties:
         scene: {type: string}
         set: {type: object}
+        seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
   figures:
     type: object
     additionalProperties:

@@ -24,11 +24,12 @@ variants:
   # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
   multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, numerics.dt_s: 0.9e-6}}
   # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
-  multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
+  # (sensitivity variants: 3 seeds, to keep the default study within the hour)
+  multi_h29_e05: {scene: config/scenes/paper_multi.yaml, seeds: [1, 2, 3],
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
                         contact.particle_wall.cn_kg_s: 0.0313272,
                         numerics.dt_s: 2.2e-6}}
-  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: true, numerics.dt_s: 0.9e-6}}
+  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, seeds: [1, 2, 3], set: {contact.clip_attractive_normal: true, numerics.dt_s: 0.9e-6}}
 
 # Figures: each names the variants it draws.
 figures:

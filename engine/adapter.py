@@ -10,8 +10,8 @@ LIGGGHTS deck rounds them (round(time / dt)):
   - particles below protocol.LOST_BELOW_Z_M are removed (and counted) at every chunk
     boundary (at least every check and output interval);
   - checks at step round(min_time/dt) and every round(check_interval/dt) steps after it, up to
-    round(max_time/dt): mean kinetic energy per remaining particle below the threshold ends
-    the run (failed "clogged" if particles are still above the outlet); at max_time the run
+    round(max_time/dt): scene.protocol.heap_at_rest (no airborne particle, heap kinetic energy
+    per heap particle below the threshold; free rollers on a wall left out) ends the run (failed "clogged" if particles are still above the outlet); at max_time the run
     failed, "did not settle".
 Time series (and snapshots when numerics.snapshots) every round(output_interval/dt) steps from
 t = 0, and at the final step.  Final contact forces are evaluated at the final positions with
@@ -32,7 +32,8 @@ from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
-from scene.protocol import LOST_BELOW_Z_M, gate_open_time_s, outlet_height_m, in_funnel_mask
+from scene.protocol import (LOST_BELOW_Z_M, gate_open_time_s, heap_at_rest, in_funnel_mask,
+                            outlet_height_m)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -123,6 +124,16 @@ def base_contacts_frame(s):
     return pd.DataFrame({
         "particle_id": s.pid[touching], "x_m": x_c,
         "fn_N": f[touching, 2], "ft_N": -f[touching, 1], "radius_m": s.radius[touching]})
+
+
+def heap_rest(s, ke_limit_J):
+    """scene.protocol.heap_at_rest on the system's current contacts."""
+    i, j = s.pair_contacts()[:2]
+    has_pair = np.zeros(s.n, dtype=bool)
+    has_pair[i] = True
+    has_pair[j] = True
+    return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2, has_pair,
+                        (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
 
 
 def pair_contacts_frame(s):
@@ -227,7 +238,7 @@ def run(scene, out_dir, quiet=False):
             # the deck's order: at a check (and at max_time) settled first, then out of time
             if s.step == next_check or s.step >= n_max:
                 next_check += n_check
-                if s.kinetic_energy() / s.n < ke_limit and s.step >= n_min:
+                if heap_rest(s, ke_limit)[0] and s.step >= n_min:
                     status = "settled"
                 elif s.step >= n_max:
                     status = "did not settle"
@@ -241,8 +252,9 @@ def run(scene, out_dir, quiet=False):
     progress.done()
     record()
     if status == "did not settle":
-        fail("did not settle", kind="protocol",
-             ke_per_particle_J=s.kinetic_energy() / s.n, ke_limit_J=ke_limit)
+        _, ke_heap, airborne = heap_rest(s, ke_limit)
+        fail("did not settle", kind="protocol", heap_ke_per_particle_J=ke_heap,
+             n_airborne=airborne, ke_limit_J=ke_limit)
     if n_in_funnel() > 0:
         fail("clogged", kind="protocol", n_in_funnel=n_in_funnel(),
              particle_ids=[int(i) for i in s.pid[in_funnel_mask(scene, s.t, s.z)][:50]])

@@ -43,9 +43,16 @@ def test_tiny_pile_satisfies_the_contract(tiny_run):
     assert len(p) + info["n_lost"] == 60
     assert p["id"].is_unique and p["id"].between(1, 60).all()
     assert (p["z_m"] >= -0.01).all()
-    # the final state is settled
+    # the final state is settled: the heap at rest (scene.protocol.heap_at_rest; the rotational
+    # energy is left out here, so this bounds the translational part)
     ke = 0.5 * p["mass_kg"] * (p["vx_m_s"] ** 2 + p["vz_m_s"] ** 2)
-    assert ke.mean() < scene["end"]["kinetic_energy_per_particle_J"]
+    pc = run["pair_contacts"]
+    in_heap = p["id"].isin(pc["id_i"]) | p["id"].isin(pc["id_j"])
+    on_base = p["id"].isin(run["base_contacts"]["particle_id"])
+    assert (in_heap | on_base).all()
+    free = ~in_heap
+    heap_energy = ke[in_heap].sum() + (0.5 * p["mass_kg"] * p["vz_m_s"] ** 2)[free].sum()
+    assert heap_energy / in_heap.sum() < scene["end"]["kinetic_energy_per_particle_J"]
     ts = run["timeseries"]
     dt_out = scene["numerics"]["output_interval_s"]
     assert ts["t_s"].iloc[0] == 0.0

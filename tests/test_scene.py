@@ -114,3 +114,24 @@ def test_override_parsing_reads_numbers_without_a_dot():
     assert parse_override("contact.clip_attractive_normal=false") == (
         "contact.clip_attractive_normal", False)
     assert parse_override("construction.method=rain") == ("construction.method", "rain")
+
+
+def test_heap_at_rest_leaves_free_rollers_out_and_waits_for_airborne_particles():
+    from scene.protocol import heap_at_rest
+    ke = [1e-13, 1e-13, 5e-9, 0.0]
+    vke = [0.0, 0.0, 0.0, 0.0]
+    pair = [True, True, False, False]
+    on_base = [True, False, True, False]
+    # the roller (index 2) is ignored; index 3 is airborne: not at rest
+    assert heap_at_rest(ke, vke, pair, on_base, 1e-12) == (False, 1e-13, 1)
+    on_base[3] = True
+    assert heap_at_rest(ke, vke, pair, on_base, 1e-12) == (True, 1e-13, 0)
+    # a free particle bouncing on the base counts with its vertical energy
+    vke[2] = 3.8e-12
+    assert heap_at_rest(ke, vke, pair, on_base, 1e-12) == (False, pytest.approx(2e-12), 0)
+    # a heap moving faster than the threshold is not at rest
+    assert heap_at_rest([2e-12, 4e-12], [0, 0], [True, True], [True, True], 1e-12) == (
+        False, 3e-12, 0)
+    # no heap at all: the mean over every particle decides
+    assert heap_at_rest([1e-13, 3e-13], [0, 0], [False, False], [True, True], 1e-12) == (
+        True, 2e-13, 0)

@@ -29,7 +29,8 @@ def run_dir(engine, name, seed):
 
 
 def seed_runs(engine, name):
-    return [run_dir(engine, name, s) for s in config["seeds"]]
+    """A variant's runs over its seeds (its own list, else the study's)."""
+    return [run_dir(engine, name, s) for s in variant(name).get("seeds", config["seeds"])]
 
 
 def figure_targets():

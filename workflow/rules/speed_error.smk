@@ -4,7 +4,9 @@
 #   hard_cases       results/hard_cases/{hard_cases.csv, hard_cases.md, quiescent_energy.png, ...}
 #   scale_liggghts   results/bench/scale_liggghts.csv
 # The study (settings, seeds, engines) is validation/speed_error/study.yaml; each pile gets its
-# setting's knobs through params, so editing one setting reruns only its piles.
+# setting's knobs through params, so editing one setting reruns only its piles.  Piles made
+# outside Snakemake (python -m validation.speed_error study) can be adopted with
+#   snakemake -s ... --touch speed_error_run targets (mtime alone would rerun them all).
 import json
 import sys
 
@@ -16,11 +18,8 @@ SPEED_ERROR_STUDY = "validation/speed_error/study.yaml"
 _SE = _se_load(SPEED_ERROR_STUDY)
 SPEED_ERROR_SOURCES = sorted(str(p) for p in Path("validation/speed_error").glob("*.py"))
 HARD_CASE_SOURCES = sorted(str(p) for p in Path("validation/hard_cases").glob("*.py"))
-
-
-def speed_error_runs():
-    return [f"runs/speed_error/{name}/{engine}/seed{seed}"
-            for name in _SE["settings"] for engine, seed in _se_runs(_SE, name)]
+SPEED_ERROR_RUNS = [f"runs/speed_error/{name}/{engine}/seed{seed}"
+                    for name in _SE["settings"] for engine, seed in _se_runs(_SE, name)]
 
 
 rule speed_error_run:
@@ -54,7 +53,7 @@ rule speed_error_run:
 rule speed_error:
     """Cost and error of every setting against the reference: table and Pareto figure."""
     input:
-        runs=speed_error_runs(),
+        runs=SPEED_ERROR_RUNS,
         study=SPEED_ERROR_STUDY,
         sources=SPEED_ERROR_SOURCES,
     output:
