@@ -75,6 +75,8 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--engines", default="ours,liggghts")
+    ap.add_argument("--update", action="store_true",
+                    help="keep the rows of the other cases already in OUT/hard_cases.csv")
     ap.add_argument("--strict", action="store_true",
                     help="exit 1 if a row is not acceptable (a run went wrong silently)")
     args = ap.parse_args(argv)
@@ -102,6 +104,15 @@ def main(argv=None):
                               message=f"{type(exc).__name__}: {exc}"))
         print(f"{case}: {time.perf_counter() - t_case:.1f} s", flush=True)
     table = pd.DataFrame(rows, columns=C.ROW_FIELDS)
+    if args.update and (out / "hard_cases.csv").is_file():
+        old = pd.read_csv(out / "hard_cases.csv")
+        names = set(table["case"])
+        # a case's rows keep their place: old rows of the rerun cases are replaced in order
+        kept = old[~old["case"].isin(names)]
+        table = pd.concat([kept, table], ignore_index=True)
+        order = {c: k for k, c in enumerate(dict.fromkeys(old["case"].tolist() +
+                                                         table["case"].tolist()))}
+        table = table.sort_values("case", key=lambda c: c.map(order), kind="stable")
     table.to_csv(out / "hard_cases.csv", index=False)
     (out / "hard_cases.md").write_text(markdown(table))
     print(markdown(table))

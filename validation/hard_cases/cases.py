@@ -620,7 +620,7 @@ def case_tall_pile(engines, n=3000, t_end=0.1):
                                                 traj["vz_m_s"][-1] ** 2)))
         ns = 1e9 * traj["wall_time_s"] / (traj["steps"] * n)
         rows.append(row("tall pile", f"{label}, {n} particles, {1e3 * height:.0f} mm", "ours",
-                        outcome="stable" if over_d < 0.3 else "wrong",
+                        outcome="stable" if over_d < 0.01 else "wrong",
                         message=f"{t_end:g} s: deepest overlap {100 * over_d:.3g} % of d"
                                 f"{' (above 1 %)' if over_d > 0.01 else ''}; base force / "
                                 f"weight {base_fz / weight:.4f}; translational KE {ke:.3g} J; "
