@@ -20,6 +20,7 @@ include: "workflow/rules/run.smk"
 include: "workflow/rules/postprocess.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/speed_error.smk"
 
 
 rule all:
