@@ -33,6 +33,10 @@ PROBES = ROOT / "decks" / "liggghts" / "probes"
 # the base with exactly its weight, so the weight balance holds.
 TINY_PILE = {"particles.count": 40, "geometry.base_length_m": 1.0, "end.min_time_s": 0.7,
              "end.max_time_s": 0.9, "end.kinetic_energy_per_particle_J": 3.0e-8}
+# The end rule (scene/protocol.py) ignores free particles rolling on the base: here the mean KE
+# over all particles stays near 1e-8 J (rollers), above the 3e-9 J threshold, so the old rule
+# (mean over all) would not end the run; the heap (particles with a pair contact) holds ~1e-9 J.
+HEAP_RULE = dict(TINY_PILE, **{"end.min_time_s": 0.6, "end.kinetic_energy_per_particle_J": 3.0e-9})
 # A run cut short: the gate opens at 0.05 s, the funnel is still emptying at 0.1 s.
 SHORT_RUN = {"particles.count": 40, "end.min_time_s": 0.06, "end.max_time_s": 0.1}
 
@@ -239,6 +243,29 @@ def test_tiny_pile_writes_the_contract(tmp_path):
     assert base["fn_N"].sum() == pytest.approx(weight, rel=5e-3)
     assert (base["fn_N"] > 0).all()
     np.testing.assert_allclose(particles["mass_kg"], 2500.0 * np.pi / 6 * 1.4e-3 ** 3, rtol=1e-12)
+
+
+def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_path):
+    require_binary("liggghts")
+    scene = load_scene(SMOKE, HEAP_RULE)
+    out = tmp_path / "liggghts"
+    launch("liggghts", scene, out, quiet=True)
+    run = read_run(out)
+    info = run["info"]
+    assert info["status"] == "ok" and info["steps"] == round(0.6 / 2.2e-6)
+    end = (out / "log.liggghts").read_text().split("stressdip-end")[-1]
+    fields = dict(f.split("=", 1) for f in end.split())
+    limit = scene["end"]["kinetic_energy_per_particle_J"]
+    assert float(fields["ke_per_particle_J"]) < limit < float(fields["ke_per_particle_all_J"])
+    assert 0 < int(fields["n_heap"]) < 40 and int(fields["n_airborne"]) == 0
+    # the settled state has no airborne particle: each one is in a pair contact or on the base
+    p = run["particles"].set_index("id")
+    pairs = run["pair_contacts"]
+    in_pair = set(pairs["id_i"]) | set(pairs["id_j"])
+    on_base = set(run["base_contacts"]["particle_id"])
+    assert in_pair | on_base == set(p.index)
+    free = sorted(set(p.index) - in_pair)
+    assert free and (p.loc[free, "z_m"] < p.loc[free, "radius_m"]).all()
 
 
 def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):

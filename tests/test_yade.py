@@ -122,6 +122,34 @@ def test_time_series_follows_the_protocol(small_pile):
     assert before and all(in_funnel_mask(scene, t_open, df["z_m"]).all() for df in before)
 
 
+def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_path):
+    # the end rule (scene/protocol.py) leaves free particles rolling on the base out of the
+    # energy: here they hold the mean over all particles at ~1.6e-8 J, above the 1e-9 J limit
+    # (the old rule would not end the run), while the heap is at ~4e-10 J per particle
+    require_binary("yade")
+    scene = load_scene(SMOKE, dict(SMALL_PILE, **{"end.kinetic_energy_per_particle_J": 1e-9,
+                                                  "end.min_time_s": 0.45,
+                                                  "end.max_time_s": 0.6}))
+    out = tmp_path / "run"
+    launch("yade", scene, out, quiet=True)
+    run = read_run(out)
+    assert run["info"]["status"] == "ok"
+    assert run["info"]["simulated_time_s"] == pytest.approx(0.45, abs=2 * scene["numerics"]["dt_s"])
+    res = json.loads((run["dir"] / "yade_result.json").read_text())
+    limit = scene["end"]["kinetic_energy_per_particle_J"]
+    assert res["n_airborne"] == 0 and 0 < res["n_heap"] < res["n_remaining"]
+    assert res["kinetic_energy_per_particle_J"] < limit
+    ke_all = run["timeseries"]["kinetic_energy_J"].iloc[-1] / res["n_remaining"]
+    assert ke_all > limit
+    # the settled state has no airborne particle: each one is in a pair contact or on the base
+    p = run["particles"].set_index("id")
+    pairs = run["pair_contacts"]
+    in_pair = set(pairs["id_i"]) | set(pairs["id_j"])
+    assert in_pair | set(run["base_contacts"]["particle_id"]) == set(p.index)
+    free = sorted(set(p.index) - in_pair)
+    assert free and (p.loc[free, "z_m"] < p.loc[free, "radius_m"]).all()
+
+
 def test_unsettled_run_is_recorded_as_failed(tmp_path):
     require_binary("yade")
     scene = load_scene(SMOKE, dict(SMALL_PILE, **{"end.kinetic_energy_per_particle_J": 1e-12,
@@ -138,12 +166,16 @@ def test_unsettled_run_is_recorded_as_failed(tmp_path):
 
 def test_particles_left_in_the_funnel_fail_the_run_as_clogged(tmp_path):
     require_binary("yade")
-    # a threshold no motion exceeds ends the run at the first check, right after the gate opens
+    # an outlet narrower than a particle and a funnel that does not rise hold the particles in
+    # the funnel; a threshold no motion exceeds ends the run at the first check with nothing
+    # airborne (scene.protocol.heap_at_rest)
     scene = load_scene(SMOKE, dict(SMALL_PILE, **{"end.kinetic_energy_per_particle_J": 1.0,
-                                                  "end.min_time_s": 0.06}))
+                                                  "end.min_time_s": 0.06,
+                                                  "construction.funnel_rise_speed_m_s": 0.0,
+                                                  "geometry.funnel_outlet_width_m": 1.0e-3}))
     out = tmp_path / "run"
     with pytest.raises(EngineFailure, match="clogged"):
         launch("yade", scene, out, quiet=True)
     info = read_run_info(out)
     assert info["status"] == "failed" and info["simulated_time_s"] == pytest.approx(0.06, abs=1e-5)
-    assert len(info["diagnostics"]["particle_ids"]) > 0
+    assert len(info["diagnostics"]["particle_ids"]) == 40

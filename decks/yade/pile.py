@@ -11,8 +11,11 @@ resulting pair values are read back from the interactions and written to result.
 
 Construction protocol (scene/protocol.py): the gate facet is erased and the funnel facets start
 rising at the gate-open step; a particle whose centre is below lost_below_z_m is erased and
-counted; from min_time_s, every check_interval_s, the mean kinetic energy per remaining particle
-is compared with the threshold; at max_time_s the run stops unsettled.
+counted; from min_time_s, every check_interval_s, the run has settled when the heap is at rest
+(scene.protocol.heap_at_rest): no particle airborne (touching neither a particle nor a wall) and
+the kinetic energy of the heap (particles with a particle-particle contact) plus the vertical
+kinetic energy of the free particles on a wall, per heap particle, below the threshold (the mean
+over all particles when there is no heap); at max_time_s the run stops unsettled.
 
 Writes into OUTPUT_DIR: particles.csv, base_contacts.csv, pair_contacts.csv, timeseries.csv,
 snapshots/NNNNN.csv + snapshots/index.csv, result.json (how the run ended, steps, timings, the
@@ -128,6 +131,39 @@ def kinetic_energy_J(yade_to_pid, inertia_by_pid):
         s = O.bodies[bid].state
         e += 0.5 * s.mass * s.vel.squaredNorm() + 0.5 * inertia_by_pid[pid] * s.angVel.squaredNorm()
     return e
+
+
+def end_test_state(yade_to_pid, inertia_by_pid):
+    """What the end test looks at (scene.protocol.heap_at_rest).  Per sphere: a pair contact is a
+    real interaction with another sphere of positive penetration; it touches a wall when it is
+    below the base plane by less than its radius (z - r < 0) or has such an interaction with a
+    facet (base, funnel plates).  Heap: spheres with a pair contact; airborne: neither.  Returns
+    (heap energy, number of heap particles, number of airborne particles); the heap energy is
+    the kinetic energy of the heap plus 1/2 m vz^2 of the free spheres on a wall, so free rollers
+    on the base do not hold the run."""
+    n_pair = dict.fromkeys(yade_to_pid, 0)
+    on_wall = set()
+    for i in O.interactions:
+        if not i.isReal or i.geom.penetrationDepth <= 0.0:
+            continue
+        a, b = i.id1 in n_pair, i.id2 in n_pair
+        if a and b:
+            n_pair[i.id1] += 1
+            n_pair[i.id2] += 1
+        elif a or b:
+            on_wall.add(i.id1 if a else i.id2)
+    heap = {bid: yade_to_pid[bid] for bid, n in n_pair.items() if n > 0}
+    energy = kinetic_energy_J(heap, inertia_by_pid)
+    n_airborne = 0
+    for bid, n in n_pair.items():
+        if n:
+            continue
+        b = O.bodies[bid]
+        if bid in on_wall or b.state.pos[2] - b.shape.radius < 0.0:
+            energy += 0.5 * b.state.mass * b.state.vel[2] ** 2
+        else:
+            n_airborne += 1
+    return energy, len(heap), n_airborne
 
 
 def outlet_height_m(protocol, t_s):
@@ -305,6 +341,7 @@ def main(input_path, out_dir):
     n_lost = 0
     series, snapshots = [], []
     ending, ke_last = "max_time", None
+    n_heap_last = n_airborne_last = None
     gate_open = False
     t_start = time.perf_counter()
     for k in events:
@@ -325,11 +362,17 @@ def main(input_path, out_dir):
             write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
             snapshots.append({"snapshot": len(snapshots), "t_s": t})
         if k in checks:
+            ke_heap, n_heap, n_airborne = end_test_state(yade_to_pid, inertia_by_pid)
             n = len(yade_to_pid)
-            ke_last = ke / n if n else 0.0
-            print("t = %.4f s  KE/particle = %.3e J  n_lost = %d" % (t, ke_last, n_lost),
-                  flush=True)
-            if ke_last < end["kinetic_energy_per_particle_J"]:
+            if n_heap:
+                ke_last = ke_heap / n_heap
+            else:
+                ke_last = ke / n if n else 0.0
+            print("t = %.4f s  KE/heap particle = %.3e J  (all: %.3e)  n_heap = %d  "
+                  "n_airborne = %d  n_lost = %d"
+                  % (t, ke_last, ke / n if n else 0.0, n_heap, n_airborne, n_lost), flush=True)
+            n_heap_last, n_airborne_last = n_heap, n_airborne
+            if n_airborne == 0 and ke_last < end["kinetic_energy_per_particle_J"]:
                 ending = "settled"
                 break
     loop_wall_s = time.perf_counter() - t_start
@@ -347,7 +390,8 @@ def main(input_path, out_dir):
     write_csv(os.path.join(out_dir, "snapshots", "index.csv"), ["snapshot", "t_s"], snapshots)
     result = {"ending": ending, "steps": O.iter, "simulated_time_s": t,
               "loop_wall_time_s": loop_wall_s, "n_lost": n_lost, "n_remaining": len(yade_to_pid),
-              "kinetic_energy_per_particle_J": ke_last,
+              "kinetic_energy_per_particle_J": ke_last, "n_heap": n_heap_last,
+              "n_airborne": n_airborne_last,
               "pair_values": pair_values_found(yade_to_pid)}
     result.update(contact_force_totals(yade_to_pid, wall_ids))
     with open(os.path.join(out_dir, "result.json"), "w") as fh:
