@@ -205,8 +205,9 @@ def run_by_hand(work, *var_args, mpi_ranks=1, timeout=120):
         cmd += ["-var", name, str(value)]
     if mpi_ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(mpi_ranks)] + cmd
+    # LIGGGHTS' MPI abort can cut a multibyte character: decode leniently
     proc = subprocess.run(["stdbuf", "-oL"] + cmd, cwd=work, capture_output=True, text=True,
-                          timeout=timeout)
+                          errors="replace", timeout=timeout)
     return proc.returncode, proc.stdout + proc.stderr
 
 

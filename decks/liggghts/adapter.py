@@ -122,7 +122,7 @@ def run_liggghts(work, mpi_ranks, quiet):
                 sys.stdout.flush()
     rc = proc.wait()
     wall = time.perf_counter() - t0
-    return rc, log_path.read_text(), wall
+    return rc, log_path.read_text(errors="replace"), wall
 
 
 def log_tail(text, n=30):
@@ -152,7 +152,7 @@ def end_record(text):
 
 def read_dump(path):
     """One frame of a LIGGGHTS text dump (custom or local) as a DataFrame named by its header."""
-    lines = Path(path).read_text().splitlines()
+    lines = Path(path).read_text(errors="replace").splitlines()
     for k, line in enumerate(lines):
         if line.startswith("ITEM: ATOMS") or line.startswith("ITEM: ENTRIES"):
             names = line.split()[2:]
@@ -163,7 +163,7 @@ def read_dump(path):
 
 
 def dump_timestep(path):
-    lines = Path(path).read_text().splitlines()
+    lines = Path(path).read_text(errors="replace").splitlines()
     return int(lines[lines.index("ITEM: TIMESTEP") + 1])
 
 
