@@ -3,8 +3,9 @@
 # yade to run the same study on another engine (same scenes, same seeds).
 engine: ours
 seeds: [1, 2, 3, 4, 5]
-# profile bins, in metres (one mono particle diameter)
-bin_width_m: 1.4e-3
+# profile bins, in metres: 5 mm (3.6 mono diameters); one-diameter bins hold 0 or 1 contact
+# each on the flat base and the profile is then mostly lattice noise
+bin_width_m: 5.0e-3
 
 # Timestep of the study: 0.69 of the wall-dashpot stability bound (mono 1.0e-6 s of 1.44e-6 s,
 # multi 0.9e-6 s of 1.29e-6 s) instead of the paper's 0.37, which halves the cost; the presets keep

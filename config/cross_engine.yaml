@@ -4,7 +4,7 @@
 engine: ours
 compare_engines: [ours, liggghts]
 seeds: [1, 2, 3, 4, 5]
-bin_width_m: 1.4e-3
+bin_width_m: 5.0e-3
 variants:
   smoke: {scene: config/scenes/smoke_mono.yaml, set: {}}
 figures:

@@ -2,7 +2,7 @@
 #   ./run smoke     (snakemake --cores 2 --configfile config/smoke.yaml)
 engine: liggghts
 seeds: [1]
-bin_width_m: 1.4e-3
+bin_width_m: 5.0e-3
 variants:
   smoke: {scene: config/scenes/smoke_mono.yaml, set: {}}
 figures:
