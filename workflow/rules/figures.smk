@@ -17,7 +17,7 @@ def group_labels(w):
 
 def profile_args(w, input):
     pairs = zip(group_labels(w), input.profiles)
-    return " ".join(shlex.quote(f"{label}={path}") for label, path in pairs)
+    return " ".join(f"--profile {shlex.quote(f'{label}={path}')}" for label, path in pairs)
 
 
 def table_args(w, input):
@@ -36,6 +36,7 @@ rule figure_profiles:
     params:
         layout=lambda w: "panels" if fig(w)["kind"] == "profile_panels" else "overlay",
         profiles=lambda w, input: profile_args(w, input),
+        tables=lambda w, input: table_args(w, input),
         stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
     wildcard_constraints:
         fig=figures_of_kind("profiles", "profile_panels"),
@@ -44,16 +45,16 @@ rule figure_profiles:
     benchmark:
         "results/benchmarks/figures/{engine}/{fig}.tsv"
     shell:
-        "(python -m postprocess.figures profile --profile {params.profiles} "
+        "(python -m postprocess.figures profile {params.profiles} "
         "--layout {params.layout} --out-stem {params.stem} && "
-        "python workflow/scripts/figure_table.py --out {output.table} {params.profiles}) > {log} 2>&1"
+        "python workflow/scripts/figure_table.py --out {output.table} {params.tables}) > {log} 2>&1"
 
 
-def series_args(w, kind):
+def series_args(w, kind, flag):
     out = []
     for label, variants in fig(w)["series"].items():
         paths = ",".join(f"results/tables/{w.engine}/{v}/{kind}.csv" for v in variants)
-        out.append(shlex.quote(f"{label}={paths}"))
+        out.append(f"{flag} {shlex.quote(f'{label}={paths}')}")
     return " ".join(out)
 
 
@@ -68,8 +69,8 @@ rule figure_apex_vs_height:
         fits="results/figures/{engine}/{fig}_fits.csv",
         table="results/figures/{engine}/{fig}.csv",
     params:
-        series=lambda w: series_args(w, "summary"),
-        runs=lambda w: series_args(w, "runs"),
+        series=lambda w: series_args(w, "summary", "--series"),
+        runs=lambda w: series_args(w, "runs", "--runs-table"),
         tables=lambda w: " ".join(shlex.quote(f"{label}:{v}=results/tables/{w.engine}/{v}/summary.csv")
                                   for label, vs in fig(w)["series"].items() for v in vs),
         stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
@@ -80,8 +81,8 @@ rule figure_apex_vs_height:
     benchmark:
         "results/benchmarks/figures/{engine}/{fig}.tsv"
     shell:
-        "(python -m postprocess.figures apex-height --series {params.series} "
-        "--runs-table {params.runs} --fits-out {output.fits} --out-stem {params.stem} && "
+        "(python -m postprocess.figures apex-height {params.series} "
+        "{params.runs} --fits-out {output.fits} --out-stem {params.stem} && "
         "python workflow/scripts/figure_table.py --out {output.table} {params.tables}) > {log} 2>&1"
 
 
@@ -120,7 +121,7 @@ rule figure_engines:
         pdf="results/figures/engines/{variant}.pdf",
         table="results/figures/engines/{variant}.csv",
     params:
-        profiles=lambda w, input: " ".join(shlex.quote(f"{e}={p}") for e, p in zip(config["compare_engines"], input.profiles)),
+        profiles=lambda w, input: " ".join(f"--profile {shlex.quote(f'{e}={p}')}" for e, p in zip(config["compare_engines"], input.profiles)),
         summaries=lambda w, input: " ".join(shlex.quote(f"{e}={p}") for e, p in zip(config["compare_engines"], input.summaries)),
         stem=lambda w: f"results/figures/engines/{w.variant}",
     log:
@@ -128,7 +129,7 @@ rule figure_engines:
     benchmark:
         "results/benchmarks/figures/engines/{variant}.tsv"
     shell:
-        "(python -m postprocess.figures profile --profile {params.profiles} --layout overlay "
+        "(python -m postprocess.figures profile {params.profiles} --layout overlay "
         "--title {wildcards.variant:q} --out-stem {params.stem} && "
         "python workflow/scripts/figure_table.py --out {output.table} {params.summaries}) > {log} 2>&1"
 

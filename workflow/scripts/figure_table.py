@@ -17,6 +17,8 @@ def main(argv=None):
     for item in args.tables:
         label, path = item.split("=", 1)
         df = pd.read_csv(path)
+        if "label" in df.columns:          # ensemble tables carry their variant as "label"
+            df = df.rename(columns={"label": "variant"})
         df.insert(0, "label", label)
         frames.append(df)
     pd.concat(frames, ignore_index=True).to_csv(args.out, index=False)
