@@ -12,6 +12,7 @@ engine cannot run (called before any work) and engine_version().
 import argparse
 import importlib
 import sys
+from pathlib import Path
 
 from rundir.contract import EngineFailure, write_failed_run
 from scene.load import SceneError, load_scene, parse_override
@@ -67,6 +68,8 @@ def main(argv=None):
     except EngineFailure as exc:
         print(f"error: {args.engine} run failed: {exc.reason} (recorded in {args.out}/run.json)",
               file=sys.stderr)
+        # the record also goes to the log: Snakemake deletes the outputs of a failed job
+        print((Path(args.out) / "run.json").read_text(), file=sys.stderr)
         return 1
     print(f"run written to {args.out}")
     return 0
