@@ -14,10 +14,11 @@ bin_width_m: 5.0e-3
 # Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
 # (NOTES.md); the measured heights are in results/tables.
 variants:
-  # the 13 and 20 mm piles end at 1e-10 J: at the presets' 1e-11 J three of their ten seeds did
-  # not settle by 8 s (spheres rolling together in pairs on the base count as heap and hold it)
+  # the 13 and 20 mm piles end at 1e-9 / 1e-10 J: at the presets' 1e-11 J three of their ten seeds
+  # did not settle by 8 s, and one 13 mm seed not even at 1e-10 J (spheres rolling together in
+  # pairs on the base count as heap and hold it); speed_error found ends up to 1e-8 J below noise
   mono_h13: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 244, numerics.dt_s: 1.0e-6,
-                                                         end.kinetic_energy_per_particle_J: 1.0e-10}}
+                                                         end.kinetic_energy_per_particle_J: 1.0e-9}}
   mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
   mono_h20: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 578, numerics.dt_s: 1.0e-6,
                                                          end.kinetic_energy_per_particle_J: 1.0e-10}}
