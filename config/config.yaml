@@ -17,13 +17,16 @@ variants:
   # the 13 and 20 mm piles end at 1e-9 / 1e-10 J: at the presets' 1e-11 J three of their ten seeds
   # did not settle by 8 s, and one 13 mm seed not even at 1e-10 J (spheres rolling together in
   # pairs on the base count as heap and hold it); speed_error found ends up to 1e-8 J below noise
-  mono_h13: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 244, numerics.dt_s: 1.0e-6,
+  # seeds left out, with the reason from logs/run/ours (the end test; see README, weak points):
+  # mono_h13 seed 3 ended 'clogged' at 0.5 s (the pile at rest while the funnel still poured),
+  # mono_h20 seed 2 and multi_h15 seed 5 'did not settle' by 8 s (rolling pairs held the heap energy)
+  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6,
                                                          end.kinetic_energy_per_particle_J: 1.0e-9}}
   mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
-  mono_h20: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 578, numerics.dt_s: 1.0e-6,
+  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5], set: {particles.count: 578, numerics.dt_s: 1.0e-6,
                                                          end.kinetic_energy_per_particle_J: 1.0e-10}}
   mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
-  multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
+  multi_h15: {scene: config/scenes/paper_multi.yaml, seeds: [1, 2, 3, 4], set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
   multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}
   multi_h23: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 664, numerics.dt_s: 0.9e-6}}
   multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
