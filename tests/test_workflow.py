@@ -1,0 +1,42 @@
+"""The Snakemake workflow end to end on a tiny study (config/tiny_study.yaml), our engine."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from conftest import ROOT
+
+
+def snakemake(*args):
+    exe = Path(sys.executable).with_name("snakemake")
+    return subprocess.run([str(exe), *args], cwd=ROOT, capture_output=True, text=True,
+                          env={"PATH": f"{exe.parent}:/usr/bin:/bin"})
+
+
+def test_config_is_validated_before_any_job():
+    r = snakemake("-n", "--cores", "1", "--configfile", "config/tiny_study.yaml",
+                  "--config", "engine=abaqus")
+    assert r.returncode != 0
+    assert "abaqus" in r.stdout + r.stderr
+
+
+def test_tiny_study_runs_end_to_end():
+    for d in ("runs/ours/tiny_n40", "runs/ours/tiny_n80", "results/tables/ours/tiny_n40",
+              "results/tables/ours/tiny_n80"):
+        shutil.rmtree(ROOT / d, ignore_errors=True)
+    r = snakemake("--cores", "2", "--configfile", "config/tiny_study.yaml", "--forceall")
+    assert r.returncode == 0, r.stderr[-3000:]
+    figs = ROOT / "results/figures/ours"
+    for name in ("tiny_profiles", "tiny_apex_vs_height"):
+        assert (figs / f"{name}.png").stat().st_size > 0 and (figs / f"{name}.pdf").is_file()
+    summary = pd.read_csv(ROOT / "results/tables/ours/tiny_n80/summary.csv")
+    assert summary["n_runs"].iloc[0] == 2
+    # the bigger pile is taller, and every pile carries its weight on the base
+    h40 = pd.read_csv(ROOT / "results/tables/ours/tiny_n40/summary.csv")["height_m_mean"].iloc[0]
+    assert summary["height_m_mean"].iloc[0] > h40
+    runs = pd.read_csv(ROOT / "results/tables/ours/tiny_n80/runs.csv")
+    assert ((runs["weight_balance"] - 1).abs() < 0.05).all()
+    fits = pd.read_csv(figs / "tiny_apex_vs_height_fits.csv")
+    assert set(fits["model"]) >= {"proportional", "linear", "power"}
