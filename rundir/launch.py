@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from rundir.contract import EngineFailure, write_failed_run
-from scene.load import SceneError, load_scene, parse_override
+from scene.load import SceneError, load_scene_with_cli_overrides
 
 ADAPTERS = {
     "ours": "engine.adapter",
@@ -55,10 +55,7 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true", help="no progress display")
     args = ap.parse_args(argv)
     try:
-        overrides = dict(parse_override(s) for s in args.set)
-        if args.seed is not None:
-            overrides["seed"] = args.seed
-        scene = load_scene(args.scene, overrides)
+        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
         adapter(args.engine).check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)

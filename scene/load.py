@@ -54,6 +54,14 @@ def parse_override(text):
     return key.strip(), yaml.safe_load(raw)
 
 
+def load_scene_with_cli_overrides(path, set_args=(), seed=None):
+    """load_scene for command lines: '--set field=value' strings and an optional --seed."""
+    overrides = dict(parse_override(text) for text in set_args)
+    if seed is not None:
+        overrides["seed"] = seed
+    return load_scene(path, overrides)
+
+
 def check_schema(scene):
     validator = jsonschema.Draft202012Validator(SCENE_SCHEMA)
     errors = sorted(validator.iter_errors(scene), key=lambda e: list(e.absolute_path))

@@ -22,7 +22,7 @@ from pathlib import Path
 from geometry.pile import initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
 from scene.derived import diameter_range_m
-from scene.load import SceneError, load_scene, parse_override, scene_hash
+from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash
 from scene.protocol import LOST_BELOW_Z_M
 
 DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
@@ -181,10 +181,7 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     args = ap.parse_args(argv)
     try:
-        overrides = dict(parse_override(s) for s in args.set)
-        if args.seed is not None:
-            overrides["seed"] = args.seed
-        scene = load_scene(args.scene, overrides)
+        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
         from decks.liggghts.adapter import check
         check(scene)
         render(scene, scene["seed"], args.out)

@@ -305,7 +305,7 @@ def main(argv=None):
     """Write the run input of a scene, to run pile.py by hand:
     python -m decks.yade.adapter SCENE.yaml input.json [--seed N] [--set FIELD=VALUE ...]
     yade -n -x -j1 decks/yade/pile.py input.json OUTDIR"""
-    from scene.load import load_scene, parse_override
+    from scene.load import load_scene_with_cli_overrides
     ap = argparse.ArgumentParser(description="Write the YADE run input JSON of a scene.")
     ap.add_argument("scene")
     ap.add_argument("input_json")
@@ -313,10 +313,7 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     args = ap.parse_args(argv)
     try:
-        overrides = dict(parse_override(x) for x in args.set)
-        if args.seed is not None:
-            overrides["seed"] = args.seed
-        scene = load_scene(args.scene, overrides)
+        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
         check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
