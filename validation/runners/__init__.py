@@ -14,6 +14,7 @@ Each runner module has
 and a runner's single-scenario run_particles(...) takes engine.api.run_particles' arguments.
 """
 import importlib
+import shutil
 
 ENGINES = ("ours", "liggghts", "yade")
 
@@ -22,3 +23,8 @@ def runner(name):
     if name not in ENGINES:
         raise ValueError(f"unknown engine {name!r} (known: {', '.join(ENGINES)})")
     return importlib.import_module(f"validation.runners.{name}")
+
+
+def binary_missing(binary):
+    """unavailable() of an engine run as an external program: None, or why it cannot run."""
+    return None if shutil.which(binary) else f"{binary} is not installed"

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from geometry.stl import STL_DEPTH_MARGIN, stl_text
+from validation.runners import binary_missing
 
 NAME = "liggghts"
 BINARY = "liggghts"
@@ -29,9 +30,7 @@ PARTICLE_TYPE, WALL_TYPE = 1, 2
 
 
 def unavailable():
-    if shutil.which(BINARY) is None:
-        return f"{BINARY} is not installed"
-    return None
+    return binary_missing(BINARY)
 
 
 def version():

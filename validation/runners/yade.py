@@ -20,6 +20,7 @@ import numpy as np
 from geometry.stl import STL_DEPTH_MARGIN
 from scene.derived import INERTIA_FACTOR
 from scene.load import SceneError
+from validation.runners import binary_missing
 
 NAME = "yade"
 BINARY = "yade"
@@ -29,9 +30,7 @@ _LAST = {"overhead_s": None}
 
 
 def unavailable():
-    if shutil.which(BINARY) is None:
-        return f"{BINARY} is not installed"
-    return None
+    return binary_missing(BINARY)
 
 
 def version():
