@@ -11,7 +11,7 @@ LIGGGHTS deck rounds them (round(time / dt)):
     boundary (at least every check and output interval);
   - checks at step round(min_time/dt) and every round(check_interval/dt) steps after it, up to
     round(max_time/dt): scene.protocol.heap_at_rest (no airborne particle, heap kinetic energy
-    per heap particle below the threshold; free rollers on a wall left out) ends the run (failed "clogged" if particles are still above the outlet); at max_time the run
+    per heap particle below the threshold; rollers and rolling pairs on a wall left out) ends the run (failed "clogged" if particles are still above the outlet); at max_time the run
     failed, "did not settle".
 Time series (and snapshots when numerics.snapshots) every round(output_interval/dt) steps from
 t = 0, and at the final step.  Final contact forces are evaluated at the final positions with
@@ -129,10 +129,8 @@ def base_contacts_frame(s):
 def heap_rest(s, ke_limit_J):
     """scene.protocol.heap_at_rest on the system's current contacts."""
     i, j = s.pair_contacts()[:2]
-    has_pair = np.zeros(s.n, dtype=bool)
-    has_pair[i] = True
-    has_pair[j] = True
-    return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2, has_pair,
+    n_pair = np.bincount(i, minlength=s.n) + np.bincount(j, minlength=s.n)
+    return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2, n_pair,
                         (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
 
 

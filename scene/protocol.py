@@ -7,15 +7,17 @@ rain:    no funnel; the particles fall from rest from their release rows from t 
 Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base and is removed
          (counted in n_lost).  From t >= end.min_time_s, every end.check_interval_s the heap is
          tested for rest (heap_at_rest): no particle may be airborne (touching neither a
-         particle nor a wall), and the kinetic energy of the heap particles
-         (those with at least one particle-particle contact) plus the vertical kinetic energy
-         (1/2 m vz^2) of the free particles on a wall, per heap particle, must be below
-         end.kinetic_energy_per_particle_J.  Free spheres rolling on the base are thus left out
-         (a bouncing one is not): with no rolling resistance in this contact law they roll at constant speed
-         until they fall off a base end, and would otherwise hold a settled heap's run open for
-         seconds.  At rest the run ends (status ok, unless particles are still in the funnel:
-         that run failed, "clogged").  At end.max_time_s without rest the run failed, "did not
-         settle".
+         particle nor a wall), and the kinetic energy of the heap particles plus the vertical
+         kinetic energy (1/2 m vz^2) of the other particles on a wall, per heap particle, must be
+         below end.kinetic_energy_per_particle_J.  Heap particles (heap_members): at least two
+         particle-particle contacts, or one and no wall contact (a particle resting on another).
+         Left out with their horizontal motion: particles on a wall with at most one particle
+         contact -- free spheres and pairs of spheres rolling together on the base, which with
+         no rolling resistance in this contact law roll at constant speed until they fall off a
+         base end and would otherwise hold a settled heap's run open for seconds (a bouncing one
+         still counts).  At rest the run ends (status ok, unless particles are still in the
+         funnel: that run failed, "clogged").  At end.max_time_s without rest the run failed,
+         "did not settle".
 """
 
 LOST_BELOW_Z_M = -0.01
@@ -38,24 +40,38 @@ def outlet_height_m(scene, t_s):
     return scene["geometry"]["outlet_gap_m"] + funnel_lift_m(scene, t_s)
 
 
-def heap_at_rest(kinetic_energy_J, vertical_kinetic_energy_J, has_particle_contact,
+def heap_members(n_particle_contacts, touches_wall):
+    """Heap particles of the end test: at least two particle-particle contacts, or one and no
+    wall contact.  A sphere on a wall with one particle contact is not in the heap: it is one of
+    a pair rolling together on the base (or a toe particle leaning on the heap, at rest anyway)."""
+    import numpy as np
+    n = np.asarray(n_particle_contacts)
+    on_wall = np.asarray(touches_wall, dtype=bool)
+    return (n >= 2) | ((n == 1) & ~on_wall)
+
+
+def heap_at_rest(kinetic_energy_J, vertical_kinetic_energy_J, n_particle_contacts,
                  touches_wall, threshold_J):
     """End test of the protocol: (at rest?, heap energy per heap particle [J], n airborne).
 
     Per particle: kinetic_energy_J (translational + rotational), vertical_kinetic_energy_J
-    (1/2 m vz^2), has_particle_contact (overlap with another particle), touches_wall (overlap
-    with a wall: the base, z - r < 0, or a funnel plate).  Heap energy: kinetic energy of the
-    heap particles plus the vertical kinetic energy of the free particles on a wall.  With no heap particle at all
-    the mean kinetic energy over all particles is used.
+    (1/2 m vz^2), n_particle_contacts (overlaps with other particles), touches_wall (overlap
+    with a wall: the base, z - r < 0, or a funnel plate).  Heap (heap_members): two particle
+    contacts or more, or one and no wall.  Heap energy: kinetic energy of the heap particles
+    plus the vertical kinetic energy of the other particles on a wall.  Airborne: no particle
+    contact and no wall.  With no heap particle at all the mean kinetic energy over all
+    particles is used.
     """
     import numpy as np
     ke = np.asarray(kinetic_energy_J, dtype=float)
-    heap = np.asarray(has_particle_contact, dtype=bool)
-    on_base = np.asarray(touches_wall, dtype=bool)
-    airborne = int(np.count_nonzero(~heap & ~on_base))
+    n_pp = np.asarray(n_particle_contacts)
+    on_wall = np.asarray(touches_wall, dtype=bool)
+    heap = heap_members(n_pp, on_wall)
+    airborne = int(np.count_nonzero((n_pp == 0) & ~on_wall))
     if heap.any():
-        free_on_base = ~heap & on_base
-        energy = ke[heap].sum() + np.asarray(vertical_kinetic_energy_J, dtype=float)[free_on_base].sum()
+        off_heap_on_wall = ~heap & on_wall
+        energy = ke[heap].sum() + \
+            np.asarray(vertical_kinetic_energy_J, dtype=float)[off_heap_on_wall].sum()
         per_particle = float(energy / np.count_nonzero(heap))
     else:
         per_particle = float(ke.mean()) if len(ke) else 0.0

@@ -47,9 +47,11 @@ def test_tiny_pile_satisfies_the_contract(tiny_run):
     # energy is left out here, so this bounds the translational part)
     ke = 0.5 * p["mass_kg"] * (p["vx_m_s"] ** 2 + p["vz_m_s"] ** 2)
     pc = run["pair_contacts"]
-    in_heap = p["id"].isin(pc["id_i"]) | p["id"].isin(pc["id_j"])
-    on_base = p["id"].isin(run["base_contacts"]["particle_id"])
-    assert (in_heap | on_base).all()
+    n_pp = (pc["id_i"].value_counts().reindex(p["id"], fill_value=0).to_numpy() +
+            pc["id_j"].value_counts().reindex(p["id"], fill_value=0).to_numpy())
+    on_base = p["id"].isin(run["base_contacts"]["particle_id"]).to_numpy()
+    assert ((n_pp > 0) | on_base).all()
+    in_heap = (n_pp >= 2) | ((n_pp == 1) & ~on_base)
     free = ~in_heap
     heap_energy = ke[in_heap].sum() + (0.5 * p["mass_kg"] * p["vz_m_s"] ** 2)[free].sum()
     assert heap_energy / in_heap.sum() < scene["end"]["kinetic_energy_per_particle_J"]

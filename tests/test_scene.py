@@ -120,18 +120,33 @@ def test_heap_at_rest_leaves_free_rollers_out_and_waits_for_airborne_particles()
     from scene.protocol import heap_at_rest
     ke = [1e-13, 1e-13, 5e-9, 0.0]
     vke = [0.0, 0.0, 0.0, 0.0]
-    pair = [True, True, False, False]
+    n_pp = [2, 1, 0, 0]
     on_base = [True, False, True, False]
     # the roller (index 2) is ignored; index 3 is airborne: not at rest
-    assert heap_at_rest(ke, vke, pair, on_base, 1e-12) == (False, 1e-13, 1)
+    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (False, 1e-13, 1)
     on_base[3] = True
-    assert heap_at_rest(ke, vke, pair, on_base, 1e-12) == (True, 1e-13, 0)
+    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (True, 1e-13, 0)
     # a free particle bouncing on the base counts with its vertical energy
     vke[2] = 3.8e-12
-    assert heap_at_rest(ke, vke, pair, on_base, 1e-12) == (False, pytest.approx(2e-12), 0)
+    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (False, pytest.approx(2e-12), 0)
     # a heap moving faster than the threshold is not at rest
-    assert heap_at_rest([2e-12, 4e-12], [0, 0], [True, True], [True, True], 1e-12) == (
+    assert heap_at_rest([2e-12, 4e-12], [0, 0], [2, 2], [True, True], 1e-12) == (
         False, 3e-12, 0)
     # no heap at all: the mean over every particle decides
-    assert heap_at_rest([1e-13, 3e-13], [0, 0], [False, False], [True, True], 1e-12) == (
+    assert heap_at_rest([1e-13, 3e-13], [0, 0], [0, 0], [True, True], 1e-12) == (
         True, 2e-13, 0)
+
+
+def test_heap_at_rest_leaves_pairs_rolling_on_the_base_out():
+    from scene.protocol import heap_at_rest, heap_members
+    # three heap particles at rest (a base particle with two neighbours, one resting on top with
+    # one contact, a third with two), and a pair rolling together on the base (one contact
+    # each, on the base) at 1e-9 J each
+    ke = [1e-13, 1e-13, 1e-13, 1e-9, 1e-9]
+    n_pp = [2, 1, 2, 1, 1]
+    on_base = [True, False, True, True, True]
+    assert list(heap_members(n_pp, on_base)) == [True, True, True, False, False]
+    assert heap_at_rest(ke, [0.0] * 5, n_pp, on_base, 1e-12) == (True, pytest.approx(1e-13), 0)
+    # ... but only with their horizontal motion: a pair bouncing on the base counts
+    vke = [0.0, 0.0, 0.0, 3e-12, 0.0]
+    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (False, pytest.approx(1.1e-12), 0)

@@ -13,8 +13,9 @@ Construction protocol (scene/protocol.py): the gate facet is erased and the funn
 rising at the gate-open step; a particle whose centre is below lost_below_z_m is erased and
 counted; from min_time_s, every check_interval_s, the run has settled when the heap is at rest
 (scene.protocol.heap_at_rest): no particle airborne (touching neither a particle nor a wall) and
-the kinetic energy of the heap (particles with a particle-particle contact) plus the vertical
-kinetic energy of the free particles on a wall, per heap particle, below the threshold (the mean
+the kinetic energy of the heap (particles with two particle contacts, or one and no wall) plus
+the vertical kinetic energy of the other particles on a wall, per heap particle, below the
+threshold (the mean
 over all particles when there is no heap); at max_time_s the run stops unsettled.
 
 Writes into OUTPUT_DIR: particles.csv, base_contacts.csv, pair_contacts.csv, timeseries.csv,
@@ -137,9 +138,10 @@ def end_test_state(yade_to_pid, inertia_by_pid):
     """What the end test looks at (scene.protocol.heap_at_rest).  Per sphere: a pair contact is a
     real interaction with another sphere of positive penetration; it touches a wall when it is
     below the base plane by less than its radius (z - r < 0) or has such an interaction with a
-    facet (base, funnel plates).  Heap: spheres with a pair contact; airborne: neither.  Returns
-    (heap energy, number of heap particles, number of airborne particles); the heap energy is
-    the kinetic energy of the heap plus 1/2 m vz^2 of the free spheres on a wall, so free rollers
+    facet (base, funnel plates).  Heap: spheres with two pair contacts or more, or one and no
+    wall; airborne: no pair contact and no wall.  Returns (heap energy, number of heap
+    particles, number of airborne particles); the heap energy is the kinetic energy of the heap
+    plus 1/2 m vz^2 of the other spheres on a wall, so free rollers and pairs rolling together
     on the base do not hold the run."""
     n_pair = dict.fromkeys(yade_to_pid, 0)
     on_wall = set()
@@ -152,14 +154,19 @@ def end_test_state(yade_to_pid, inertia_by_pid):
             n_pair[i.id2] += 1
         elif a or b:
             on_wall.add(i.id1 if a else i.id2)
-    heap = {bid: yade_to_pid[bid] for bid, n in n_pair.items() if n > 0}
+    for bid in n_pair:
+        b = O.bodies[bid]
+        if b.state.pos[2] - b.shape.radius < 0.0:
+            on_wall.add(bid)
+    heap = {bid: yade_to_pid[bid] for bid, n in n_pair.items()
+            if n >= 2 or (n == 1 and bid not in on_wall)}
     energy = kinetic_energy_J(heap, inertia_by_pid)
     n_airborne = 0
     for bid, n in n_pair.items():
-        if n:
+        if bid in heap:
             continue
         b = O.bodies[bid]
-        if bid in on_wall or b.state.pos[2] - b.shape.radius < 0.0:
+        if bid in on_wall:
             energy += 0.5 * b.state.mass * b.state.vel[2] ** 2
         else:
             n_airborne += 1
