@@ -2,6 +2,7 @@
 #
 #   ./run all                       every figure of config/config.yaml (our engine)
 #   ./run smoke                     the LIGGGHTS smoke pile (config/smoke.yaml)
+#   ./run report                    results/report.html (snakemake --report): every figure, captioned
 #   ./run snakemake --cores 2 --config engine=liggghts     the same study on LIGGGHTS
 #
 # Rules live in workflow/rules/ (one file per step); every setting reaches a rule through
@@ -14,6 +15,8 @@ if not config:
     configfile: "config/config.yaml"
 
 validate(config, "config/config.schema.yaml")
+
+report: "workflow/report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/run.smk"

@@ -33,5 +33,6 @@ properties:
         series: {type: object}
         run: {type: array}
         engines: {type: array, items: {type: string}}
+        caption: {type: string}
   liggghts_mpi_ranks: {type: integer, minimum: 1}
   compare_engines: {type: array, items: {enum: [ours, liggghts, yade]}}

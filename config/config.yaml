@@ -14,43 +14,50 @@ bin_width_m: 5.0e-3
 # Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
 # (NOTES.md); the measured heights are in results/tables.
 variants:
-  # the 13 and 20 mm piles end at 1e-9 / 1e-10 J: at the presets' 1e-11 J three of their ten seeds
-  # did not settle by 8 s, and one 13 mm seed not even at 1e-10 J (spheres rolling together in
-  # pairs on the base count as heap and hold it); speed_error found ends up to 1e-8 J below noise
-  # seeds left out, with the reason from logs/run/ours (the end test; see README, weak points):
-  # mono_h13 seed 3 ended 'clogged' at 0.5 s (the pile at rest while the funnel still poured),
-  # mono_h20 seed 2 and multi_h15 seed 5 'did not settle' by 8 s (rolling pairs held the heap energy)
-  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6,
-                                                         end.kinetic_energy_per_particle_J: 1.0e-9}}
+  # every variant ends by the presets' rule (scene/protocol.py: the heap -- the contact cluster
+  # under the outlet -- at rest at 3 checks in a row; debris rolling on the base counts only
+  # with its vertical motion)
+  # mono_h13 seed 3 and mono_h20 seed 2 are replaced by seed 6: their funnels clog (an arch rides
+  # up with the rising funnel at its speed, 0.01 m/s: mono_h13 s3 from ~0.5 s on, ~16 particles
+  # seen at 2.5 s; both 'did not settle' by 8 s), a failed pile by the protocol
+  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
   mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
-  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5], set: {particles.count: 578, numerics.dt_s: 1.0e-6,
-                                                         end.kinetic_energy_per_particle_J: 1.0e-10}}
+  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5, 6], set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
   mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
-  multi_h15: {scene: config/scenes/paper_multi.yaml, seeds: [1, 2, 3, 4], set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
+  multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
   multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}
   multi_h23: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 664, numerics.dt_s: 0.9e-6}}
   multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
   # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
   multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, numerics.dt_s: 0.9e-6}}
   # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
-  # (sensitivity variants: 3 seeds, to keep the default study within the hour)
-  multi_h29_e05: {scene: config/scenes/paper_multi.yaml, seeds: [1, 2, 3],
+  multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
                         contact.particle_wall.cn_kg_s: 0.0313272,
                         numerics.dt_s: 2.2e-6}}
-  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, seeds: [1, 2, 3], set: {contact.clip_attractive_normal: true, numerics.dt_s: 0.9e-6}}
+  multi_h29_clip: {scene: config/scenes/paper_multi.yaml, set: {contact.clip_attractive_normal: true, numerics.dt_s: 0.9e-6}}
 
 # Figures: each names the variants it draws.
 figures:
-  fig5_size: {kind: profiles, groups: [mono_h27, multi_h29], labels: ["mono 1.4 mm", "multi 1.35-1.65 mm"]}
-  fig6_mono_heights: {kind: profile_panels, groups: [mono_h13, mono_h17, mono_h20, mono_h27]}
-  fig7_multi_heights: {kind: profile_panels, groups: [multi_h15, multi_h19, multi_h23, multi_h29]}
+  fig5_size: {kind: profiles, groups: [mono_h27, multi_h29], labels: ["mono 1.4 mm", "multi 1.35-1.65 mm"],
+    caption: "Paper Fig. 5. Base normal-force profile of the 27 mm mono-sized pile (1.4 mm) against the 29 mm multi-sized pile (1.35-1.65 mm), both poured from the rising funnel: force per bin against the distance from the pile's apex, mean over the seeds with the 95 % confidence band of the mean. A dip is a minimum at 0 mm between two maxima."}
+  fig6_mono_heights: {kind: profile_panels, groups: [mono_h13, mono_h17, mono_h20, mono_h27],
+    caption: "Paper Fig. 6. Base normal-force profiles of mono-sized piles of four heights (13, 17, 20, 27 mm target; particle counts from N = 1.45 H^2), mean over the seeds with 95 % confidence bands, against the distance from the apex."}
+  fig7_multi_heights: {kind: profile_panels, groups: [multi_h15, multi_h19, multi_h23, multi_h29],
+    caption: "Paper Fig. 7. Base normal-force profiles of multi-sized piles (1.35-1.65 mm) of four heights (15, 19, 23, 29 mm target), mean over the seeds with 95 % confidence bands, against the distance from the apex."}
   fig8_apex_vs_height: {kind: apex_vs_height, series: {mono: [mono_h13, mono_h17, mono_h20, mono_h27],
-                                                       multi: [multi_h15, multi_h19, multi_h23, multi_h29]}}
-  rain_control: {kind: profiles, groups: [multi_h29, multi_h29_rain], labels: ["rising funnel", "homogeneous rain"]}
+                                                       multi: [multi_h15, multi_h19, multi_h23, multi_h29]},
+    caption: "Paper Fig. 8. Base normal force under the apex (the apex bin) against the measured pile height, mono and multi: each seed as a small point, the seed means with 95 % confidence intervals, and least-squares fits (proportional, linear, power law; the fit table is fig8_apex_vs_height_fits.csv). The paper reports a linear rise for mono-sized piles and a falling rate for multi-sized ones."}
+  rain_control: {kind: profiles, groups: [multi_h29, multi_h29_rain], labels: ["rising funnel", "homogeneous rain"],
+    caption: "Beyond the paper: the 29 mm multi-sized pile built two ways, poured from the rising funnel against built by homogeneous rain from a wide source (the control of Vanel et al. 1999, expected to show no dip). Mean base profiles over the seeds with 95 % confidence bands."}
   damping_sensitivity: {kind: profiles, groups: [multi_h29, multi_h29_clip, multi_h29_e05],
-                        labels: ["printed damping (unclipped)", "printed damping, clipped", "restitution 0.5 (unclipped)"]}
-  fig2_formation: {kind: snapshots, run: [mono_h27, 1]}
-  fig3_regions: {kind: regions, run: [mono_h27, 1]}
-  fig4_velocity: {kind: velocity, run: [mono_h27, 1]}
-  force_chains: {kind: force_chains, run: [multi_h29, 1]}
+                        labels: ["printed damping (unclipped)", "printed damping, clipped", "restitution 0.5 (unclipped)"],
+    caption: "Beyond the paper: what the ambiguous damping of the paper does to the 29 mm multi-sized pile's base profile: the printed (strongly overdamped) dashpot without clipping (the default), the same clipped to non-attractive normal forces, and a dashpot calibrated to a restitution of 0.5. Means over the seeds with 95 % confidence bands."}
+  fig2_formation: {kind: snapshots, run: [mono_h27, 1],
+    caption: "Paper Fig. 2. The 27 mm mono-sized pile (seed 1) forming: snapshots from the settled funnel to the final heap, particles coloured by diameter, funnel plates and base drawn at their position at each instant."}
+  fig3_regions: {kind: regions, run: [mono_h27, 1],
+    caption: "Paper Fig. 3. Static and flowing regions while the 27 mm mono-sized pile (seed 1) is poured: a particle flows when its speed is above a fixed fraction of sqrt(g d) (threshold in the legend); particles still in the funnel are grey."}
+  fig4_velocity: {kind: velocity, run: [mono_h27, 1],
+    caption: "Paper Fig. 4. Velocity field of the 27 mm mono-sized pile (seed 1) at two instants of filling: one arrow per moving particle, length proportional to speed up to a cap (longer ones capped), colour = speed on a log scale."}
+  force_chains: {kind: force_chains, run: [multi_h29, 1],
+    caption: "Beyond the paper: force chains in the settled 29 mm multi-sized pile (seed 1): a line between the centres of every touching pair and from each base particle to its base contact, width proportional to the normal force."}

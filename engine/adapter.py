@@ -11,7 +11,8 @@ LIGGGHTS deck rounds them (round(time / dt)):
     boundary (at least every check and output interval);
   - checks at step round(min_time/dt) and every round(check_interval/dt) steps after it, up to
     round(max_time/dt): scene.protocol.heap_at_rest (no airborne particle, heap kinetic energy
-    per heap particle below the threshold; rollers and rolling pairs on a wall left out) ends the run (failed "clogged" if particles are still above the outlet); at max_time the run
+    per heap particle below the threshold at end.rest_checks consecutive checks; debris rolling
+    off the heap counts with its vertical motion only) ends the run (failed "clogged" if particles are still above the outlet); at max_time the run
     failed, "did not settle".
 Time series (and snapshots when numerics.snapshots) every round(output_interval/dt) steps from
 t = 0, and at the final step.  Final contact forces are evaluated at the final positions with
@@ -32,8 +33,8 @@ from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
-from scene.protocol import (LOST_BELOW_Z_M, gate_open_time_s, heap_at_rest, in_funnel_mask,
-                            outlet_height_m)
+from scene.protocol import (LOST_BELOW_Z_M, gate_open_time_s, heap_at_rest, heap_cluster,
+                            in_funnel_mask, outlet_height_m, rest_checks)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -130,7 +131,8 @@ def heap_rest(s, ke_limit_J):
     """scene.protocol.heap_at_rest on the system's current contacts."""
     i, j = s.pair_contacts()[:2]
     n_pair = np.bincount(i, minlength=s.n) + np.bincount(j, minlength=s.n)
-    return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2, n_pair,
+    return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2,
+                        heap_cluster(i, j, s.x, s.z), n_pair,
                         (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
 
 
@@ -222,6 +224,7 @@ def run(scene, out_dir, quiet=False):
 
     record()
     next_check = n_min
+    calm_needed, calm = rest_checks(scene), 0      # consecutive checks with the heap at rest
     status = None
     try:
         while status is None:
@@ -236,7 +239,8 @@ def run(scene, out_dir, quiet=False):
             # the deck's order: at a check (and at max_time) settled first, then out of time
             if s.step == next_check or s.step >= n_max:
                 next_check += n_check
-                if heap_rest(s, ke_limit)[0] and s.step >= n_min:
+                calm = calm + 1 if heap_rest(s, ke_limit)[0] and s.step >= n_min else 0
+                if calm >= calm_needed:
                     status = "settled"
                 elif s.step >= n_max:
                     status = "did not settle"

@@ -6,18 +6,19 @@ funnel:  t in [0, settle_time_s): particles settle in the funnel behind the clos
 rain:    no funnel; the particles fall from rest from their release rows from t = 0.
 Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base and is removed
          (counted in n_lost).  From t >= end.min_time_s, every end.check_interval_s the heap is
-         tested for rest (heap_at_rest): no particle may be airborne (touching neither a
-         particle nor a wall), and the kinetic energy of the heap particles plus the vertical
-         kinetic energy (1/2 m vz^2) of the other particles on a wall, per heap particle, must be
-         below end.kinetic_energy_per_particle_J.  Heap particles (heap_members): at least two
-         particle-particle contacts, or one and no wall contact (a particle resting on another).
-         Left out with their horizontal motion: particles on a wall with at most one particle
-         contact -- free spheres and pairs of spheres rolling together on the base, which with
-         no rolling resistance in this contact law roll at constant speed until they fall off a
-         base end and would otherwise hold a settled heap's run open for seconds (a bouncing one
-         still counts).  At rest the run ends (status ok, unless particles are still in the
-         funnel: that run failed, "clogged").  At end.max_time_s without rest the run failed,
-         "did not settle".
+         tested for rest (heap_at_rest).  The heap (heap_cluster) is the contact cluster
+         (particles linked by particle-particle contacts) that holds the particle nearest to
+         the base centre, under the outlet.  No particle may be airborne (no particle contact,
+         no wall, not the heap), and the kinetic energy of the heap plus the vertical kinetic
+         energy (1/2 m vz^2) of every other particle, per heap particle, must be below
+         end.kinetic_energy_per_particle_J.  So debris that left the heap -- single spheres,
+         pairs and little carts of spheres rolling together on the base, which with no rolling
+         resistance in this contact law roll at constant speed until they fall off a base end
+         and would otherwise hold a settled heap's run open for seconds -- counts only with its
+         vertical motion (a bouncing or falling one still holds the run).  The heap must be at
+         rest at end.rest_checks consecutive checks (rest_checks, default 1).  Then the run ends
+         (status ok, unless particles are still in the funnel: that run failed, "clogged").  At
+         end.max_time_s without rest the run failed, "did not settle".
 """
 
 LOST_BELOW_Z_M = -0.01
@@ -40,38 +41,49 @@ def outlet_height_m(scene, t_s):
     return scene["geometry"]["outlet_gap_m"] + funnel_lift_m(scene, t_s)
 
 
-def heap_members(n_particle_contacts, touches_wall):
-    """Heap particles of the end test: at least two particle-particle contacts, or one and no
-    wall contact.  A sphere on a wall with one particle contact is not in the heap: it is one of
-    a pair rolling together on the base (or a toe particle leaning on the heap, at rest anyway)."""
+def rest_checks(scene):
+    """How many consecutive checks must find the heap at rest (end.rest_checks, default 1)."""
+    return int(scene["end"].get("rest_checks", 1))
+
+
+def heap_cluster(pair_i, pair_j, x_m, z_m):
+    """The heap of the end test: a mask of the particles in the contact cluster (connected
+    through particle-particle contacts pair_i[k]-pair_j[k], indices into x_m) that holds the
+    particle nearest to the base centre (x = 0, z = 0)."""
     import numpy as np
-    n = np.asarray(n_particle_contacts)
-    on_wall = np.asarray(touches_wall, dtype=bool)
-    return (n >= 2) | ((n == 1) & ~on_wall)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    x = np.asarray(x_m, dtype=float)
+    z = np.asarray(z_m, dtype=float)
+    n = len(x)
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    i = np.asarray(pair_i, dtype=np.int64)
+    j = np.asarray(pair_j, dtype=np.int64)
+    graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    return label == label[np.argmin(x * x + z * z)]
 
 
-def heap_at_rest(kinetic_energy_J, vertical_kinetic_energy_J, n_particle_contacts,
+def heap_at_rest(kinetic_energy_J, vertical_kinetic_energy_J, in_heap, n_particle_contacts,
                  touches_wall, threshold_J):
     """End test of the protocol: (at rest?, heap energy per heap particle [J], n airborne).
 
     Per particle: kinetic_energy_J (translational + rotational), vertical_kinetic_energy_J
-    (1/2 m vz^2), n_particle_contacts (overlaps with other particles), touches_wall (overlap
-    with a wall: the base, z - r < 0, or a funnel plate).  Heap (heap_members): two particle
-    contacts or more, or one and no wall.  Heap energy: kinetic energy of the heap particles
-    plus the vertical kinetic energy of the other particles on a wall.  Airborne: no particle
-    contact and no wall.  With no heap particle at all the mean kinetic energy over all
-    particles is used.
+    (1/2 m vz^2), in_heap (heap_cluster), n_particle_contacts (overlaps with other particles),
+    touches_wall (overlap with a wall: the base, z - r < 0, or a funnel plate).  Airborne: not
+    in the heap, no particle contact, no wall.  Heap energy: kinetic energy of the heap plus
+    the vertical kinetic energy of every other particle.  A heap of one particle without
+    contacts is no heap: the mean kinetic energy over all particles decides.
     """
     import numpy as np
     ke = np.asarray(kinetic_energy_J, dtype=float)
+    heap = np.asarray(in_heap, dtype=bool)
     n_pp = np.asarray(n_particle_contacts)
     on_wall = np.asarray(touches_wall, dtype=bool)
-    heap = heap_members(n_pp, on_wall)
-    airborne = int(np.count_nonzero((n_pp == 0) & ~on_wall))
-    if heap.any():
-        off_heap_on_wall = ~heap & on_wall
-        energy = ke[heap].sum() + \
-            np.asarray(vertical_kinetic_energy_J, dtype=float)[off_heap_on_wall].sum()
+    airborne = int(np.count_nonzero(~heap & (n_pp == 0) & ~on_wall))
+    if np.count_nonzero(heap) > 1 or np.any(n_pp[heap] > 0):
+        energy = ke[heap].sum() + np.asarray(vertical_kinetic_energy_J, dtype=float)[~heap].sum()
         per_particle = float(energy / np.count_nonzero(heap))
     else:
         per_particle = float(ke.mean()) if len(ke) else 0.0

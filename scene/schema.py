@@ -119,6 +119,9 @@ SCENE_SCHEMA = {
                 "min_time_s": NONNEGATIVE,
                 "max_time_s": POSITIVE,
                 "check_interval_s": POSITIVE,
+                # the heap must be at rest at this many consecutive checks (default 1): one
+                # check can catch a heap that rocks through a moment of low kinetic energy
+                "rest_checks": {"type": "integer", "minimum": 1},
             },
         },
         "numerics": {

@@ -11,11 +11,11 @@ from rundir.contract import (EngineFailure, read_run, read_run_info, read_snapsh
 from rundir.launch import launch
 from scene.derived import sphere_mass_kg
 from scene.load import SceneError, load_scene
+from scene.protocol import heap_cluster, rest_checks
 
 SMOKE = "config/scenes/smoke_mono.yaml"
 # 60 particles; a short base so that spheres rolling off the heap (no rolling resistance)
-# leave it soon; the preset's end at 1e-10 J per particle still lets the heap rock by ~0.7 %
-# of its weight, 1e-11 J is at rest (reached at ~2.6 s)
+# leave it soon; end at 1e-11 J per heap particle
 TINY = {"particles.count": 60, "geometry.base_length_m": 0.08,
         "end.kinetic_energy_per_particle_J": 1e-11}
 
@@ -51,7 +51,8 @@ def test_tiny_pile_satisfies_the_contract(tiny_run):
             pc["id_j"].value_counts().reindex(p["id"], fill_value=0).to_numpy())
     on_base = p["id"].isin(run["base_contacts"]["particle_id"]).to_numpy()
     assert ((n_pp > 0) | on_base).all()
-    in_heap = (n_pp >= 2) | ((n_pp == 1) & ~on_base)
+    index = {pid: k for k, pid in enumerate(p["id"])}
+    in_heap = heap_cluster(pc["id_i"].map(index), pc["id_j"].map(index), p["x_m"], p["z_m"])
     free = ~in_heap
     heap_energy = ke[in_heap].sum() + (0.5 * p["mass_kg"] * p["vz_m_s"] ** 2)[free].sum()
     assert heap_energy / in_heap.sum() < scene["end"]["kinetic_energy_per_particle_J"]
@@ -77,7 +78,10 @@ def test_tiny_pile_base_carries_its_weight(tiny_run):
                           scene["particles"]["density_kg_m3"])
     assert p["mass_kg"].to_numpy() == pytest.approx(mass)
     weight = len(p) * mass * scene["gravity_m_s2"]
-    assert base["fn_N"].sum() == pytest.approx(weight, rel=5e-3)
+    # a heap this small never stops creeping with this law (no rolling resistance, overdamped
+    # contacts): from 0.5 s to 2 s its base force wanders by 1-2 % of its weight (measured at
+    # every check, heap energy ~3e-14 J per particle between avalanches)
+    assert base["fn_N"].sum() == pytest.approx(weight, rel=0.03)
     assert base["particle_id"].isin(p["id"]).all()
     # the heap spreads to both sides of the outlet
     assert base["x_m"].min() < 0 < base["x_m"].max()
@@ -120,7 +124,8 @@ def test_check_refuses_what_it_cannot_run():
 
 def test_clogged_funnel_is_a_failed_run(tmp_path):
     """An outlet narrower than a particle and a funnel that does not rise: the particles come
-    to rest in the funnel, the run fails 'clogged' at the first check."""
+    to rest in the funnel, the run fails 'clogged' at the first check that ends rest_checks
+    checks in a row at rest."""
     scene = load_scene(SMOKE, {"particles.count": 30, "construction.funnel_rise_speed_m_s": 0.0,
                                "geometry.funnel_outlet_width_m": 1.0e-3,
                                "end.min_time_s": 0.1, "end.max_time_s": 1.0})
@@ -129,4 +134,6 @@ def test_clogged_funnel_is_a_failed_run(tmp_path):
     info = read_run_info(tmp_path / "c")
     assert info["status"] == "failed" and info["reason"] == "clogged"
     assert info["diagnostics"]["n_in_funnel"] == 30
-    assert info["steps"] == round(0.1 / scene["numerics"]["dt_s"])
+    end = scene["end"]
+    assert info["steps"] == round((0.1 + (rest_checks(scene) - 1) * end["check_interval_s"]) /
+                                  scene["numerics"]["dt_s"])

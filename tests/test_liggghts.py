@@ -20,7 +20,7 @@ from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICL
                              read_run_info)
 from rundir.launch import launch
 from scene.load import SceneError, load_scene
-from scene.protocol import LOST_BELOW_Z_M
+from scene.protocol import LOST_BELOW_Z_M, rest_checks
 from tests.conftest import ROOT, require_binary
 
 SMOKE = ROOT / "config" / "scenes" / "crosscheck_mono.yaml"
@@ -33,9 +33,9 @@ PROBES = ROOT / "decks" / "liggghts" / "probes"
 # the base with exactly its weight, so the weight balance holds.
 TINY_PILE = {"particles.count": 40, "geometry.base_length_m": 1.0, "end.min_time_s": 0.7,
              "end.max_time_s": 0.9, "end.kinetic_energy_per_particle_J": 3.0e-8}
-# The end rule (scene/protocol.py) ignores free particles rolling on the base: here the mean KE
-# over all particles stays near 1e-8 J (rollers), above the 3e-9 J threshold, so the old rule
-# (mean over all) would not end the run; the heap (particles with a pair contact) holds ~1e-9 J.
+# The end rule (scene/protocol.py) ignores debris rolling on the base: here the mean KE over all
+# particles stays near 1e-8 J (rollers), above the 3e-9 J threshold, so a mean over all would not
+# end the run; the heap (the contact cluster under the outlet) holds less.
 HEAP_RULE = dict(TINY_PILE, **{"end.min_time_s": 0.6, "end.kinetic_energy_per_particle_J": 3.0e-9})
 # A run cut short: the gate opens at 0.05 s, the funnel is still emptying at 0.1 s.
 SHORT_RUN = {"particles.count": 40, "end.min_time_s": 0.06, "end.max_time_s": 0.1}
@@ -211,6 +211,14 @@ def run_by_hand(work, *var_args, mpi_ranks=1, timeout=120):
     return proc.returncode, proc.stdout + proc.stderr
 
 
+def first_rest_step(scene):
+    """Step of the end when the heap is at rest from the first check on: rest_checks checks in
+    a row (the deck's rounding: round(min_time/dt) + k round(check_interval/dt))."""
+    end, dt = scene["end"], scene["numerics"]["dt_s"]
+    return round(end["min_time_s"] / dt) + (rest_checks(scene) - 1) * round(
+        end["check_interval_s"] / dt)
+
+
 def test_tiny_pile_writes_the_contract(tmp_path):
     require_binary("liggghts")
     scene = load_scene(SMOKE, TINY_PILE)
@@ -222,7 +230,7 @@ def test_tiny_pile_writes_the_contract(tmp_path):
     assert info["status"] == "ok" and info["reason"] is None
     assert info["engine"] == {"name": "liggghts", "version": "LIGGGHTS-PUBLIC 3.8.0"}
     assert info["seed"] == scene["seed"] and info["dt_s"] == scene["numerics"]["dt_s"]
-    assert info["steps"] == round(0.7 / 2.2e-6)
+    assert info["steps"] == first_rest_step(scene)
     assert info["simulated_time_s"] == pytest.approx(info["steps"] * 2.2e-6, rel=1e-9)
     assert info["wall_time_s"] > 0
     assert re.fullmatch(r"[0-9a-f]{64}", info["deck_sha256"])
@@ -239,9 +247,11 @@ def test_tiny_pile_writes_the_contract(tmp_path):
     assert run["timeseries"]["n_in_funnel"].iloc[-1] == 0
     assert list(run["pair_contacts"].columns) == list(PAIR_CONTACT_COLUMNS)
     assert (run["pair_contacts"]["fn_N"] > 0).all()
-    # all particles rest on the base or on each other: the base carries the whole weight
+    # all particles rest on the base or on each other: the base carries the whole weight, up to
+    # the creep of a heap this small (no rolling resistance; at the end test's 3e-8 J per heap
+    # particle its base force is 1.9 % under the weight)
     weight = (particles["mass_kg"] * scene["gravity_m_s2"]).sum()
-    assert base["fn_N"].sum() == pytest.approx(weight, rel=5e-3)
+    assert base["fn_N"].sum() == pytest.approx(weight, rel=0.03)
     assert (base["fn_N"] > 0).all()
     np.testing.assert_allclose(particles["mass_kg"], 2500.0 * np.pi / 6 * 1.4e-3 ** 3, rtol=1e-12)
 
@@ -253,7 +263,7 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     launch("liggghts", scene, out, quiet=True)
     run = read_run(out)
     info = run["info"]
-    assert info["status"] == "ok" and info["steps"] == round(0.6 / 2.2e-6)
+    assert info["status"] == "ok" and info["steps"] == first_rest_step(scene)
     end = (out / "log.liggghts").read_text().split("stressdip-end")[-1]
     fields = dict(f.split("=", 1) for f in end.split())
     limit = scene["end"]["kinetic_energy_per_particle_J"]

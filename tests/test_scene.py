@@ -116,37 +116,50 @@ def test_override_parsing_reads_numbers_without_a_dot():
     assert parse_override("construction.method=rain") == ("construction.method", "rain")
 
 
-def test_heap_at_rest_leaves_free_rollers_out_and_waits_for_airborne_particles():
+def test_heap_cluster_is_the_contact_cluster_under_the_outlet():
+    from scene.protocol import heap_cluster
+    # 0-1-2 touch in a chain around x = 0; 3-4 are a pair rolling together far away; 5 alone
+    x = [-1.0, 0.1, 1.0, 50.0, 51.0, -30.0]
+    z = [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
+    heap = heap_cluster([0, 1, 3], [1, 2, 4], x, z)
+    assert list(heap) == [True, True, True, False, False, False]
+    # the cluster under the outlet wins even when another one is larger
+    heap = heap_cluster([0, 1, 2], [1, 2, 3], [9.0, 10.0, 11.0, 12.0, 0.0], [0.5] * 5)
+    assert list(heap) == [False, False, False, False, True]
+
+
+def test_heap_at_rest_leaves_debris_out_and_waits_for_airborne_particles():
     from scene.protocol import heap_at_rest
     ke = [1e-13, 1e-13, 5e-9, 0.0]
     vke = [0.0, 0.0, 0.0, 0.0]
-    n_pp = [2, 1, 0, 0]
+    heap = [True, True, False, False]
+    n_pp = [1, 1, 0, 0]
     on_base = [True, False, True, False]
     # the roller (index 2) is ignored; index 3 is airborne: not at rest
-    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (False, 1e-13, 1)
+    assert heap_at_rest(ke, vke, heap, n_pp, on_base, 1e-12) == (False, 1e-13, 1)
     on_base[3] = True
-    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (True, 1e-13, 0)
+    assert heap_at_rest(ke, vke, heap, n_pp, on_base, 1e-12) == (True, 1e-13, 0)
     # a free particle bouncing on the base counts with its vertical energy
     vke[2] = 3.8e-12
-    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (False, pytest.approx(2e-12), 0)
+    assert heap_at_rest(ke, vke, heap, n_pp, on_base, 1e-12) == (False, pytest.approx(2e-12), 0)
     # a heap moving faster than the threshold is not at rest
-    assert heap_at_rest([2e-12, 4e-12], [0, 0], [2, 2], [True, True], 1e-12) == (
+    assert heap_at_rest([2e-12, 4e-12], [0, 0], [True, True], [1, 1], [True, True], 1e-12) == (
         False, 3e-12, 0)
-    # no heap at all: the mean over every particle decides
-    assert heap_at_rest([1e-13, 3e-13], [0, 0], [0, 0], [True, True], 1e-12) == (
+    # no heap (the particle under the outlet touches nothing): the mean over all decides
+    assert heap_at_rest([1e-13, 3e-13], [0, 0], [True, False], [0, 0], [True, True], 1e-12) == (
         True, 2e-13, 0)
 
 
-def test_heap_at_rest_leaves_pairs_rolling_on_the_base_out():
-    from scene.protocol import heap_at_rest, heap_members
-    # three heap particles at rest (a base particle with two neighbours, one resting on top with
-    # one contact, a third with two), and a pair rolling together on the base (one contact
-    # each, on the base) at 1e-9 J each
-    ke = [1e-13, 1e-13, 1e-13, 1e-9, 1e-9]
-    n_pp = [2, 1, 2, 1, 1]
-    on_base = [True, False, True, True, True]
-    assert list(heap_members(n_pp, on_base)) == [True, True, True, False, False]
-    assert heap_at_rest(ke, [0.0] * 5, n_pp, on_base, 1e-12) == (True, pytest.approx(1e-13), 0)
-    # ... but only with their horizontal motion: a pair bouncing on the base counts
-    vke = [0.0, 0.0, 0.0, 3e-12, 0.0]
-    assert heap_at_rest(ke, vke, n_pp, on_base, 1e-12) == (False, pytest.approx(1.1e-12), 0)
+def test_heap_at_rest_leaves_a_cart_rolling_on_the_base_out():
+    from scene.protocol import heap_at_rest
+    # three heap particles at rest, and a cart of three (two on the base, one on top: that one
+    # touches no wall) rolling together at 1e-9 J each
+    ke = [1e-13, 1e-13, 1e-13, 1e-9, 1e-9, 1e-9]
+    heap = [True, True, True, False, False, False]
+    n_pp = [2, 1, 1, 1, 1, 2]
+    on_base = [True, False, True, True, True, False]
+    assert heap_at_rest(ke, [0.0] * 6, heap, n_pp, on_base, 1e-12) == (
+        True, pytest.approx(1e-13), 0)
+    # ... but only with their horizontal motion: a cart bouncing on the base counts
+    vke = [0.0, 0.0, 0.0, 3e-12, 0.0, 0.0]
+    assert heap_at_rest(ke, vke, heap, n_pp, on_base, 1e-12) == (False, pytest.approx(1.1e-12), 0)

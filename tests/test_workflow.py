@@ -40,3 +40,14 @@ def test_tiny_study_runs_end_to_end():
     assert ((runs["weight_balance"] - 1).abs() < 0.05).all()
     fits = pd.read_csv(figs / "tiny_apex_vs_height_fits.csv")
     assert set(fits["model"]) >= {"proportional", "linear", "power"}
+    # the HTML report holds every figure with the caption the config gives it
+    report = ROOT / "results/tiny_report.html"
+    report.unlink(missing_ok=True)
+    r = snakemake("--configfile", "config/tiny_study.yaml", "--report", str(report))
+    assert r.returncode == 0, r.stderr[-3000:]
+    html = report.read_text()
+    for caption in ("Tiny study: base normal-force profiles of 40 and 80 particle piles",
+                    "Tiny study: force under the apex against pile height"):
+        assert caption in html
+    for name in ("tiny_profiles.png", "tiny_apex_vs_height.png"):
+        assert name in html

@@ -28,7 +28,7 @@ SMALL_PILE = {"particles.count": 40,
               "contact.particle_particle.cn_kg_s": 0.4, "contact.particle_wall.cn_kg_s": 0.7,
               "contact.particle_particle.ct_kg_s": 0.1, "contact.particle_wall.ct_kg_s": 0.15,
               "end.kinetic_energy_per_particle_J": 1e-7, "end.min_time_s": 0.5,
-              "end.max_time_s": 1.0}
+              "end.max_time_s": 1.0, "end.rest_checks": 1}
 WEIGHT_BALANCE_TOLERANCE = 0.005
 
 
@@ -127,14 +127,16 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     # energy: here they hold the mean over all particles at ~1.6e-8 J, above the 1e-9 J limit
     # (the old rule would not end the run), while the heap is at ~4e-10 J per particle
     require_binary("yade")
+    # (and it must find the heap at rest at 3 checks in a row: the run ends 2 intervals later)
     scene = load_scene(SMOKE, dict(SMALL_PILE, **{"end.kinetic_energy_per_particle_J": 1e-9,
-                                                  "end.min_time_s": 0.45,
+                                                  "end.min_time_s": 0.45, "end.rest_checks": 3,
                                                   "end.max_time_s": 0.6}))
     out = tmp_path / "run"
     launch("yade", scene, out, quiet=True)
     run = read_run(out)
     assert run["info"]["status"] == "ok"
-    assert run["info"]["simulated_time_s"] == pytest.approx(0.45, abs=2 * scene["numerics"]["dt_s"])
+    assert run["info"]["simulated_time_s"] == pytest.approx(
+        0.45 + 2 * scene["end"]["check_interval_s"], abs=2 * scene["numerics"]["dt_s"])
     res = json.loads((run["dir"] / "yade_result.json").read_text())
     limit = scene["end"]["kinetic_energy_per_particle_J"]
     assert res["n_airborne"] == 0 and 0 < res["n_heap"] < res["n_remaining"]

@@ -41,6 +41,8 @@ end:
   min_time_s: 0.3
   max_time_s: 8.0
   check_interval_s: 0.01
+  # at rest at 3 checks in a row: a heap shedding an avalanche passes through moments of low energy
+  rest_checks: 3
 numerics:
   dt_s: 2.2e-6
   output_interval_s: 0.02

@@ -38,6 +38,6 @@ geometry: {funnel_outlet_width_m: 0.01, funnel_wall_angle_deg: 30.0, funnel_heig
   base_length_m: 0.3, slab_thickness_m: 0.00165}
 construction: {method: funnel, settle_time_s: 0.05, funnel_rise_speed_m_s: 0.01, rain_width_m: 0.12, rain_height_m: 0.04,
   rain_spacing_diameters: 1.5}
-end: {kinetic_energy_per_particle_J: 1.0e-09, min_time_s: 0.5, max_time_s: 8.0, check_interval_s: 0.01}
+end: {kinetic_energy_per_particle_J: 1.0e-09, min_time_s: 0.5, max_time_s: 8.0, check_interval_s: 0.01, rest_checks: 3}
 numerics: {dt_s: 8.66287e-07, output_interval_s: 0.02, snapshots: true}
 seed: 1

@@ -32,16 +32,19 @@ construction:
   rain_width_m: 0.05
   rain_height_m: 0.03
   rain_spacing_diameters: 1.5
-# End: 1e-10 J, not 1e-12.  Spheres that leave the heap roll on the flat frictional base at constant
-# speed (no rolling resistance in this contact law) until they fall off a base end; they hold the
-# mean KE at ~1e-10..1e-8 J per particle for many seconds, so 1e-12 J is not reached in minutes
-# (LIGGGHTS, seed 1: 1.07e-10 J at 3.8 s, the heap itself at 1.3e-12), hence also max_time_s 8 s.
-# See decks/liggghts/README.md.
+# End: 1e-12 J per heap particle.  The end test counts the heap only (the contact cluster under
+# the outlet): spheres that leave it roll on the flat frictional base at constant speed (no
+# rolling resistance in this contact law) and would hold a mean over all particles at
+# ~1e-10..1e-8 J for many seconds (decks/liggghts/README.md).  A heap this small creeps: at
+# 1e-10 / 1e-11 / 1e-12 J an 80-particle pile (seed 1) ended at 0.39 / 0.42 / 0.52 s with its
+# base carrying 1.066 / 0.966 / 0.987 of its weight.
 end:
-  kinetic_energy_per_particle_J: 1.0e-10
+  kinetic_energy_per_particle_J: 1.0e-12
   min_time_s: 0.3
   max_time_s: 8.0
   check_interval_s: 0.01
+  # at rest at 3 checks in a row: a heap shedding an avalanche passes through moments of low energy
+  rest_checks: 3
 numerics:
   dt_s: 1.0e-6
   output_interval_s: 0.02

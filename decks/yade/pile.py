@@ -13,9 +13,9 @@ Construction protocol (scene/protocol.py): the gate facet is erased and the funn
 rising at the gate-open step; a particle whose centre is below lost_below_z_m is erased and
 counted; from min_time_s, every check_interval_s, the run has settled when the heap is at rest
 (scene.protocol.heap_at_rest): no particle airborne (touching neither a particle nor a wall) and
-the kinetic energy of the heap (particles with two particle contacts, or one and no wall) plus
-the vertical kinetic energy of the other particles on a wall, per heap particle, below the
-threshold (the mean
+the kinetic energy of the heap (the contact cluster of the sphere nearest to the base centre)
+plus the vertical kinetic energy of every other particle, per heap particle, below the
+threshold at rest_checks consecutive checks (the mean
 over all particles when there is no heap); at max_time_s the run stops unsettled.
 
 Writes into OUTPUT_DIR: particles.csv, base_contacts.csv, pair_contacts.csv, timeseries.csv,
@@ -134,17 +134,42 @@ def kinetic_energy_J(yade_to_pid, inertia_by_pid):
     return e
 
 
+def heap_cluster_ids(yade_to_pid, pairs):
+    """The heap (scene.protocol.heap_cluster): body ids of the contact cluster that holds the
+    sphere nearest to the base centre (x = 0, z = 0); pairs are (id1, id2) of touching spheres."""
+    parent = {bid: bid for bid in yade_to_pid}
+
+    def root(b):
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        return b
+
+    for a, b in pairs:
+        ra, rb = root(a), root(b)
+        if ra != rb:
+            parent[ra] = rb
+    if not parent:
+        return set()
+    centre = min(yade_to_pid, key=lambda b: O.bodies[b].state.pos[0] ** 2 +
+                 O.bodies[b].state.pos[2] ** 2)
+    r = root(centre)
+    return {b for b in yade_to_pid if root(b) == r}
+
+
 def end_test_state(yade_to_pid, inertia_by_pid):
     """What the end test looks at (scene.protocol.heap_at_rest).  Per sphere: a pair contact is a
     real interaction with another sphere of positive penetration; it touches a wall when it is
     below the base plane by less than its radius (z - r < 0) or has such an interaction with a
-    facet (base, funnel plates).  Heap: spheres with two pair contacts or more, or one and no
-    wall; airborne: no pair contact and no wall.  Returns (heap energy, number of heap
-    particles, number of airborne particles); the heap energy is the kinetic energy of the heap
-    plus 1/2 m vz^2 of the other spheres on a wall, so free rollers and pairs rolling together
-    on the base do not hold the run."""
+    facet (base, funnel plates).  Heap: the contact cluster of the sphere nearest to the base
+    centre; airborne: not in the heap, no pair contact, no wall.  Returns (heap energy, number
+    of heap particles, number of airborne particles); the heap energy is the kinetic energy of
+    the heap plus 1/2 m vz^2 of every other sphere, so debris rolling on the base (single
+    spheres, pairs, carts) does not hold the run.  A heap of one sphere without contacts counts
+    as no heap (0 heap particles: the caller then uses the mean over all)."""
     n_pair = dict.fromkeys(yade_to_pid, 0)
     on_wall = set()
+    pairs = []
     for i in O.interactions:
         if not i.isReal or i.geom.penetrationDepth <= 0.0:
             continue
@@ -152,25 +177,26 @@ def end_test_state(yade_to_pid, inertia_by_pid):
         if a and b:
             n_pair[i.id1] += 1
             n_pair[i.id2] += 1
+            pairs.append((i.id1, i.id2))
         elif a or b:
             on_wall.add(i.id1 if a else i.id2)
     for bid in n_pair:
         b = O.bodies[bid]
         if b.state.pos[2] - b.shape.radius < 0.0:
             on_wall.add(bid)
-    heap = {bid: yade_to_pid[bid] for bid, n in n_pair.items()
-            if n >= 2 or (n == 1 and bid not in on_wall)}
+    heap_ids = heap_cluster_ids(yade_to_pid, pairs)
+    no_heap = len(heap_ids) == 1 and n_pair[next(iter(heap_ids))] == 0
+    heap = {bid: yade_to_pid[bid] for bid in heap_ids}
     energy = kinetic_energy_J(heap, inertia_by_pid)
     n_airborne = 0
     for bid, n in n_pair.items():
         if bid in heap:
             continue
-        b = O.bodies[bid]
-        if bid in on_wall:
-            energy += 0.5 * b.state.mass * b.state.vel[2] ** 2
-        else:
+        if n == 0 and bid not in on_wall:
             n_airborne += 1
-    return energy, len(heap), n_airborne
+        b = O.bodies[bid]
+        energy += 0.5 * b.state.mass * b.state.vel[2] ** 2
+    return energy, 0 if no_heap else len(heap), n_airborne
 
 
 def outlet_height_m(protocol, t_s):
@@ -349,6 +375,7 @@ def main(input_path, out_dir):
     series, snapshots = [], []
     ending, ke_last = "max_time", None
     n_heap_last = n_airborne_last = None
+    calm_needed, calm = int(end.get("rest_checks", 1)), 0    # consecutive checks at rest
     gate_open = False
     t_start = time.perf_counter()
     for k in events:
@@ -379,7 +406,9 @@ def main(input_path, out_dir):
                   "n_airborne = %d  n_lost = %d"
                   % (t, ke_last, ke / n if n else 0.0, n_heap, n_airborne, n_lost), flush=True)
             n_heap_last, n_airborne_last = n_heap, n_airborne
-            if n_airborne == 0 and ke_last < end["kinetic_energy_per_particle_J"]:
+            calm = calm + 1 if (n_airborne == 0 and
+                                ke_last < end["kinetic_energy_per_particle_J"]) else 0
+            if calm >= calm_needed:
                 ending = "settled"
                 break
     loop_wall_s = time.perf_counter() - t_start

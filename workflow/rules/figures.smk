@@ -1,6 +1,17 @@
 import shlex
 
 
+def figure_category(w):
+    """Report section of a figure: the paper's figures, or what goes beyond the paper."""
+    return "Paper figures" if w.fig.startswith("fig") else "Beyond the paper"
+
+
+def report_png(path):
+    """A figure's PNG, in the snakemake --report HTML with its caption from the config."""
+    return report(path, caption="../report/figure.rst", category=figure_category,
+                  labels=lambda w: {"figure": w.fig, "engine": w.engine})
+
+
 def figures_of_kind(*kinds):
     names = [f for f, spec in config["figures"].items() if spec["kind"] in kinds]
     return "|".join(names) if names else "^$"
@@ -30,7 +41,7 @@ rule figure_profiles:
     input:
         profiles=lambda w: [f"results/tables/{w.engine}/{g}/profile.csv" for g in fig(w)["groups"]],
     output:
-        png="results/figures/{engine}/{fig}.png",
+        png=report_png("results/figures/{engine}/{fig}.png"),
         pdf="results/figures/{engine}/{fig}.pdf",
         table="results/figures/{engine}/{fig}.csv",
     params:
@@ -64,7 +75,7 @@ rule figure_apex_vs_height:
         lambda w: [f"results/tables/{w.engine}/{v}/{k}.csv" for vs in fig(w)["series"].values()
                    for v in vs for k in ("summary", "runs")],
     output:
-        png="results/figures/{engine}/{fig}.png",
+        png=report_png("results/figures/{engine}/{fig}.png"),
         pdf="results/figures/{engine}/{fig}.pdf",
         fits="results/figures/{engine}/{fig}_fits.csv",
         table="results/figures/{engine}/{fig}.csv",
@@ -96,7 +107,7 @@ rule figure_of_one_run:
     input:
         run=lambda w: run_dir(w.engine, *fig(w)["run"]),
     output:
-        png="results/figures/{engine}/{fig}.png",
+        png=report_png("results/figures/{engine}/{fig}.png"),
         pdf="results/figures/{engine}/{fig}.pdf",
     params:
         command=lambda w: FIGURE_COMMAND[fig(w)["kind"]],
@@ -117,7 +128,8 @@ rule figure_engines:
         profiles=lambda w: [f"results/tables/{e}/{w.variant}/profile.csv" for e in config["compare_engines"]],
         summaries=lambda w: [f"results/tables/{e}/{w.variant}/summary.csv" for e in config["compare_engines"]],
     output:
-        png="results/figures/engines/{variant}.png",
+        png=report("results/figures/engines/{variant}.png", caption="../report/engines.rst",
+                   category="Engines compared", labels={"variant": "{variant}"}),
         pdf="results/figures/engines/{variant}.pdf",
         table="results/figures/engines/{variant}.csv",
     params:
@@ -142,7 +154,8 @@ rule paper_comparison:
         fits="results/figures/{engine}/fig8_apex_vs_height_fits.csv",
     output:
         csv="results/{engine}/paper_comparison.csv",
-        md="results/{engine}/paper_comparison.md",
+        md=report("results/{engine}/paper_comparison.md", caption="../report/comparison.rst",
+                  category="Paper comparison", labels={"table": "paper vs ours", "engine": "{engine}"}),
     log:
         "logs/paper_comparison/{engine}.log",
     benchmark:
