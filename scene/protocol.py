@@ -7,8 +7,8 @@ rain:    no funnel; the particles fall from rest from their release rows from t 
 Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base and is removed
          (counted in n_lost).  From t >= end.min_time_s, every end.check_interval_s the heap is
          tested for rest (heap_at_rest).  The heap (heap_cluster) is the contact cluster
-         (particles linked by particle-particle contacts) that holds the particle nearest to
-         the base centre, under the outlet.  No particle may be airborne (no particle contact,
+         (particles linked by particle-particle contacts) that holds the particle with a
+         contact nearest to the base centre, under the outlet.  No particle may be airborne (no particle contact,
          no wall, not the heap), and the kinetic energy of the heap plus the vertical kinetic
          energy (1/2 m vz^2) of every other particle, per heap particle, must be below
          end.kinetic_energy_per_particle_J.  So debris that left the heap -- single spheres,
@@ -49,7 +49,8 @@ def rest_checks(scene):
 def heap_cluster(pair_i, pair_j, x_m, z_m):
     """The heap of the end test: a mask of the particles in the contact cluster (connected
     through particle-particle contacts pair_i[k]-pair_j[k], indices into x_m) that holds the
-    particle nearest to the base centre (x = 0, z = 0)."""
+    particle nearest to the base centre (x = 0, z = 0) among those with a contact (a rattler
+    caged without contacts under the apex is no seed; with no contact at all, the nearest)."""
     import numpy as np
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
@@ -62,7 +63,11 @@ def heap_cluster(pair_i, pair_j, x_m, z_m):
     j = np.asarray(pair_j, dtype=np.int64)
     graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
     _, label = connected_components(graph, directed=False)
-    return label == label[np.argmin(x * x + z * z)]
+    touching = (np.bincount(i, minlength=n) + np.bincount(j, minlength=n)) > 0
+    dist_sq = x * x + z * z
+    if touching.any():
+        dist_sq = np.where(touching, dist_sq, np.inf)
+    return label == label[np.argmin(dist_sq)]
 
 
 def heap_at_rest(kinetic_energy_J, vertical_kinetic_energy_J, in_heap, n_particle_contacts,

@@ -20,7 +20,7 @@ from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICL
                              read_run_info)
 from rundir.launch import launch
 from scene.load import SceneError, load_scene
-from scene.protocol import LOST_BELOW_Z_M, rest_checks
+from scene.protocol import LOST_BELOW_Z_M, heap_cluster, rest_checks
 from tests.conftest import ROOT, require_binary
 
 SMOKE = ROOT / "config" / "scenes" / "crosscheck_mono.yaml"
@@ -268,7 +268,13 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     fields = dict(f.split("=", 1) for f in end.split())
     limit = scene["end"]["kinetic_energy_per_particle_J"]
     assert float(fields["ke_per_particle_J"]) < limit < float(fields["ke_per_particle_all_J"])
-    assert 0 < int(fields["n_heap"]) < 40 and int(fields["n_airborne"]) == 0
+    assert 1 < int(fields["n_heap"]) < 40 and int(fields["n_airborne"]) == 0
+    # the deck's heap (cluster/atom) is scene.protocol.heap_cluster of its own final contacts
+    p0 = run["particles"].reset_index(drop=True)
+    index = {pid: k for k, pid in enumerate(p0["id"])}
+    pc = run["pair_contacts"]
+    heap = heap_cluster(pc["id_i"].map(index), pc["id_j"].map(index), p0["x_m"], p0["z_m"])
+    assert int(heap.sum()) == int(fields["n_heap"])
     # the settled state has no airborne particle: each one is in a pair contact or on the base
     p = run["particles"].set_index("id")
     pairs = run["pair_contacts"]
@@ -343,10 +349,11 @@ def test_dimension2_granular_runs_but_not_with_mesh_walls(tmp_path):
         shutil.copy(f, tmp_path)
     ok = subprocess.run(["stdbuf", "-oL", "liggghts", "-in", "dimension2.liggghts", "-var",
                          "use_mesh", "0", "-log", "none"], cwd=tmp_path, capture_output=True,
-                        text=True, timeout=60)
+                        text=True, errors="replace", timeout=60)
     assert ok.returncode == 0 and "probe-end dimension=2 use_mesh=0 completed" in ok.stdout
     mesh = subprocess.run(["stdbuf", "-oL", "liggghts", "-in", "dimension2.liggghts", "-var",
                            "use_mesh", "1", "-log", "none"], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=60)
+                          text=True, errors="replace", timeout=60)
+    # (its crash message may end in bytes of garbage memory: decoded with replacement)
     assert mesh.returncode != 0
     assert "assertion failed" in adapter.liggghts_error(mesh.stdout + mesh.stderr)

@@ -124,8 +124,13 @@ def test_heap_cluster_is_the_contact_cluster_under_the_outlet():
     heap = heap_cluster([0, 1, 3], [1, 2, 4], x, z)
     assert list(heap) == [True, True, True, False, False, False]
     # the cluster under the outlet wins even when another one is larger
-    heap = heap_cluster([0, 1, 2], [1, 2, 3], [9.0, 10.0, 11.0, 12.0, 0.0], [0.5] * 5)
-    assert list(heap) == [False, False, False, False, True]
+    heap = heap_cluster([0, 1, 2, 5], [1, 2, 3, 4], [9.0, 10.0, 11.0, 12.0, 0.3, 0.5], [0.5] * 6)
+    assert list(heap) == [False, False, False, False, True, True]
+    # a rattler without contacts right under the apex is no seed: the heap around it is
+    heap = heap_cluster([1, 2], [2, 3], [0.0, -1.5, 1.5, 2.0], [0.5, 1.5, 1.5, 0.5])
+    assert list(heap) == [False, True, True, True]
+    # nobody touches anybody: the nearest particle alone
+    assert list(heap_cluster([], [], [3.0, 0.2], [0.5, 0.5])) == [False, True]
 
 
 def test_heap_at_rest_leaves_debris_out_and_waits_for_airborne_particles():

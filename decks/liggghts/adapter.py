@@ -111,6 +111,7 @@ def run_liggghts(work, mpi_ranks, quiet):
     t0 = time.perf_counter()
     try:
         proc = subprocess.Popen(liggghts_command(mpi_ranks), cwd=work, env=env, text=True,
+                                errors="replace",   # a LIGGGHTS crash may print garbage bytes
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, bufsize=1)
     except OSError as exc:
         raise EngineFailure(f"could not start liggghts: {exc}") from None

@@ -136,7 +136,8 @@ def kinetic_energy_J(yade_to_pid, inertia_by_pid):
 
 def heap_cluster_ids(yade_to_pid, pairs):
     """The heap (scene.protocol.heap_cluster): body ids of the contact cluster that holds the
-    sphere nearest to the base centre (x = 0, z = 0); pairs are (id1, id2) of touching spheres."""
+    sphere with a contact nearest to the base centre (x = 0, z = 0; with no contact at all, the
+    nearest sphere); pairs are (id1, id2) of touching spheres."""
     parent = {bid: bid for bid in yade_to_pid}
 
     def root(b):
@@ -151,7 +152,8 @@ def heap_cluster_ids(yade_to_pid, pairs):
             parent[ra] = rb
     if not parent:
         return set()
-    centre = min(yade_to_pid, key=lambda b: O.bodies[b].state.pos[0] ** 2 +
+    touching = {b for pair in pairs for b in pair}
+    centre = min(touching or yade_to_pid, key=lambda b: O.bodies[b].state.pos[0] ** 2 +
                  O.bodies[b].state.pos[2] ** 2)
     r = root(centre)
     return {b for b in yade_to_pid if root(b) == r}
@@ -162,7 +164,7 @@ def end_test_state(yade_to_pid, inertia_by_pid):
     real interaction with another sphere of positive penetration; it touches a wall when it is
     below the base plane by less than its radius (z - r < 0) or has such an interaction with a
     facet (base, funnel plates).  Heap: the contact cluster of the sphere nearest to the base
-    centre; airborne: not in the heap, no pair contact, no wall.  Returns (heap energy, number
+    centre among those with a pair contact; airborne: not in the heap, no pair contact, no wall.  Returns (heap energy, number
     of heap particles, number of airborne particles); the heap energy is the kinetic energy of
     the heap plus 1/2 m vz^2 of every other sphere, so debris rolling on the base (single
     spheres, pairs, carts) does not hold the run.  A heap of one sphere without contacts counts

@@ -181,7 +181,7 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
         # the screen output is the log (LIGGGHTS 3.8's mesh reader crashes with -screen none)
         proc = subprocess.run([BINARY, "-in", str(DECK), "-var", "vars", "vars.liggghts",
                                "-log", "none", "-echo", "none"],
-                              cwd=work, capture_output=True, text=True)
+                              cwd=work, capture_output=True, text=True, errors="replace")
         wall = time.perf_counter() - t0
         log = proc.stdout
         if proc.returncode != 0 or not (work / "post" / "traj.dump").is_file():
