@@ -4,6 +4,7 @@
     .venv/bin/python -m bench.speed --liggghts           # also LIGGGHTS (serial), with the ratio
     .venv/bin/python -m bench.speed --only scaling --sizes 1000 10000
     .venv/bin/python -m bench.speed --smoke-time 0.31 --paper-time 0.3
+    .venv/bin/python -m bench.speed --liggghts --repeat 3 --only piles   # medians of 3, alternating
 
 Prints a table and writes results/bench/speed.csv (--out).  A measurement, not a test: run it on
 an otherwise idle machine; nothing here asserts a speed.
@@ -71,23 +72,34 @@ def time_pile(engine, scene, work):
     return info, time.process_time() - c0
 
 
-def pile_rows(name, sim_time_s, with_liggghts, work_dir):
+def pile_rows(name, sim_time_s, with_liggghts, work_dir, repeat=1):
+    """One row per engine: the median over `repeat` runs (engines alternate, so a drift of the
+    machine's speed hits both); with LIGGGHTS the ratio is the median of the per-round ratios."""
     scene = load_scene(SCENES[name], pile_overrides(sim_time_s, with_liggghts))
     n = scene["particles"]["count"]
+    engines = ["ours", "liggghts"] if with_liggghts else ["ours"]
+    runs = {e: [] for e in engines}
+    for r in range(repeat):
+        for engine in engines:
+            runs[engine].append(time_pile(engine, scene, Path(work_dir) / f"{name}-{engine}-{r}"))
     rows = []
-    for engine in (["ours", "liggghts"] if with_liggghts else ["ours"]):
-        info, cpu = time_pile(engine, scene, Path(work_dir) / f"{name}-{engine}")
-        ns = info["wall_time_s"] * 1e9 / (info["steps"] * n)
+    for engine in engines:
+        ns = [info["wall_time_s"] * 1e9 / (info["steps"] * n) for info, _ in runs[engine]]
+        k = int(np.argsort(ns)[len(ns) // 2])          # the median run (upper median if even)
+        info, cpu = runs[engine][k]
         note = info.get("reason") or "settled"
+        if repeat > 1:
+            note += f"; median of {repeat} runs ({min(ns):.1f}..{max(ns):.1f} ns)"
         rows.append({"case": name, "engine": engine, "n_particles": n,
                      "simulated_time_s": info["simulated_time_s"], "steps": info["steps"],
                      "wall_time_s": info["wall_time_s"],
                      "cpu_time_s": cpu if engine == "ours" else None,
-                     "ns_per_particle_step": ns, "ratio_liggghts_over_ours": None,
+                     "ns_per_particle_step": ns[k], "ratio_liggghts_over_ours": None,
                      "note": note})
     if with_liggghts:
-        rows[1]["ratio_liggghts_over_ours"] = (rows[1]["ns_per_particle_step"] /
-                                               rows[0]["ns_per_particle_step"])
+        ratios = [lg[0]["wall_time_s"] / ours[0]["wall_time_s"]
+                  for ours, lg in zip(runs["ours"], runs["liggghts"])]
+        rows[1]["ratio_liggghts_over_ours"] = float(np.median(ratios))
     return rows
 
 
@@ -160,6 +172,8 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, nargs="+", default=[20000, 4000, 2000],
                     help="timed steps per size (last value repeats)")
     ap.add_argument("--warmup-steps", type=int, default=2000)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs per engine and pile, alternating; the median is reported")
     ap.add_argument("--out", default=str(ROOT / "results/bench/speed.csv"))
     args = ap.parse_args(argv)
 
@@ -168,7 +182,7 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="stressdip-bench-") as work:
         if args.only in (None, "piles"):
             for name, t in (("smoke_mono", args.smoke_time), ("paper_mono", args.paper_time)):
-                rows += pile_rows(name, t, args.liggghts, work)
+                rows += pile_rows(name, t, args.liggghts, work, args.repeat)
                 print_table(rows[-2:] if args.liggghts else rows[-1:])
         if args.only in (None, "scaling"):
             scene = load_scene(SCENES["smoke_mono"])
