@@ -11,7 +11,8 @@ from snakemake.utils import validate, min_version
 
 min_version("8.0")
 
-if not config:
+# the default study unless a --configfile gave one (--config KEY=VALUE alone overrides its keys)
+if "variants" not in config:
     configfile: "config/config.yaml"
 
 validate(config, "config/config.schema.yaml")

@@ -51,3 +51,12 @@ def test_tiny_study_runs_end_to_end():
         assert caption in html
     for name in ("tiny_profiles.png", "tiny_apex_vs_height.png"):
         assert name in html
+
+
+def test_a_config_override_alone_keeps_the_default_study():
+    """`snakemake --config engine=liggghts` is the default study on LIGGGHTS (README), not an
+    empty config."""
+    r = snakemake("-n", "--cores", "1", "--config", "engine=liggghts")
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "runs/liggghts/mono_h27/seed1" in r.stdout + r.stderr
+    assert "runs/ours/" not in r.stdout + r.stderr
