@@ -35,4 +35,6 @@ properties:
         engines: {type: array, items: {type: string}}
         caption: {type: string}
   liggghts_mpi_ranks: {type: integer, minimum: 1}
+  # dotted scene overrides applied to every variant, after its own set
+  set_all: {type: object}
   compare_engines: {type: array, items: {enum: [ours, liggghts, yade]}}

@@ -1,6 +1,8 @@
 # The main study: the paper's figures and the beyond-the-paper controls, on one engine.
 # `./run all` (snakemake --cores 2) builds every target below.  Change `engine` to liggghts or
-# yade to run the same study on another engine (same scenes, same seeds).
+# yade to run the same study on another engine (same scenes, same seeds); LIGGGHTS has sphere
+# inertia only:  --config engine=liggghts 'set_all={particles.inertia: sphere}'; YADE refuses the
+# paper's unclipped law before any work.
 engine: ours
 seeds: [1, 2, 3, 4, 5]
 # profile bins, in metres: 5 mm (3.6 mono diameters); one-diameter bins hold 0 or 1 contact

@@ -19,8 +19,9 @@ def variant(name):
 
 
 def scene_overrides(wildcards):
-    """--set arguments of a variant, shell-quoted."""
-    sets = variant(wildcards.variant)["set"]
+    """--set arguments of a variant, shell-quoted: its own `set`, then the study-wide `set_all`
+    (e.g. --config engine=liggghts 'set_all={particles.inertia: sphere}')."""
+    sets = {**variant(wildcards.variant)["set"], **config.get("set_all", {})}
     return " ".join(f"--set {shlex.quote(f'{k}={v}')}" for k, v in sets.items())
 
 
