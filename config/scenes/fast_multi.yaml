@@ -1,6 +1,13 @@
 # Fast preset: paper_multi.yaml with the knobs of the speed-against-error
 # setting 'joint_end1e-8_dt0.6' (validation/speed_error/study.yaml):
 #   dt_fraction = 0.6, stiffness_scale = 1.0, damping = printed_ratio, ke_threshold_J = 1e-09
+# Re-measured 2026-12-13 under the present end test (the heap = the contact cluster under the
+#   outlet; debris rolling on the base no longer holds the reference runs open): the same setting
+#   gives 2.62x fewer particle-steps than the reference (7.73 s per pile), every error below
+#   noise (results/speed_error/speed_error.md); the numbers below are session 1's, under the
+#   former end test.  The threshold here stays at 1e-9 J per heap particle: regenerating the
+#   preset would carry the smoke factor (now 1e-8 / 1e-12) over as 1e-7 J, not measured on
+#   1050-particle piles.
 # Measured on smoke_mono.yaml (python -m validation.speed_error study --out results/speed_error),
 #   5 seeds against a reference of 8 seeds (dt 5.325e-07 s, 33.4 s per pile on ours):
 #   13.7x fewer particle-steps per settled pile (wall time 4.14 s, 8.06x, on a
