@@ -3,7 +3,8 @@
 #   ./run all                       every figure of config/config.yaml (our engine)
 #   ./run smoke                     the LIGGGHTS smoke pile (config/smoke.yaml)
 #   ./run report                    results/report.html (snakemake --report): every figure, captioned
-#   ./run snakemake --cores 2 --config engine=liggghts     the same study on LIGGGHTS
+#   ./run snakemake --cores 2 --config engine=liggghts 'set_all={particles.inertia: sphere}'
+#                                   the same study on LIGGGHTS (sphere inertia only)
 #
 # Rules live in workflow/rules/ (one file per step); every setting reaches a rule through
 # params, so a config change reruns exactly what it affects.

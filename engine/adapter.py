@@ -11,9 +11,9 @@ LIGGGHTS deck rounds them (round(time / dt)):
     boundary (at least every check and output interval);
   - checks at step round(min_time/dt) and every round(check_interval/dt) steps after it, up to
     round(max_time/dt): scene.protocol.heap_at_rest (no airborne particle, heap kinetic energy
-    per heap particle below the threshold at end.rest_checks consecutive checks; debris rolling
-    off the heap counts with its vertical motion only) ends the run (failed "clogged" if particles are still above the outlet); at max_time the run
-    failed, "did not settle".
+    per heap particle below the threshold) at end.rest_checks consecutive checks ends the run
+    (debris rolling off the heap counts with its vertical motion only; failed "clogged" if
+    particles are still above the outlet); at max_time the run failed, "did not settle".
 Time series (and snapshots when numerics.snapshots) every round(output_interval/dt) steps from
 t = 0, and at the final step.  Final contact forces are evaluated at the final positions with
 the final (full-step) velocities and the stored tangential history for pair contacts; base

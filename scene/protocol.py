@@ -8,10 +8,10 @@ Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base an
          (counted in n_lost).  From t >= end.min_time_s, every end.check_interval_s the heap is
          tested for rest (heap_at_rest).  The heap (heap_cluster) is the contact cluster
          (particles linked by particle-particle contacts) that holds the particle with a
-         contact nearest to the base centre, under the outlet.  No particle may be airborne (no particle contact,
-         no wall, not the heap), and the kinetic energy of the heap plus the vertical kinetic
-         energy (1/2 m vz^2) of every other particle, per heap particle, must be below
-         end.kinetic_energy_per_particle_J.  So debris that left the heap -- single spheres,
+         contact nearest to the base centre, under the outlet.  No particle may be airborne
+         (no particle contact, no wall, not the heap), and the kinetic energy of the heap plus
+         the vertical kinetic energy (1/2 m vz^2) of every other particle, per heap particle,
+         must be below end.kinetic_energy_per_particle_J.  So debris that left the heap -- single spheres,
          pairs and little carts of spheres rolling together on the base, which with no rolling
          resistance in this contact law roll at constant speed until they fall off a base end
          and would otherwise hold a settled heap's run open for seconds -- counts only with its

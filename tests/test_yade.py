@@ -124,8 +124,8 @@ def test_time_series_follows_the_protocol(small_pile):
 
 def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_path):
     # the end rule (scene/protocol.py) leaves free particles rolling on the base out of the
-    # energy: here they hold the mean over all particles at ~1.6e-8 J, above the 1e-9 J limit
-    # (the old rule would not end the run), while the heap is at ~4e-10 J per particle
+    # energy: here they hold the mean over all particles above the 1e-9 J limit (a mean over
+    # all would not end the run), while the heap is below it (both asserted below)
     require_binary("yade")
     # (and it must find the heap at rest at 3 checks in a row: the run ends 2 intervals later)
     scene = load_scene(SMOKE, dict(SMALL_PILE, **{"end.kinetic_energy_per_particle_J": 1e-9,

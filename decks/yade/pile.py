@@ -12,11 +12,11 @@ resulting pair values are read back from the interactions and written to result.
 Construction protocol (scene/protocol.py): the gate facet is erased and the funnel facets start
 rising at the gate-open step; a particle whose centre is below lost_below_z_m is erased and
 counted; from min_time_s, every check_interval_s, the run has settled when the heap is at rest
-(scene.protocol.heap_at_rest): no particle airborne (touching neither a particle nor a wall) and
-the kinetic energy of the heap (the contact cluster of the sphere nearest to the base centre)
-plus the vertical kinetic energy of every other particle, per heap particle, below the
-threshold at rest_checks consecutive checks (the mean
-over all particles when there is no heap); at max_time_s the run stops unsettled.
+(scene.protocol.heap_at_rest) at rest_checks consecutive checks: no particle airborne (off the
+heap, touching neither a particle nor a wall) and the kinetic energy of the heap (the contact
+cluster of the sphere with a contact nearest to the base centre) plus the vertical kinetic
+energy of every other particle, per heap particle, below the threshold (the mean over all
+particles when there is no heap); at max_time_s the run stops unsettled.
 
 Writes into OUTPUT_DIR: particles.csv, base_contacts.csv, pair_contacts.csv, timeseries.csv,
 snapshots/NNNNN.csv + snapshots/index.csv, result.json (how the run ended, steps, timings, the
@@ -164,9 +164,9 @@ def end_test_state(yade_to_pid, inertia_by_pid):
     real interaction with another sphere of positive penetration; it touches a wall when it is
     below the base plane by less than its radius (z - r < 0) or has such an interaction with a
     facet (base, funnel plates).  Heap: the contact cluster of the sphere nearest to the base
-    centre among those with a pair contact; airborne: not in the heap, no pair contact, no wall.  Returns (heap energy, number
-    of heap particles, number of airborne particles); the heap energy is the kinetic energy of
-    the heap plus 1/2 m vz^2 of every other sphere, so debris rolling on the base (single
+    centre among those with a pair contact; airborne: not in the heap, no pair contact, no wall.
+    Returns (heap energy, number of heap particles, number of airborne particles); the heap
+    energy is the kinetic energy of the heap plus 1/2 m vz^2 of every other sphere, so debris rolling on the base (single
     spheres, pairs, carts) does not hold the run.  A heap of one sphere without contacts counts
     as no heap (0 heap particles: the caller then uses the mean over all)."""
     n_pair = dict.fromkeys(yade_to_pid, 0)
