@@ -225,6 +225,7 @@ def run(scene, out_dir, quiet=False):
     record()
     next_check = n_min
     calm_needed, calm = rest_checks(scene), 0      # consecutive checks with the heap at rest
+    rest = None                                    # the last check's heap_rest
     status = None
     try:
         while status is None:
@@ -239,7 +240,8 @@ def run(scene, out_dir, quiet=False):
             # the deck's order: at a check (and at max_time) settled first, then out of time
             if s.step == next_check or s.step >= n_max:
                 next_check += n_check
-                calm = calm + 1 if heap_rest(s, ke_limit)[0] and s.step >= n_min else 0
+                rest = heap_rest(s, ke_limit)
+                calm = calm + 1 if rest[0] and s.step >= n_min else 0
                 if calm >= calm_needed:
                     status = "settled"
                 elif s.step >= n_max:
@@ -254,7 +256,7 @@ def run(scene, out_dir, quiet=False):
     progress.done()
     record()
     if status == "did not settle":
-        _, ke_heap, airborne = heap_rest(s, ke_limit)
+        _, ke_heap, airborne = rest          # the check at max_time, on the final state
         fail("did not settle", kind="protocol", heap_ke_per_particle_J=ke_heap,
              n_airborne=airborne, ke_limit_J=ke_limit)
     if n_in_funnel() > 0:
