@@ -15,7 +15,6 @@ process_s).  Modes: serial (liggghts), mpi with R ranks (mpirun -np R liggghts; 
 N = 1e5 runs only if the 1e4 serial timing predicts under --max-seconds for it.
 """
 import argparse
-import csv
 import math
 import os
 import re
@@ -25,6 +24,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from bench import write_table
 
 ROOT = Path(__file__).resolve().parent.parent
 DECK = ROOT / "bench" / "scale_box.liggghts"
@@ -133,13 +134,7 @@ def main(argv=None):
         print("error: mpirun is not installed", file=sys.stderr)
         return 2
     rows = measure(sorted(args.sizes), args.steps, args.warmup, args.ranks, args.max_seconds)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with open(out, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-    print(f"written {out}")
+    print(f"written {write_table(args.out, COLUMNS, rows)}")
     return 0
 
 

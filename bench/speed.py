@@ -22,7 +22,6 @@ gravity between a base and two side walls, through engine.api.run_particles; the
 --warmup-steps are not timed, then --steps (fewer at large N) are.
 """
 import argparse
-import csv
 import math
 import sys
 import tempfile
@@ -35,6 +34,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from bench import write_table                               # noqa: E402
 from engine import adapter                                  # noqa: E402
 from engine.api import run_particles                        # noqa: E402
 from geometry.pile import Segment                           # noqa: E402
@@ -192,13 +192,7 @@ def main(argv=None):
                 print_table(rows[-1:])
     print()
     print_table(rows)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with out.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
-        w.writeheader()
-        w.writerows(rows)
-    print(f"\nwritten {out}")
+    print(f"\nwritten {write_table(args.out, COLUMNS, rows)}")
     return 0
 
 
