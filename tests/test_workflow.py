@@ -1,7 +1,9 @@
 """The Snakemake workflow end to end on a tiny study (config/tiny_study.yaml), our engine."""
+import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -51,6 +53,21 @@ def test_tiny_study_runs_end_to_end():
         assert caption in html
     for name in ("tiny_profiles.png", "tiny_apex_vs_height.png"):
         assert name in html
+    # a clone or a checkout gives the code and scenes new times, not new contents: the study
+    # stays up to date (the rules depend on content fingerprints, rundir/fingerprint.py)
+    sources = [p for d in ("engine", "scene", "geometry", "rundir", "postprocess", "config/scenes")
+               for p in (ROOT / d).iterdir() if p.suffix in (".py", ".yaml")]
+    times = {p: p.stat().st_mtime for p in sources}
+    try:
+        now = time.time()
+        for p in sources:
+            os.utime(p, (now, now))
+        r = snakemake("-n", "--cores", "1", "--configfile", "config/tiny_study.yaml")
+        assert r.returncode == 0, r.stderr[-3000:]
+        assert "Nothing to be done" in r.stdout + r.stderr, (r.stdout + r.stderr)[-3000:]
+    finally:
+        for p, t in times.items():
+            os.utime(p, (t, t))
 
 
 def test_a_config_override_alone_keeps_the_default_study():

@@ -1,5 +1,10 @@
+import functools
 import shlex
+import sys
 from pathlib import Path
+
+sys.path.insert(0, workflow.basedir)
+from rundir.fingerprint import content_fingerprint
 
 ENGINE = config["engine"]
 
@@ -9,7 +14,36 @@ ENGINE_SOURCES = {
     "liggghts": ["decks/liggghts/pile.liggghts"] + sorted(str(p) for p in Path("decks/liggghts").glob("*.py")),
     "yade": sorted(str(p) for p in Path("decks/yade").glob("*.py")),
 }
-SHARED_SOURCES = sorted(str(p) for d in ("scene", "geometry", "rundir") for p in Path(d).glob("*.py"))
+
+
+def python_files(*folders):
+    """The .py files of these folders, sorted; rundir/fingerprint.py is workflow bookkeeping
+    that no engine or postprocessing step runs, so editing it reruns nothing."""
+    return sorted(str(p) for d in folders for p in Path(d).glob("*.py")
+                  if str(p) != "rundir/fingerprint.py")
+
+
+SHARED_SOURCES = python_files("scene", "geometry", "rundir")
+# Code of the tables and figures made from run directories.
+POSTPROCESS_SOURCES = python_files("postprocess", "rundir", "workflow/scripts")
+
+
+@functools.lru_cache(maxsize=None)
+def fingerprint(name, *paths):
+    """runs/.fingerprints/<name>.sha256, the content hash of these files (rundir/fingerprint.py):
+    rules take it as input instead of the files, so they rerun when the files' contents
+    change, not when a clone or a checkout gives them a new time."""
+    return content_fingerprint(f"runs/.fingerprints/{name}.sha256", paths)
+
+
+def pile_code(engine, scene):
+    """Fingerprint of what a pile of this engine and scene file runs: the engine's code, the
+    shared modules and the scene file."""
+    return fingerprint(f"pile-{engine}-{scene.replace('/', '_')}",
+                       *ENGINE_SOURCES[engine], *SHARED_SOURCES, scene)
+
+
+POSTPROCESS_CODE = fingerprint("postprocess", *POSTPROCESS_SOURCES)
 
 
 def variant(name):

@@ -40,6 +40,7 @@ rule figure_profiles:
     """Mean base normal-force profiles of several variants, overlaid or in panels."""
     input:
         profiles=lambda w: [f"results/tables/{w.engine}/{g}/profile.csv" for g in fig(w)["groups"]],
+        code=POSTPROCESS_CODE,
     output:
         png=report_png("results/figures/{engine}/{fig}.png"),
         pdf="results/figures/{engine}/{fig}.pdf",
@@ -72,8 +73,9 @@ def series_args(w, kind, flag):
 rule figure_apex_vs_height:
     """Fig. 8: force under the apex against pile height, with fits over every seed."""
     input:
-        lambda w: [f"results/tables/{w.engine}/{v}/{k}.csv" for vs in fig(w)["series"].values()
-                   for v in vs for k in ("summary", "runs")],
+        tables=lambda w: [f"results/tables/{w.engine}/{v}/{k}.csv" for vs in fig(w)["series"].values()
+                          for v in vs for k in ("summary", "runs")],
+        code=POSTPROCESS_CODE,
     output:
         png=report_png("results/figures/{engine}/{fig}.png"),
         pdf="results/figures/{engine}/{fig}.pdf",
@@ -106,6 +108,7 @@ rule figure_of_one_run:
     force chains."""
     input:
         run=lambda w: run_dir(w.engine, *fig(w)["run"]),
+        code=POSTPROCESS_CODE,
     output:
         png=report_png("results/figures/{engine}/{fig}.png"),
         pdf="results/figures/{engine}/{fig}.pdf",
@@ -127,6 +130,7 @@ rule figure_engines:
     input:
         profiles=lambda w: [f"results/tables/{e}/{w.variant}/profile.csv" for e in config["compare_engines"]],
         summaries=lambda w: [f"results/tables/{e}/{w.variant}/summary.csv" for e in config["compare_engines"]],
+        code=POSTPROCESS_CODE,
     output:
         png=report("results/figures/engines/{variant}.png", caption="../report/engines.rst",
                    category="Engines compared", labels={"variant": "{variant}"}),
@@ -152,6 +156,7 @@ rule paper_comparison:
         summaries=lambda w: [f"results/tables/{w.engine}/{v}/summary.csv" for v in config["variants"]
                              if v.startswith(("mono_h", "multi_h"))],
         fits="results/figures/{engine}/fig8_apex_vs_height_fits.csv",
+        code=POSTPROCESS_CODE,
     output:
         csv="results/{engine}/paper_comparison.csv",
         md=report("results/{engine}/paper_comparison.md", caption="../report/comparison.rst",

@@ -2,6 +2,7 @@ rule ensemble:
     """A variant's seeds on one engine -> apex-aligned mean profile, metric summary, per-run table."""
     input:
         runs=lambda w: seed_runs(w.engine, w.variant),
+        code=POSTPROCESS_CODE,
     output:
         profile="results/tables/{engine}/{variant}/profile.csv",
         summary="results/tables/{engine}/{variant}/summary.csv",

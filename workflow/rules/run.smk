@@ -2,9 +2,9 @@ rule run_pile:
     """One pile: a variant's scene on one engine with one seed -> a run directory.
     A failed run exits non-zero (Snakemake discards the output); its reason is in the log."""
     input:
-        scene=lambda w: variant(w.variant)["scene"],
-        engine_sources=lambda w: ENGINE_SOURCES[w.engine],
-        shared_sources=SHARED_SOURCES,
+        # the scene's contents are in the fingerprint; its file time alone reruns nothing
+        scene=lambda w: ancient(variant(w.variant)["scene"]),
+        code=lambda w: pile_code(w.engine, variant(w.variant)["scene"]),
     output:
         directory("runs/{engine}/{variant}/seed{seed}"),
     params:

@@ -26,10 +26,9 @@ rule speed_error_run:
     """One pile of the speed-against-error study (a failed pile is a result: exit 0, run.json
     says why)."""
     input:
-        scene=_SE["scene"],
-        engine_sources=lambda w: ENGINE_SOURCES[w.engine],
-        shared_sources=SHARED_SOURCES,
-        study_sources=SPEED_ERROR_SOURCES,
+        scene=ancient(_SE["scene"]),
+        code=lambda w: fingerprint(f"speed-error-run-{w.engine}", *ENGINE_SOURCES[w.engine],
+                                   *SHARED_SOURCES, *SPEED_ERROR_SOURCES, _SE["scene"]),
     output:
         directory("runs/speed_error/{setting}/{engine}/seed{seed}"),
     params:
@@ -54,8 +53,9 @@ rule speed_error:
     """Cost and error of every setting against the reference: table and Pareto figure."""
     input:
         runs=SPEED_ERROR_RUNS,
-        study=SPEED_ERROR_STUDY,
-        sources=SPEED_ERROR_SOURCES,
+        study=ancient(SPEED_ERROR_STUDY),
+        code=fingerprint("speed-error-analysis", *SPEED_ERROR_SOURCES, *POSTPROCESS_SOURCES,
+                         SPEED_ERROR_STUDY),
     output:
         table="results/speed_error/speed_error.csv",
         markdown="results/speed_error/speed_error.md",
@@ -77,9 +77,9 @@ rule speed_error:
 rule hard_cases:
     """Numerical stability on hard cases: table (CSV, markdown) and figures."""
     input:
-        sources=HARD_CASE_SOURCES + SPEED_ERROR_SOURCES + SHARED_SOURCES,
-        engines=ENGINE_SOURCES["ours"] + ENGINE_SOURCES["liggghts"],
-        scenes=["config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"],
+        code=fingerprint("hard-cases", *HARD_CASE_SOURCES, *SPEED_ERROR_SOURCES, *SHARED_SOURCES,
+                         *ENGINE_SOURCES["ours"], *ENGINE_SOURCES["liggghts"],
+                         "config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"),
     output:
         table="results/hard_cases/hard_cases.csv",
         markdown="results/hard_cases/hard_cases.md",

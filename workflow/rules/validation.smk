@@ -1,11 +1,11 @@
 rule verification_suite:
     """Every engine against the closed-form contact cases: tables and figure (validation/)."""
     input:
-        sources=SHARED_SOURCES
-        + sorted(str(p) for p in Path("validation").rglob("*.py"))
-        + sorted(str(p) for p in Path("decks").glob("*/verify/*")),
-        engines=ENGINE_SOURCES["ours"] + ENGINE_SOURCES["liggghts"] + ENGINE_SOURCES["yade"],
-        scenes=["config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"],
+        code=fingerprint("verification", *SHARED_SOURCES,
+                         *sorted(str(p) for p in Path("validation").rglob("*.py")),
+                         *sorted(str(p) for p in Path("decks").glob("*/verify/*")),
+                         *ENGINE_SOURCES["ours"], *ENGINE_SOURCES["liggghts"], *ENGINE_SOURCES["yade"],
+                         "config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"),
     output:
         table="results/validation/verification.csv",
         summary="results/validation/summary.csv",
