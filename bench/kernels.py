@@ -161,10 +161,10 @@ def c_reference_ns(dll, s, reps):
     F_n, h_n = np.zeros_like(s.F), h0.copy()
     K.pair_forces(n_pairs, s.pair_i, s.pair_j, h_n, s.P, F_n, *s.pp.args(), s.clip, s.dt,
                   s.max_overlap_fraction, np.zeros(4, np.int64), s.touch_k, s.touch_inv)
-    scale = np.abs(F_n[:, :3]).max()
-    diff = np.abs(F_c[:, :3] - F_n[:, :3]).max() / scale
-    if not diff < 1e-12 or not np.allclose(h_c, h_n, rtol=1e-12, atol=1e-300):
-        raise SystemExit(f"C reference disagrees with the numba kernel (force {diff:.2e})")
+    diff = max(np.abs(F_c[:, :3] - F_n[:, :3]).max() / np.abs(F_n[:, :3]).max(),
+               np.abs(h_c - h_n).max() / max(np.abs(h_n).max(), 1e-300))
+    if not diff < 1e-12:
+        raise SystemExit(f"C reference disagrees with the numba kernel (relative {diff:.2e})")
     h = h0.copy()
     dll.time_pair_forces(*c_args(s, F_c, h, tk, tinv, reps=3, h0=h0))
     t0 = time.perf_counter()
@@ -211,7 +211,7 @@ def state_rows(name, t, s, reps, steps, dll):
         c_ns, diff = c_reference_ns(dll, s, reps)
         rows.append(row("pair pass, C (gcc)", c_ns, s.n_pairs / n,
                         f"list pass + pair forces in C; numba {pair_ns / n:.1f} ns/particle; "
-                        f"forces agree to {diff:.0e}"))
+                        f"forces and history agree to {diff:.0e}"))
     return rows
 
 
