@@ -1,4 +1,5 @@
 import functools
+import re
 import shlex
 import sys
 from pathlib import Path
@@ -39,8 +40,8 @@ def fingerprint(name, *paths):
 def pile_code(engine, scene):
     """Fingerprint of what a pile of this engine and scene file runs: the engine's code, the
     shared modules and the scene file."""
-    return fingerprint(f"pile-{engine}-{scene.replace('/', '_')}",
-                       *ENGINE_SOURCES[engine], *SHARED_SOURCES, scene)
+    tag = re.sub(r"[^\w.-]", "_", scene)
+    return fingerprint(f"pile-{engine}-{tag}", *ENGINE_SOURCES[engine], *SHARED_SOURCES, scene)
 
 
 POSTPROCESS_CODE = fingerprint("postprocess", *POSTPROCESS_SOURCES)
