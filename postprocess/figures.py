@@ -141,6 +141,7 @@ def profile_figure(groups, out_stem, quantity="force_N", layout="overlay", title
         draw_profile(ax, x, y, band, line_label, colors[i % len(colors)], scale)
         if layout == "panels":
             ax.set_title(lab)
+    top = max(ax.get_ylim()[1] for ax in set(axes) if ax.get_visible())   # before any headroom
     for ax in set(axes):
         if not ax.get_visible():
             continue
@@ -149,7 +150,9 @@ def profile_figure(groups, out_stem, quantity="force_N", layout="overlay", title
         ax.set_ylabel(f"{name} [{unit}]")
         if xr:
             ax.set_xlim(xr[0] * MM, xr[1] * MM)
-        ax.set_ylim(bottom=0)
+        # headroom above the curves for the legend (two entries per group: mean, band)
+        entries = len(ax.get_legend_handles_labels()[0])
+        ax.set_ylim(0, top * (1 + 0.06 * entries))
         ax.legend(fontsize=7, loc="upper right")
         ax.grid(alpha=0.3)
         if layout == "panels":
