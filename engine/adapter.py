@@ -13,7 +13,9 @@ LIGGGHTS deck rounds them (round(time / dt)):
     round(max_time/dt): scene.protocol.heap_at_rest (no airborne particle, heap kinetic energy
     per heap particle below the threshold) at end.rest_checks consecutive checks ends the run
     (debris rolling off the heap counts with its vertical motion only; failed "clogged" if
-    particles are still above the outlet); at max_time the run failed, "did not settle".
+    particles are still above the outlet); failed "clogged" when the funnel's particle count
+    has not changed for scene.protocol.clog_window_steps (funnel_clogged); at max_time the
+    run failed, "did not settle".
 Time series (and snapshots when numerics.snapshots) every round(output_interval/dt) steps from
 t = 0, and at the final step.  Final contact forces are evaluated at the final positions with
 the final (full-step) velocities and the stored tangential history for pair contacts; base
@@ -33,8 +35,9 @@ from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
-from scene.protocol import (LOST_BELOW_Z_M, gate_open_time_s, heap_at_rest, heap_cluster,
-                            in_funnel_mask, outlet_height_m, rest_checks)
+from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
+                            gate_open_time_s, heap_at_rest, heap_cluster, in_funnel_mask,
+                            outlet_height_m, rest_checks)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -226,6 +229,7 @@ def run(scene, out_dir, quiet=False):
     next_check = n_min
     calm_needed, calm = rest_checks(scene), 0      # consecutive checks with the heap at rest
     rest = None                                    # the last check's heap_rest
+    clog_steps, funnel_since = clog_window_steps(scene), None
     status = None
     try:
         while status is None:
@@ -237,13 +241,18 @@ def run(scene, out_dir, quiet=False):
             wall += time.perf_counter() - t0
             if s.step % n_out == 0:
                 record()
-            # the deck's order: at a check (and at max_time) settled first, then out of time
+            # the deck's order: at a check (and at max_time) settled first, then clogged,
+            # then out of time
             if s.step == next_check or s.step >= n_max:
                 next_check += n_check
                 rest = heap_rest(s, ke_limit)
                 calm = calm + 1 if rest[0] and s.step >= n_min else 0
+                jammed, funnel_since = funnel_clogged(n_in_funnel(), s.step, funnel_since,
+                                                      clog_steps)
                 if calm >= calm_needed:
                     status = "settled"
+                elif jammed:
+                    status = "clogged"
                 elif s.step >= n_max:
                     status = "did not settle"
             progress.show(s.t, s.kinetic_energy(), n_in_funnel(), wall)
@@ -259,8 +268,10 @@ def run(scene, out_dir, quiet=False):
         _, ke_heap, airborne = rest          # the check at max_time, on the final state
         fail("did not settle", kind="protocol", heap_ke_per_particle_J=ke_heap,
              n_airborne=airborne, ke_limit_J=ke_limit)
-    if n_in_funnel() > 0:
+    if status == "clogged" or n_in_funnel() > 0:
         fail("clogged", kind="protocol", n_in_funnel=n_in_funnel(),
+             funnel_count_unchanged_since_s=funnel_since[1] * dt if funnel_since else None,
+             heap_at_rest=bool(rest[0]) if rest else None,
              particle_ids=[int(i) for i in s.pid[in_funnel_mask(scene, s.t, s.z)][:50]])
 
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,

@@ -17,11 +17,19 @@ Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base an
          and would otherwise hold a settled heap's run open for seconds -- counts only with its
          vertical motion (a bouncing or falling one still holds the run).  The heap must be at
          rest at end.rest_checks consecutive checks (rest_checks, default 1).  Then the run ends
-         (status ok, unless particles are still in the funnel: that run failed, "clogged").  At
-         end.max_time_s without rest the run failed, "did not settle".
+         (status ok, unless particles are still in the funnel: that run failed, "clogged").
+         A rising funnel that lets no particle out while it rises CLOG_RISE_DIAMETERS largest
+         diameters has clogged (an arch over the outlet rides up with it): at the check where
+         the count of particles in the funnel has not changed for clog_window_steps, the run
+         failed, "clogged" (funnel_clogged).  At end.max_time_s without rest the run failed,
+         "did not settle".  Order at a check: at rest, then clogged, then out of time.
 """
+from scene.derived import diameter_range_m
 
 LOST_BELOW_Z_M = -0.01
+# A pile's apex under the outlet holds the flow back only until the funnel has risen about a
+# diameter; an arch across the outlet rides up with the funnel for good.
+CLOG_RISE_DIAMETERS = 5.0
 
 
 def gate_open_time_s(scene):
@@ -39,6 +47,27 @@ def funnel_lift_m(scene, t_s):
 
 def outlet_height_m(scene, t_s):
     return scene["geometry"]["outlet_gap_m"] + funnel_lift_m(scene, t_s)
+
+
+def clog_window_steps(scene):
+    """Steps a non-empty rising funnel may keep its particle count before the run fails
+    "clogged": the time to rise CLOG_RISE_DIAMETERS largest diameters, in steps (rounded as
+    the deck rounds times); None without a rising funnel (rain, or a funnel that stays)."""
+    c = scene["construction"]
+    if c["method"] != "funnel" or c["funnel_rise_speed_m_s"] <= 0:
+        return None
+    window_s = CLOG_RISE_DIAMETERS * diameter_range_m(scene)[1] / c["funnel_rise_speed_m_s"]
+    return max(1, round(window_s / scene["numerics"]["dt_s"]))
+
+
+def funnel_clogged(n_in_funnel, step, since, window_steps):
+    """The clog test at a check: (clogged?, since).  since = (count, step) of the check at which
+    the count of particles in the funnel last changed (None before the first check); a
+    non-empty funnel whose count has not changed for window_steps has clogged."""
+    if since is None or n_in_funnel != since[0]:
+        since = (n_in_funnel, step)
+    clogged = window_steps is not None and n_in_funnel > 0 and step - since[1] >= window_steps
+    return clogged, since
 
 
 def rest_checks(scene):

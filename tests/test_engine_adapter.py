@@ -12,8 +12,10 @@ from rundir.launch import launch
 from scene.derived import sphere_mass_kg
 from scene.load import SceneError, load_scene
 from scene.protocol import heap_cluster, rest_checks
+from conftest import CLOGGING_FUNNEL, clog_step
 
 SMOKE = "config/scenes/smoke_mono.yaml"
+CROSSCHECK = "config/scenes/crosscheck_mono.yaml"
 # 60 particles; a short base so that spheres rolling off the heap (no rolling resistance)
 # leave it soon; end at 1e-11 J per heap particle
 TINY = {"particles.count": 60, "geometry.base_length_m": 0.08,
@@ -120,6 +122,20 @@ def test_check_refuses_what_it_cannot_run():
     with pytest.raises(SceneError, match="neighbor_skin_m"):
         adapter.check(scene)
     adapter.check(load_scene(SMOKE))
+
+
+def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
+    """The arch rides up with the funnel (never at rest): the run fails 'clogged' once the
+    count in the funnel has not changed for 5 diameters of rise, not at max_time."""
+    scene = load_scene(CROSSCHECK, CLOGGING_FUNNEL)
+    with pytest.raises(EngineFailure, match="clogged"):
+        launch("ours", scene, tmp_path / "c", quiet=True)
+    info = read_run_info(tmp_path / "c")
+    assert (info["status"], info["reason"]) == ("failed", "clogged")
+    assert info["steps"] == clog_step(scene)
+    d = info["diagnostics"]
+    assert d["n_in_funnel"] == 30 and d["heap_at_rest"] is False
+    assert d["funnel_count_unchanged_since_s"] == pytest.approx(0.1, abs=1e-5)
 
 
 def test_clogged_funnel_is_a_failed_run(tmp_path):

@@ -21,7 +21,7 @@ from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICL
 from rundir.launch import launch
 from scene.load import SceneError, load_scene
 from scene.protocol import LOST_BELOW_Z_M, heap_cluster, rest_checks
-from tests.conftest import ROOT, require_binary
+from tests.conftest import CLOGGING_FUNNEL, ROOT, clog_step, require_binary
 
 SMOKE = ROOT / "config" / "scenes" / "crosscheck_mono.yaml"
 PROBES = ROOT / "decks" / "liggghts" / "probes"
@@ -81,6 +81,8 @@ def test_rendered_vars_are_exactly_the_scene_numbers(tmp_path):
         "output_interval_s": scene["numerics"]["output_interval_s"],
         "lost_below_z_m": LOST_BELOW_Z_M, "n_particles": scene["particles"]["count"],
         "d_max_m": 1.4e-3, "mesh_half_depth_m": 2 * 1.4e-3,
+        # 5 diameters of funnel rise (scene.protocol.CLOG_RISE_DIAMETERS) in steps
+        "clog_window_steps": round(5 * 1.4e-3 / 0.01 / 2.2e-6),
     }
     for name, value in expected.items():
         assert float(v[name]) == value, name
@@ -318,6 +320,17 @@ def test_run_that_does_not_settle_is_recorded_as_failed(tmp_path):
     assert any("stressdip-end" in line for line in info["diagnostics"]["log_tail"])
     # the work directory stays for a rerun by hand
     assert (adapter.work_dir_for(out) / "vars.liggghts").is_file()
+
+
+def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
+    require_binary("liggghts")
+    scene = load_scene(SMOKE, CLOGGING_FUNNEL)
+    out = tmp_path / "liggghts"
+    with pytest.raises(EngineFailure, match="clogged"):
+        launch("liggghts", scene, out, quiet=True)
+    info = read_run_info(out)
+    assert (info["status"], info["reason"]) == ("failed", "clogged")
+    assert info["steps"] == clog_step(scene)
 
 
 def test_liggghts_error_is_reported(tmp_path):

@@ -10,6 +10,7 @@ from conftest import ROOT
 from scene.derived import (damping_for_restitution_kg_s, leapfrog_dt_bound_s,
                            restitution_coefficient, sphere_mass_kg, stability_bounds_s)
 from scene.load import SceneError, load_scene, scene_hash, validate
+from scene.protocol import clog_window_steps, funnel_clogged
 
 SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
 
@@ -168,3 +169,25 @@ def test_heap_at_rest_leaves_a_cart_rolling_on_the_base_out():
     # ... but only with their horizontal motion: a cart bouncing on the base counts
     vke = [0.0, 0.0, 0.0, 3e-12, 0.0, 0.0]
     assert heap_at_rest(ke, vke, heap, n_pp, on_base, 1e-12) == (False, pytest.approx(1.1e-12), 0)
+
+
+def test_clog_window_is_five_diameters_of_funnel_rise():
+    # smoke_mono: 1.4 mm, 0.01 m/s, dt 1e-6 s: 5 * 1.4e-3 / 0.01 = 0.7 s = 700000 steps
+    assert clog_window_steps(load_scene(SMOKE)) == 700000
+    multi = load_scene(ROOT / "config/scenes/paper_multi.yaml")      # the largest diameter
+    assert clog_window_steps(multi) == round(5 * 1.65e-3 / 0.01 / multi["numerics"]["dt_s"])
+    rain = load_scene(ROOT / "config/scenes/smoke_mono.yaml", {"construction.method": "rain"})
+    still = load_scene(ROOT / "config/scenes/smoke_mono.yaml",
+                       {"construction.funnel_rise_speed_m_s": 0.0})
+    assert clog_window_steps(rain) is None and clog_window_steps(still) is None
+
+
+def test_funnel_clogged_needs_an_unchanged_nonempty_count_for_the_window():
+    since = None
+    seen = []
+    for n, step in ((50, 100), (40, 110), (40, 120), (40, 139), (40, 140), (0, 200), (0, 900)):
+        clogged, since = funnel_clogged(n, step, since, 30)
+        seen.append((clogged, since))
+    assert seen == [(False, (50, 100)), (False, (40, 110)), (False, (40, 110)),
+                    (False, (40, 110)), (True, (40, 110)), (False, (0, 200)), (False, (0, 200))]
+    assert funnel_clogged(40, 10 ** 9, (40, 0), None) == (False, (40, 0))   # no rising funnel

@@ -9,12 +9,13 @@ energy threshold (1e-7 J per particle) above the rollers' energy. In this determ
 Whatever the instant, the base forces must add up to the particles' net contact force.
 """
 import hashlib
+import math
 import json
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, require_binary
+from conftest import CLOGGING_FUNNEL, ROOT, clog_step, require_binary
 from decks.yade import adapter
 from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICLE_COLUMNS,
                              RUN_JSON_FIELDS, EngineFailure, read_run, read_run_info,
@@ -164,6 +165,20 @@ def test_unsettled_run_is_recorded_as_failed(tmp_path):
     assert info["status"] == "failed" and "did not settle" in info["reason"]
     assert info["engine"]["name"] == "yade" and info["steps"] == round(0.1 / 2.2e-6)
     assert len(info["diagnostics"]["fastest_particles"]) == 5
+
+
+def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
+    require_binary("yade")
+    scene = load_scene(SMOKE, CLOGGING_FUNNEL)
+    out = tmp_path / "run"
+    with pytest.raises(EngineFailure, match="clogged: 30 particles in the funnel"):
+        launch("yade", scene, out, quiet=True)
+    info = read_run_info(out)
+    # YADE checks at the first step at or after each check time (decks/yade/pile.py)
+    end, dt = scene["end"], scene["numerics"]["dt_s"]
+    at = lambda k: math.ceil((end["min_time_s"] + k * end["check_interval_s"]) / dt - 1e-9)  # noqa: E731
+    assert info["status"] == "failed" and info["steps"] == clog_step(scene, at)
+    assert len(info["diagnostics"]["particle_ids"]) == 30
 
 
 def test_particles_left_in_the_funnel_fail_the_run_as_clogged(tmp_path):

@@ -23,7 +23,7 @@ from geometry.pile import initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
 from scene.derived import diameter_range_m
 from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash
-from scene.protocol import LOST_BELOW_Z_M, rest_checks
+from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, rest_checks
 
 DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
 
@@ -95,6 +95,7 @@ def scene_variables(scene, seed):
         "max_time_s": number(end["max_time_s"]),
         "check_interval_s": number(end["check_interval_s"]),
         "rest_checks": number(rest_checks(scene)),
+        "clog_window_steps": str(clog_window_steps(scene) or 0),     # 0: no clog test
         # output
         "output_interval_s": number(num["output_interval_s"]),
         "snapshots": "1" if num.get("snapshots", False) else "0",   # 1/0: LIGGGHTS if compares numbers only

@@ -28,7 +28,7 @@ from geometry.stl import STL_DEPTH_MARGIN
 from rundir.contract import EngineFailure, staging_dir, write_run
 from scene.derived import INERTIA_FACTOR, sphere_mass_kg
 from scene.load import SceneError
-from scene.protocol import LOST_BELOW_Z_M, gate_open_time_s, in_funnel_mask
+from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, gate_open_time_s, in_funnel_mask
 
 YADE_SCRIPT = Path(__file__).with_name("pile.py")
 YADE_COMMAND = "yade"
@@ -171,6 +171,7 @@ def run_input(scene):
             "funnel_rise_speed_m_s": c.get("funnel_rise_speed_m_s", 0.0),
             "outlet_gap_m": scene["geometry"]["outlet_gap_m"],
             "lost_below_z_m": LOST_BELOW_Z_M,
+            "clog_window_steps": clog_window_steps(scene),       # None: no clog test
         },
         "end": dict(scene["end"]),
     }
@@ -276,6 +277,12 @@ def run(scene, out_dir, quiet=False):
         res = o["result"]
         info = dict(base_info, steps=res["steps"], simulated_time_s=res["simulated_time_s"],
                     n_lost=res["n_lost"], engine_loop_wall_time_s=res["loop_wall_time_s"])
+        if res["ending"] == "clogged":
+            stuck = in_funnel_mask(scene, res["simulated_time_s"], o["particles"]["z_m"].to_numpy())
+            raise EngineFailure(
+                f"clogged: {int(stuck.sum())} particles in the funnel, their count unchanged "
+                f"since t = {res['funnel_count_unchanged_since_s']:.6g} s",
+                {"particle_ids": [int(i) for i in o["particles"]["id"][stuck]]}, info)
         if res["ending"] != "settled":
             raise EngineFailure(
                 f"did not settle by end.max_time_s = {scene['end']['max_time_s']} s",

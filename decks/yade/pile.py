@@ -378,6 +378,9 @@ def main(input_path, out_dir):
     ending, ke_last = "max_time", None
     n_heap_last = n_airborne_last = None
     calm_needed, calm = int(end.get("rest_checks", 1)), 0    # consecutive checks at rest
+    # clog test (scene.protocol.funnel_clogged): (count, step) at the check where the number
+    # of particles in the funnel last changed
+    clog_steps, funnel_since = protocol.get("clog_window_steps"), None
     gate_open = False
     t_start = time.perf_counter()
     for k in events:
@@ -410,8 +413,14 @@ def main(input_path, out_dir):
             n_heap_last, n_airborne_last = n_heap, n_airborne
             calm = calm + 1 if (n_airborne == 0 and
                                 ke_last < end["kinetic_energy_per_particle_J"]) else 0
+            n_funnel = n_in_funnel(yade_to_pid, protocol, t)
+            if funnel_since is None or n_funnel != funnel_since[0]:
+                funnel_since = (n_funnel, O.iter)
             if calm >= calm_needed:
                 ending = "settled"
+                break
+            if clog_steps and n_funnel > 0 and O.iter - funnel_since[1] >= clog_steps:
+                ending = "clogged"
                 break
     loop_wall_s = time.perf_counter() - t_start
     t = O.iter * dt
@@ -430,6 +439,7 @@ def main(input_path, out_dir):
               "loop_wall_time_s": loop_wall_s, "n_lost": n_lost, "n_remaining": len(yade_to_pid),
               "kinetic_energy_per_particle_J": ke_last, "n_heap": n_heap_last,
               "n_airborne": n_airborne_last,
+              "funnel_count_unchanged_since_s": funnel_since[1] * dt if funnel_since else None,
               "pair_values": pair_values_found(yade_to_pid)}
     result.update(contact_force_totals(yade_to_pid, wall_ids))
     with open(os.path.join(out_dir, "result.json"), "w") as fh:
