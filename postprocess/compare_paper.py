@@ -77,6 +77,17 @@ def comparison_rows(tables_dir, fits=None):
                    "mono deeper (beyond the CI)" if diff + ci < 0 else "no significant difference")
         rows.append({"statement": "dip deeper for multi-sized (ratio mono - multi)",
                      "paper": "yes", "ours": fmt(diff, ci, 3), "verdict": verdict})
+    if "multi_h29" in dips and "multi_h29_rain" in dips:
+        # the ratio's own bias (flank maxima of noisy profiles) is the same with and without
+        # a dip; a pile built without a localized source is its measured zero
+        (a, ca), (b, cb) = dips["multi_h29"], dips["multi_h29_rain"]
+        diff, ci = a - b, (ca ** 2 + cb ** 2) ** 0.5
+        verdict = ("funnel below rain: a dip (beyond the CI)" if diff + ci < 0 else
+                   "funnel above rain (beyond the CI)" if diff - ci > 0 else
+                   "no significant difference")
+        rows.append({"statement": "apex / flank ratio, multi: rising funnel - homogeneous rain",
+                     "paper": "dip for the funnel only (Vanel 1999)", "ours": fmt(diff, ci, 3),
+                     "verdict": verdict})
     if fits is not None:
         for group, f in fits.groupby("group" if "group" in fits.columns else "model"):
             best = f[f["best"]].iloc[0] if f["best"].any() else None
