@@ -33,12 +33,14 @@ def fmt(mean, ci, digits=2):
 
 
 def dip_verdict(mean, ci):
-    """A dip is present when the whole CI of the apex/flank ratio lies below 1."""
+    """Where the apex/flank ratio's CI lies against 1.  Not a dip verdict on its own: flank
+    maxima of noisy profiles bias the ratio below 1 with or without a dip (a pile built without
+    a localized source, the rain control, is the measured zero: the funnel - rain row)."""
     if mean + ci < 1.0:
-        return "dip (ratio < 1 beyond the CI)"
+        return "ratio < 1 beyond the CI"
     if mean - ci > 1.0:
-        return "hump (ratio > 1 beyond the CI)"
-    return "no significant dip"
+        return "ratio > 1 beyond the CI"
+    return "ratio = 1 within the CI"
 
 
 def comparison_rows(tables_dir, fits=None):

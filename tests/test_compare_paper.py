@@ -14,9 +14,9 @@ def write_summary(root, variant, height_m, dip, dip_ci, angle=20.0, n_pile=1000)
 
 
 def test_dip_verdict_needs_the_whole_ci_on_one_side_of_one():
-    assert dip_verdict(0.90, 0.05).startswith("dip")
-    assert dip_verdict(1.10, 0.05).startswith("hump")
-    assert dip_verdict(0.97, 0.05) == "no significant dip"
+    assert dip_verdict(0.90, 0.05) == "ratio < 1 beyond the CI"
+    assert dip_verdict(1.10, 0.05) == "ratio > 1 beyond the CI"
+    assert dip_verdict(0.97, 0.05) == "ratio = 1 within the CI"
 
 
 def test_rows_compare_heights_dips_and_the_rain_control(tmp_path):
@@ -28,7 +28,7 @@ def test_rows_compare_heights_dips_and_the_rain_control(tmp_path):
     assert (h["paper"], h["ours"], h["verdict"]) == ("27", "24.3 +- 1.0", "-10 %")
     assert rows.loc["mono angle of repose [deg]", "verdict"] == "-1.0 deg"
     assert rows.loc["apex / flank-peak force ratio, multi, rising funnel",
-                    "verdict"].startswith("dip")
+                    "verdict"] == "ratio < 1 beyond the CI"
     # mono - multi = 0.07 +- hypot(0.05, 0.04) = 0.064: multi deeper
     deeper = rows.loc["dip deeper for multi-sized (ratio mono - multi)"]
     assert (deeper["ours"], deeper["verdict"]) == ("0.070 +- 0.064", "multi deeper (beyond the CI)")
