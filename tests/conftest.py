@@ -45,3 +45,12 @@ def clog_step(scene, check_steps=None):
     while check_steps(k) - check_steps(0) < window:
         k += 1
     return check_steps(k)
+
+
+def failed_run_info(engine, scene, out, match):
+    """Run a scene that must fail on an engine; its run.json (the failure's reason matched)."""
+    from rundir.contract import EngineFailure, read_run_info
+    from rundir.launch import launch
+    with pytest.raises(EngineFailure, match=match):
+        launch(engine, scene, out, quiet=True)
+    return read_run_info(out)

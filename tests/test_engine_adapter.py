@@ -12,7 +12,7 @@ from rundir.launch import launch
 from scene.derived import sphere_mass_kg
 from scene.load import SceneError, load_scene
 from scene.protocol import heap_cluster, rest_checks
-from conftest import CLOGGING_FUNNEL, clog_step
+from conftest import CLOGGING_FUNNEL, clog_step, failed_run_info
 
 SMOKE = "config/scenes/smoke_mono.yaml"
 CROSSCHECK = "config/scenes/crosscheck_mono.yaml"
@@ -128,9 +128,7 @@ def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
     """The arch rides up with the funnel (never at rest): the run fails 'clogged' once the
     count in the funnel has not changed for 5 diameters of rise, not at max_time."""
     scene = load_scene(CROSSCHECK, CLOGGING_FUNNEL)
-    with pytest.raises(EngineFailure, match="clogged"):
-        launch("ours", scene, tmp_path / "c", quiet=True)
-    info = read_run_info(tmp_path / "c")
+    info = failed_run_info("ours", scene, tmp_path / "c", "clogged")
     assert (info["status"], info["reason"]) == ("failed", "clogged")
     assert info["steps"] == clog_step(scene)
     d = info["diagnostics"]

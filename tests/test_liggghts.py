@@ -21,7 +21,7 @@ from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICL
 from rundir.launch import launch
 from scene.load import SceneError, load_scene
 from scene.protocol import LOST_BELOW_Z_M, heap_cluster, rest_checks
-from tests.conftest import CLOGGING_FUNNEL, ROOT, clog_step, require_binary
+from tests.conftest import CLOGGING_FUNNEL, ROOT, clog_step, failed_run_info, require_binary
 
 SMOKE = ROOT / "config" / "scenes" / "crosscheck_mono.yaml"
 PROBES = ROOT / "decks" / "liggghts" / "probes"
@@ -325,10 +325,7 @@ def test_run_that_does_not_settle_is_recorded_as_failed(tmp_path):
 def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
     require_binary("liggghts")
     scene = load_scene(SMOKE, CLOGGING_FUNNEL)
-    out = tmp_path / "liggghts"
-    with pytest.raises(EngineFailure, match="clogged"):
-        launch("liggghts", scene, out, quiet=True)
-    info = read_run_info(out)
+    info = failed_run_info("liggghts", scene, tmp_path / "liggghts", "clogged")
     assert (info["status"], info["reason"]) == ("failed", "clogged")
     assert info["steps"] == clog_step(scene)
 

@@ -15,7 +15,7 @@ import json
 import numpy as np
 import pytest
 
-from conftest import CLOGGING_FUNNEL, ROOT, clog_step, require_binary
+from conftest import CLOGGING_FUNNEL, ROOT, clog_step, failed_run_info, require_binary
 from decks.yade import adapter
 from rundir.contract import (BASE_CONTACT_COLUMNS, PAIR_CONTACT_COLUMNS, PARTICLE_COLUMNS,
                              RUN_JSON_FIELDS, EngineFailure, read_run, read_run_info,
@@ -170,10 +170,7 @@ def test_unsettled_run_is_recorded_as_failed(tmp_path):
 def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
     require_binary("yade")
     scene = load_scene(SMOKE, CLOGGING_FUNNEL)
-    out = tmp_path / "run"
-    with pytest.raises(EngineFailure, match="clogged: 30 particles in the funnel"):
-        launch("yade", scene, out, quiet=True)
-    info = read_run_info(out)
+    info = failed_run_info("yade", scene, tmp_path / "run", "clogged: 30 particles in the funnel")
     # YADE checks at the first step at or after each check time (decks/yade/pile.py)
     end, dt = scene["end"], scene["numerics"]["dt_s"]
     at = lambda k: math.ceil((end["min_time_s"] + k * end["check_interval_s"]) / dt - 1e-9)  # noqa: E731
