@@ -268,11 +268,13 @@ def run(scene, out_dir, quiet=False):
         _, ke_heap, airborne = rest          # the check at max_time, on the final state
         fail("did not settle", kind="protocol", heap_ke_per_particle_J=ke_heap,
              n_airborne=airborne, ke_limit_J=ke_limit)
-    if status == "clogged" or n_in_funnel() > 0:
-        fail("clogged", kind="protocol", n_in_funnel=n_in_funnel(),
+    # at rest with particles in the funnel, or status "clogged" (funnel_clogged needs some)
+    stuck = in_funnel_mask(scene, s.t, s.z)
+    if stuck.any():
+        fail("clogged", kind="protocol", n_in_funnel=int(np.count_nonzero(stuck)),
              funnel_count_unchanged_since_s=funnel_since[1] * dt if funnel_since else None,
              heap_at_rest=bool(rest[0]) if rest else None,
-             particle_ids=[int(i) for i in s.pid[in_funnel_mask(scene, s.t, s.z)][:50]])
+             particle_ids=[int(i) for i in s.pid[stuck][:50]])
 
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
                 wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]))
