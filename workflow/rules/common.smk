@@ -9,12 +9,6 @@ from rundir.fingerprint import content_fingerprint
 
 ENGINE = config["engine"]
 
-# Files whose change must rerun an engine's piles (code and deck templates).
-ENGINE_SOURCES = {
-    "ours": sorted(str(p) for p in Path("engine").glob("*.py")),
-    "liggghts": ["decks/liggghts/pile.liggghts"] + sorted(str(p) for p in Path("decks/liggghts").glob("*.py")),
-    "yade": sorted(str(p) for p in Path("decks/yade").glob("*.py")),
-}
 
 
 def python_files(*folders):
@@ -24,6 +18,12 @@ def python_files(*folders):
                   if str(p) != "rundir/fingerprint.py")
 
 
+# Files whose change must rerun an engine's piles (code and deck templates).
+ENGINE_SOURCES = {
+    "ours": python_files("engine"),
+    "liggghts": ["decks/liggghts/pile.liggghts"] + python_files("decks/liggghts"),
+    "yade": python_files("decks/yade"),
+}
 SHARED_SOURCES = python_files("scene", "geometry", "rundir")
 # Code of the tables and figures made from run directories.
 POSTPROCESS_SOURCES = python_files("postprocess", "rundir", "workflow/scripts")

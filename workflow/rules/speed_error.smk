@@ -16,8 +16,8 @@ from validation.speed_error.study import load_study as _se_load, runs_of as _se_
 
 SPEED_ERROR_STUDY = "validation/speed_error/study.yaml"
 _SE = _se_load(SPEED_ERROR_STUDY)
-SPEED_ERROR_SOURCES = sorted(str(p) for p in Path("validation/speed_error").glob("*.py"))
-HARD_CASE_SOURCES = sorted(str(p) for p in Path("validation/hard_cases").glob("*.py"))
+SPEED_ERROR_SOURCES = python_files("validation/speed_error")
+HARD_CASE_SOURCES = python_files("validation/hard_cases")
 SPEED_ERROR_RUNS = [f"runs/speed_error/{name}/{engine}/seed{seed}"
                     for name in _SE["settings"] for engine, seed in _se_runs(_SE, name)]
 
