@@ -76,7 +76,7 @@ def loop_pair_forces(reps, n_pairs, pair_i, pair_j, h0, P, F, kn, kt, cn, ct, mu
     for _ in range(reps):
         h = h0.copy()
         acc += K.pair_forces(n_pairs, pair_i, pair_j, h, P, F, kn, kt, cn, ct, mu, clip, dt,
-                             overlap_limit, fail, touch_k, touch_inv)
+                             overlap_limit, fail, touch_k, touch_inv, False)[0]
     return acc
 
 
@@ -87,7 +87,7 @@ def loop_wall_forces(reps, n_cand, cand, P, F, wh0, wall_f, walls_now, kn, kt, c
     for _ in range(reps):
         wh = wh0.copy()
         acc += K.wall_forces(n_cand, cand, P, F, wh, wall_f, walls_now, kn, kt, cn, ct, mu,
-                             clip, dt, overlap_limit, fail, wall_touch, wall_geom)[0]
+                             clip, dt, overlap_limit, fail, wall_touch, wall_geom, False)[0]
     return acc
 
 
@@ -160,7 +160,7 @@ def c_reference_ns(dll, s, reps):
     dll.pair_forces(*c_args(s, F_c, h_c, tk, tinv))
     F_n, h_n = np.zeros_like(s.F), h0.copy()
     K.pair_forces(n_pairs, s.pair_i, s.pair_j, h_n, s.P, F_n, *s.pp.args(), s.clip, s.dt,
-                  s.max_overlap_fraction, np.zeros(4, np.int64), s.touch_k, s.touch_inv)
+                  s.max_overlap_fraction, np.zeros(4, np.int64), s.touch_k, s.touch_inv, False)
     diff = max(np.abs(F_c[:, :3] - F_n[:, :3]).max() / np.abs(F_n[:, :3]).max(),
                np.abs(h_c - h_n).max() / max(np.abs(h_n).max(), 1e-300))
     if not diff < 1e-12:

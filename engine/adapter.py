@@ -33,7 +33,7 @@ from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP
                            DEFAULT_SKIN_DIAMETERS)
 from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
-from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
+from scene.derived import INERTIA_FACTOR, dashpot_scheme, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
 from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
                             gate_open_time_s, heap_at_rest, heap_cluster, in_funnel_mask,
@@ -97,7 +97,8 @@ def build_system(scene):
         ContactLaw.from_scene(scene["contact"]["particle_wall"]),
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
         skin_m=num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max),
-        max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION))
+        max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION),
+        dashpot=dashpot_scheme(scene))
 
 
 # -- tables of the contract -----------------------------------------------------------------------

@@ -14,7 +14,8 @@ inertia    "sphere" (I = 2/5 m r^2) or "disc" (I = 1/2 m r^2)
 gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 
 Optional: max_overlap_fraction (blow-up limit, default 0.3 of the smaller radius), skin_m
-(Verlet skin, default 0.2 largest diameters).
+(Verlet skin, default 0.2 largest diameters), dashpot ("explicit", LIGGGHTS' scheme, default;
+or "implicit": engine.dashpot_implicit, with dashpot_sweeps Gauss-Seidel sweeps per step).
 
 Runs round(t_end_s / dt_s) steps and returns a dict of arrays recorded at t = 0, every
 round(record_interval_s / dt_s) steps and at the last step:
@@ -27,17 +28,18 @@ round(record_interval_s / dt_s) steps and at the last step:
   steps (int), wall_time_s (time-stepping only).
 Velocities are full-step (velocity Verlet) values.  Particles keep their input order.
 
-Refusals: a dt at or above the leapfrog stability bound of the lightest particle
-(scene.derived.leapfrog_dt_bound_s, every contact mode present) raises InputError naming the
-bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
+Refusals: a dt at or above the stability bound of the lightest particle under the dashpot
+scheme (scene.derived.normal_dt_bound_s, every contact mode present) raises InputError naming
+the bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
 """
 import math
 import time
 
 import numpy as np
 
-from engine.system import ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION
-from scene.derived import INERTIA_FACTOR, leapfrog_dt_bound_s
+from engine.system import (ContactLaw, System, WallSchedule, DASHPOTS,
+                           DEFAULT_DASHPOT_SWEEPS, DEFAULT_MAX_OVERLAP_FRACTION)
+from scene.derived import INERTIA_FACTOR, leapfrog_dt_bound_s, normal_dt_bound_s
 
 PARTICLE_FIELDS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "radius_m", "mass_kg")
 # re-sort particles along the cell curve at most this often (cache locality)
@@ -49,19 +51,20 @@ class InputError(ValueError):
     """Input run_particles cannot run; the message says which and why."""
 
 
-def stability_bounds_s(mass_kg, inertia, pp, pw, has_pairs, has_walls):
-    """Leapfrog dt bound of each contact mode for the lightest particle (as scene.derived)."""
+def stability_bounds_s(mass_kg, inertia, pp, pw, has_pairs, has_walls, dashpot="explicit"):
+    """dt bound of each contact mode for the lightest particle (as scene.derived)."""
     m = float(np.min(mass_kg))
     kappa = INERTIA_FACTOR[inertia]
     m_t = m * kappa / (1.0 + kappa)
     bounds = {}
     if has_pairs:
-        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp.kn_N_m, pp.cn_kg_s, m / 2)
+        bounds["particle-particle normal"] = normal_dt_bound_s(pp.kn_N_m, pp.cn_kg_s, m / 2,
+                                                               dashpot)
         if pp.kt_N_m > 0:
             bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
                 pp.kt_N_m, pp.ct_kg_s, m_t / 2)
     if has_walls:
-        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw.kn_N_m, pw.cn_kg_s, m)
+        bounds["particle-wall normal"] = normal_dt_bound_s(pw.kn_N_m, pw.cn_kg_s, m, dashpot)
         if pw.kt_N_m > 0:
             bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw.kt_N_m, pw.ct_kg_s, m_t)
     return bounds
@@ -105,7 +108,8 @@ def gravity_vector(gravity_m_s2):
 
 def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
                   record_interval_s, clip_attractive_normal=True,
-                  max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None):
+                  max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None,
+                  dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS):
     """Run free particles between static segment walls; see the module docstring."""
     for f in PARTICLE_FIELDS:
         if f not in particles:
@@ -134,8 +138,13 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
         raise InputError(f"skin_m must be a positive number, got {skin_m!r}")
     if not 0 < max_overlap_fraction <= 1:
         raise InputError(f"max_overlap_fraction must be in (0, 1], got {max_overlap_fraction!r}")
+    if dashpot not in DASHPOTS:
+        raise InputError(f"dashpot must be one of {list(DASHPOTS)}, got {dashpot!r}")
+    if not (isinstance(dashpot_sweeps, int) and dashpot_sweeps >= 1):
+        raise InputError(f"dashpot_sweeps must be an integer >= 1, got {dashpot_sweeps!r}")
     pp, pw = contact_laws(contact)
-    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, pp, pw, n > 1, len(walls) > 0))
+    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, pp, pw, n > 1, len(walls) > 0,
+                                      dashpot))
     rec_every = max(1, int(round(record_interval_s / dt_s)))
     n_steps = int(round(t_end_s / dt_s))
     ids = np.asarray(particles.get("id", np.arange(1, n + 1)), dtype=np.int64)
@@ -146,7 +155,8 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
                   arrays["omega_y_rad_s"], arrays["radius_m"], arrays["mass_kg"], ids,
                   INERTIA_FACTOR[inertia], walls, WallSchedule.static(len(walls)), pp, pw,
                   clip_attractive_normal, gravity_vector(gravity_m_s2), dt_s, skin_m=skin_m,
-                  max_overlap_fraction=max_overlap_fraction)
+                  max_overlap_fraction=max_overlap_fraction, dashpot=dashpot,
+                  dashpot_sweeps=dashpot_sweeps)
     records = {k: [] for k in ("t_s", "x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s",
                                "wall_fn_N", "wall_force_N", "overlap_max_m")}
 

@@ -25,12 +25,10 @@ import math
 import numpy as np
 from numba import njit
 
-# columns of the particle state P (N, 8)
-X, Z, VX, VZ, W, R, INV_M, INV_I = 0, 1, 2, 3, 4, 5, 6, 7
-# columns of the force array F (N, 4): force x, force z, torque y
-FX, FZ, TY = 0, 1, 2
-# columns of the current walls (n_walls, 8): segment a-b, 1/|b-a|^2, vertical speed, active
-AX, AZ, BX, BZ, INV_LEN_SQ, VZ_WALL, ACTIVE = 0, 1, 2, 3, 4, 5, 6
+from engine.dashpot_implicit import damp_contacts
+# columns of the particle state P, the forces F and the current walls (engine/layout.py)
+from engine.layout import (X, Z, VX, VZ, W, R, INV_M, INV_I, FX, FZ, TY,  # noqa: F401
+                           AX, AZ, BX, BZ, INV_LEN_SQ, VZ_WALL, ACTIVE)
 
 # failure kinds written to fail[0] by the kernels
 FAIL_NONE = 0
@@ -98,14 +96,16 @@ def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv):
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                 kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail, touch_k, touch_inv):
+                overlap_limit_fraction, fail, touch_k, touch_inv, implicit_dashpot):
     """Add the forces and torques of every touching pair of the list; update its history.
 
     pair_h[k] is the tangential displacement vector (x, z) of pair k, kept in the tangent plane
     (LIGGGHTS projects it on the current tangent every step); it is reset when the pair is apart.
-    touch_k, touch_inv: scratch arrays of at least n_pairs entries.  Returns the largest
-    overlap; a contact deeper than overlap_limit_fraction of the smaller radius sets
-    fail = (FAIL_OVERLAP, i, j).
+    touch_k, touch_inv: scratch arrays of at least n_pairs entries; they list the touching
+    pairs afterwards.  implicit_dashpot: the normal force applied is the spring kn delta alone
+    (engine.dashpot_implicit applies the dashpot; the Coulomb cap still sees kn delta - cn vn).
+    Returns (largest overlap, touching pairs); a contact deeper than overlap_limit_fraction of
+    the smaller radius sets fail = (FAIL_OVERLAP, i, j).
     """
     n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv)
     overlap_max = 0.0
@@ -141,6 +141,11 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
                                            ct_kg_s, friction, clip_attractive, dt_history_s)
         pair_h[k, 0] = -s * ez
         pair_h[k, 1] = s * ex
+        if implicit_dashpot:
+            # the spring alone (the dashpot is engine.dashpot_implicit's).  "+ 0.0" keeps this
+            # product apart from the law's kn delta, whose FMA contraction would otherwise
+            # change and the explicit scheme would no longer be bit-identical
+            fn = kn_N_m * (delta + 0.0)
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
         F[i, FX] += fxi
@@ -153,7 +158,7 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
         fail[0] = FAIL_OVERLAP
         fail[1] = pair_i[worst_k]
         fail[2] = pair_j[worst_k]
-    return overlap_max
+    return overlap_max, n_touch
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -203,7 +208,7 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
                 kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail, wall_touch, wall_geom):
+                overlap_limit_fraction, fail, wall_touch, wall_geom, implicit_dashpot):
     """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
     vertical speed, active flag) on the particle-wall candidates cand[m] = (i, k) listed at
     the last neighbour-list build.
@@ -211,7 +216,9 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
     wall_h[i, k] is the tangential displacement of particle i on wall k, wall_f[i, k] the
     (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the gate
     after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of at
-    least n_cand rows.  Returns (largest overlap, power of the moving walls on the particles [W]).
+    least n_cand rows (they list the touching contacts afterwards).  implicit_dashpot as
+    pair_forces.  Returns (largest overlap, power of the moving walls on the particles [W],
+    touching contacts).
     """
     n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
     overlap_max = 0.0
@@ -243,6 +250,11 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
                                            ct_kg_s, friction, clip_attractive, dt_history_s)
         wall_h[i, k, 0] = -s * ez
         wall_h[i, k, 1] = s * ex
+        if implicit_dashpot:
+            # the spring alone (the dashpot is engine.dashpot_implicit's).  "+ 0.0" keeps this
+            # product apart from the law's kn delta, whose FMA contraction would otherwise
+            # change and the explicit scheme would no longer be bit-identical
+            fn = kn_N_m * (delta + 0.0)
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
         F[i, FX] += fxi
@@ -252,7 +264,7 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
         wall_f[i, k, 1] = fxi
         wall_f[i, k, 2] = fzi
         power += fzi * vw
-    return overlap_max, power
+    return overlap_max, power, n_touch
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -444,11 +456,31 @@ def wall_candidate_list(n, wall_mask, n_walls):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def drift(n, dt_s, P, F, REF):
+    """x += dt v, clear the forces; returns the largest squared displacement since the last
+    list build (the implicit-dashpot step's drift, after its damping sweep)."""
+    d2max = 0.0
+    for i in range(n):
+        x = P[i, X] + dt_s * P[i, VX]
+        z = P[i, Z] + dt_s * P[i, VZ]
+        P[i, X] = x
+        P[i, Z] = z
+        F[i, FX] = 0.0
+        F[i, FZ] = 0.0
+        F[i, TY] = 0.0
+        ddx = x - REF[i, 0]
+        ddz = z - REF[i, 1]
+        d2max = max(d2max, ddx * ddx + ddz * ddz)
+    return d2max
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
             pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
             wall_mask, cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
             kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
-            clip_attractive, overlap_limit_fraction, fail, stats):
+            clip_attractive, overlap_limit_fraction, implicit_dashpot, dashpot_sweeps, fail,
+            stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
 
         v += dt/2 a;  w += dt/2 tau/I;  x += dt v          (a = F/m + g, forces of the last step)
@@ -459,6 +491,9 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     Between two steps of one call the closing half kick and the next opening half kick are
     done as one kick of dt (the same scheme; one pass over the particles per step instead of
     three); the call ends with the closing half kick, so P holds full-step velocities.
+    implicit_dashpot: the forces hold no normal dashpot; after each kick dashpot_sweeps sweeps
+    of engine.dashpot_implicit damp the touching contacts of the last force evaluation, then
+    the drift (the reported full-step velocities carry the springs' half kick undamped).
     REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
@@ -472,25 +507,49 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     half_skin = 0.5 * skin_m
     done = 0
     kick = half
+    n_touch = 0
+    n_wtouch = 0
+    lam_p = np.empty(touch_k.shape[0] if implicit_dashpot else 0, np.float64)
+    lam_w = np.empty(wall_touch.shape[0] if implicit_dashpot else 0, np.float64)
+    if implicit_dashpot:
+        # the touching contacts of the state the call starts from (the last force evaluation)
+        n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv)
+        n_wtouch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
+                                  wall_geom)
     for s in range(n_steps):
         # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0
-        for i in range(n):
-            vx = P[i, VX] + kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
-            vz = P[i, VZ] + kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
-            P[i, W] += kick * F[i, TY] * P[i, INV_I]
-            P[i, VX] = vx
-            P[i, VZ] = vz
-            x = P[i, X] + dt_s * vx
-            z = P[i, Z] + dt_s * vz
-            P[i, X] = x
-            P[i, Z] = z
-            F[i, FX] = 0.0
-            F[i, FZ] = 0.0
-            F[i, TY] = 0.0
-            ddx = x - REF[i, 0]
-            ddz = z - REF[i, 1]
-            d2max = max(d2max, ddx * ddx + ddz * ddz)
+        if implicit_dashpot:
+            for i in range(n):
+                P[i, VX] += kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+                P[i, VZ] += kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+                P[i, W] += kick * F[i, TY] * P[i, INV_I]
+            if lam_p.shape[0] < touch_k.shape[0]:
+                lam_p = np.empty(touch_k.shape[0], np.float64)
+            if lam_w.shape[0] < wall_touch.shape[0]:
+                lam_w = np.empty(wall_touch.shape[0], np.float64)
+            stats[1] += damp_contacts(dashpot_sweeps, n_wtouch, wall_touch, wall_geom, cand,
+                                      walls_now, n_touch, touch_k, touch_inv, pair_i, pair_j, P,
+                                      kn_pp, cn_pp, kn_pw, cn_pw, dt_s, clip_attractive,
+                                      lam_w, lam_p)
+            d2max = drift(n, dt_s, P, F, REF)
+        else:
+            for i in range(n):
+                vx = P[i, VX] + kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+                vz = P[i, VZ] + kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+                P[i, W] += kick * F[i, TY] * P[i, INV_I]
+                P[i, VX] = vx
+                P[i, VZ] = vz
+                x = P[i, X] + dt_s * vx
+                z = P[i, Z] + dt_s * vz
+                P[i, X] = x
+                P[i, Z] = z
+                F[i, FX] = 0.0
+                F[i, FZ] = 0.0
+                F[i, TY] = 0.0
+                ddx = x - REF[i, 0]
+                ddz = z - REF[i, 1]
+                d2max = max(d2max, ddx * ddx + ddz * ddz)
         kick = dt_s
         step = step0 + s + 1
         t = step * dt_s
@@ -508,12 +567,14 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
-        ov_w, power = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                  kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, dt_s,
-                                  overlap_limit_fraction, fail, wall_touch, wall_geom)
-        ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                           kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
-                           overlap_limit_fraction, fail, touch_k, touch_inv)
+        ov_w, power, n_wtouch = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                            kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive,
+                                            dt_s, overlap_limit_fraction, fail, wall_touch,
+                                            wall_geom, implicit_dashpot)
+        ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
+                                    kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
+                                    overlap_limit_fraction, fail, touch_k, touch_inv,
+                                    implicit_dashpot)
         stats[0] = max(stats[0], ov_w, ov_p)
         stats[1] += power * dt_s
         done += 1
@@ -535,18 +596,19 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
 def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand,
                  wall_touch, wall_geom, wall_h, wall_f,
                  walls_now, kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
-                 clip_attractive, overlap_limit_fraction, fail):
+                 clip_attractive, overlap_limit_fraction, implicit_dashpot, fail):
     """Forces of the initial state without touching the history (LIGGGHTS' setup pass)."""
     for i in range(P.shape[0]):
         F[i, FX] = 0.0
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
-    ov_w, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                          kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, 0.0,
-                          overlap_limit_fraction, fail, wall_touch, wall_geom)
-    ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                       kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
-                       overlap_limit_fraction, fail, touch_k, touch_inv)
+    ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                             kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, 0.0,
+                             overlap_limit_fraction, fail, wall_touch, wall_geom,
+                             implicit_dashpot)
+    ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
+                          kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
+                          overlap_limit_fraction, fail, touch_k, touch_inv, implicit_dashpot)
     return max(ov_w, ov_p)
 
 

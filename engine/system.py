@@ -14,6 +14,9 @@ import numpy as np
 
 from engine import kernels as K
 from rundir.contract import EngineFailure
+# normal dashpot schemes: explicit (LIGGGHTS', force with the half-step velocity) or implicit
+# (engine.dashpot_implicit: backward-Euler damping impulses)
+from scene.derived import DASHPOTS
 
 # Contacts deeper than this fraction of the smaller radius stop the run (a blow-up).
 DEFAULT_MAX_OVERLAP_FRACTION = 0.3
@@ -22,6 +25,8 @@ DEFAULT_SKIN_DIAMETERS = 0.2
 # Kinetic energy may not exceed this factor times the energy put in (initial kinetic and spring
 # energy, work of gravity and of moving walls); the leapfrog's own energy wobble is far smaller.
 ENERGY_GROWTH_FACTOR = 2.0
+# Gauss-Seidel sweeps of the implicit dashpot per step (engine.dashpot_implicit)
+DEFAULT_DASHPOT_SWEEPS = 1
 
 
 @dataclass(frozen=True)
@@ -70,7 +75,8 @@ class System:
 
     def __init__(self, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg, ids,
                  inertia_factor, walls, schedule, pp, pw, clip_attractive_normal, gravity_m_s2,
-                 dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION):
+                 dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION,
+                 dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS):
         cols = [np.asarray(a, dtype=np.float64).ravel() for a in
                 (x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg)]
         n = len(cols[0])
@@ -98,6 +104,13 @@ class System:
         self.pp, self.pw = pp, pw
         self.clip = bool(clip_attractive_normal)
         self.max_overlap_fraction = float(max_overlap_fraction)
+        if dashpot not in DASHPOTS:
+            raise ValueError(f"dashpot must be one of {DASHPOTS}, got {dashpot!r}")
+        if int(dashpot_sweeps) < 1:
+            raise ValueError(f"dashpot_sweeps must be >= 1, got {dashpot_sweeps!r}")
+        self.dashpot = dashpot
+        self.implicit = dashpot == "implicit"
+        self.dashpot_sweeps = int(dashpot_sweeps)
 
         nw = len(walls)
         if nw > 62:
@@ -133,7 +146,7 @@ class System:
                             self.touch_k, self.touch_inv, self.cand, self.n_cand,
                             self.wall_touch, self.wall_geom, self.wall_h, self.wall_f,
                             self.walls_now, *pp.args(), *pw.args(), self.clip,
-                            self.max_overlap_fraction, self.fail)
+                            self.max_overlap_fraction, self.implicit, self.fail)
         self.stats[0] = ov
         self._check_fail()
         self.energy_in0 = self.kinetic_energy() + self.elastic_energy()
@@ -215,7 +228,7 @@ class System:
             self.wall_f, self.walls0, self.wall_moves, self.wall_off,
             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
             *self.pp.args(), *self.pw.args(), self.clip, self.max_overlap_fraction,
-            self.fail, self.stats)
+            self.implicit, self.dashpot_sweeps, self.fail, self.stats)
         self.step += done
         self._check_fail()
         self._check_energy()

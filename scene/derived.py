@@ -11,6 +11,15 @@ stable when  w^2 dt^2 + 4 zeta w dt < 4,  i.e.
     dt < (2 / w) (sqrt(1 + zeta^2) - zeta),
 
 which is 2/w for an undamped spring and tends to 2 m_eff / c for a strong dashpot.
+
+With the normal dashpot implicit (numerics.dashpot: implicit, engine.dashpot_implicit: the
+damping is backward Euler on the kicked velocity, v' = (v - dt w^2 x) / (1 + 2 zeta w dt)) the
+same analysis gives  w^2 dt^2 - 4 zeta w dt < 4,  i.e.
+
+    dt < (2 / w) (sqrt(1 + zeta^2) + zeta),
+
+2/w undamped and growing with the damping (the two bounds multiply to (2/w)^2).  The
+tangential dashpot stays explicit.
 """
 import math
 
@@ -75,12 +84,34 @@ def leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
     return 2.0 / w * (math.sqrt(1.0 + zeta ** 2) - zeta)
 
 
+def implicit_dashpot_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
+    """Largest stable dt of a spring (explicit) with a backward-Euler dashpot (module
+    docstring)."""
+    w = math.sqrt(k_N_m / m_eff_kg)
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    return 2.0 / w * (math.sqrt(1.0 + zeta ** 2) + zeta)
+
+
+DASHPOTS = ("explicit", "implicit")
+
+
+def normal_dt_bound_s(k_N_m, c_kg_s, m_eff_kg, dashpot="explicit"):
+    """dt bound of a normal spring-dashpot under the given dashpot scheme."""
+    if dashpot == "implicit":
+        return implicit_dashpot_dt_bound_s(k_N_m, c_kg_s, m_eff_kg)
+    return leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg)
+
+
+def dashpot_scheme(scene):
+    return scene["numerics"].get("dashpot", "explicit")
+
+
 def stability_bounds_s(scene):
     """Timestep bound of every contact mode, for the lightest particle (the tightest case).
 
-    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair) and m (wall).  Tangential modes
-    include the rotational compliance: a contact point of a particle with I = kappa m r^2 moves
-    as a mass m kappa / (1 + kappa).
+    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair) and m (wall), under the
+    scene's numerics.dashpot scheme.  Tangential modes include the rotational compliance: a
+    contact point of a particle with I = kappa m r^2 moves as a mass m kappa / (1 + kappa).
     """
     p = scene["particles"]
     d_min, _ = diameter_range_m(scene)
@@ -88,9 +119,11 @@ def stability_bounds_s(scene):
     kappa = INERTIA_FACTOR[p["inertia"]]
     m_tangential = m * kappa / (1.0 + kappa)
     pp, pw = scene["contact"]["particle_particle"], scene["contact"]["particle_wall"]
+    dashpot = dashpot_scheme(scene)
     bounds = {
-        "particle-particle normal": leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"], m / 2.0),
-        "particle-wall normal": leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m),
+        "particle-particle normal": normal_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"], m / 2.0,
+                                                      dashpot),
+        "particle-wall normal": normal_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m, dashpot),
     }
     if pp["kt_N_m"] > 0:
         bounds["particle-particle tangential"] = leapfrog_dt_bound_s(

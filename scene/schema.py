@@ -137,6 +137,11 @@ SCENE_SCHEMA = {
                 # (engines that check it stop the run; ours defaults to 0.3)
                 "max_overlap_fraction": {"type": "number", "exclusiveMinimum": 0,
                                          "maximum": 1},
+                # normal dashpot: explicit (the force with the half-step velocity, LIGGGHTS'
+                # scheme, bound ~2 m_eff / cn for strong dashpots) or implicit (our engine only:
+                # backward-Euler damping impulses, engine.dashpot_implicit; bound set by the
+                # springs)
+                "dashpot": {"enum": ["explicit", "implicit"]},
             },
         },
         "seed": {"type": "integer", "minimum": 0},

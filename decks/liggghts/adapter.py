@@ -40,6 +40,9 @@ def check(scene):
     # the scene's own checks first (dt against the stability bound above all): LIGGGHTS runs a
     # dt above it to the end without a word (validation/hard_cases, "dt at the bound")
     validate(scene)
+    if scene["numerics"].get("dashpot", "explicit") != "explicit":
+        raise SceneError("scene field numerics.dashpot: LIGGGHTS integrates the dashpot "
+                         "explicitly only; 'implicit' is our engine's (engine.dashpot_implicit)")
     if scene["particles"]["inertia"] != "sphere":
         raise SceneError(
             "scene field particles.inertia: LIGGGHTS can only give sphere inertia here "

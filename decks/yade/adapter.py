@@ -129,6 +129,9 @@ def wall_facets(scene):
 
 def check(scene):
     """SceneError for a scene this adapter cannot run exactly in YADE."""
+    if scene["numerics"].get("dashpot", "explicit") != "explicit":
+        raise SceneError("scene field numerics.dashpot: YADE integrates the dashpot "
+                         "explicitly only; 'implicit' is our engine's (engine.dashpot_implicit)")
     if not scene["contact"]["clip_attractive_normal"]:
         raise SceneError("scene field contact.clip_attractive_normal is false, but YADE's "
                          "Law2_ScGeom_ViscElPhys_Basic always clips the normal force at zero")
