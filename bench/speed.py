@@ -5,6 +5,7 @@
     .venv/bin/python -m bench.speed --only scaling --sizes 1000 10000
     .venv/bin/python -m bench.speed --smoke-time 0.31 --paper-time 0.3
     .venv/bin/python -m bench.speed --liggghts --repeat 3 --only piles   # medians of 3, alternating
+    .venv/bin/python -m bench.speed --only scaling --dashpot both --repeat 3  # implicit dashpot's cost
 
 Prints a table and writes results/bench/speed.csv (--out).  A measurement, not a test: run it on
 an otherwise idle machine; nothing here asserts a speed.
@@ -19,7 +20,10 @@ The smoke pile, run to its end (--smoke-time 0), takes ~15 s of ours.
 
 N-scaling: a wide block of N particles (1.4 mm, the smoke scene's contact law) settling under
 gravity between a base and two side walls, through engine.api.run_particles; the first
---warmup-steps are not timed, then --steps (fewer at large N) are.
+--warmup-steps are not timed, then --steps (fewer at large N) are.  --dashpot both: per size,
+from the block settled for 0.05 s (contacts closed): explicit and implicit at the scene's dt
+(the implicit dashpot's cost per step on the same state) and implicit at --implicit-dt,
+alternating, medians of --repeat; ns from wall time (compare cpu_time_s on a loaded machine).
 """
 import argparse
 import math
@@ -125,21 +129,38 @@ def settling_block(n, radius_m=0.7e-3, density_kg_m3=2500.0, seed=7):
     return p, walls
 
 
-def scaling_row(n, warmup_steps, steps, scene):
-    """ns/particle-step of the settling block (time-stepping only, after warmup steps)."""
+def settled_block(n, scene, settle_s=0.05, dt_s=2.11e-5):
+    """The settling block after settle_s under the implicit dashpot: its contacts closed (the
+    state the per-step costs of the schemes are compared on)."""
     p, walls = settling_block(n)
-    dt = scene["numerics"]["dt_s"]
+    out = run_particles(p, walls, scene["contact"], scene["particles"]["inertia"],
+                        scene["gravity_m_s2"], dt_s, settle_s, settle_s,
+                        clip_attractive_normal=scene["contact"]["clip_attractive_normal"],
+                        dashpot="implicit")
+    p = dict(p)
+    for k in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
+        p[k] = out[k][-1]
+    return p, walls
+
+
+def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, start=None):
+    """ns/particle-step of the settling block (time-stepping only, after warmup steps);
+    start: (particles, walls) to start from instead of the fresh block."""
+    p, walls = settling_block(n) if start is None else (dict(start[0]), start[1])
+    dt = scene["numerics"]["dt_s"] if dt_s is None else dt_s
     args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)
     clip = scene["contact"]["clip_attractive_normal"]
     if warmup_steps:
         out = run_particles(p, *args, warmup_steps * dt, warmup_steps * dt,
-                            clip_attractive_normal=clip)
+                            clip_attractive_normal=clip, dashpot=dashpot)
         for k in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
             p[k] = out[k][-1]
     c0 = time.process_time()
-    out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip)
+    out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip,
+                        dashpot=dashpot)
     cpu = time.process_time() - c0
-    return {"case": f"block N={n}", "engine": "ours", "n_particles": n,
+    tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
+    return {"case": f"block N={n}{tag}", "engine": "ours", "n_particles": n,
             "simulated_time_s": steps * dt, "steps": out["steps"],
             "wall_time_s": out["wall_time_s"], "cpu_time_s": cpu,
             "ns_per_particle_step": out["wall_time_s"] * 1e9 / (out["steps"] * n),
@@ -174,6 +195,10 @@ def main(argv=None):
     ap.add_argument("--warmup-steps", type=int, default=2000)
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs per engine and pile, alternating; the median is reported")
+    ap.add_argument("--dashpot", choices=["explicit", "implicit", "both"], default="explicit",
+                    help="N-scaling under this normal dashpot scheme (both: see above)")
+    ap.add_argument("--implicit-dt", type=float, default=2.11e-5,
+                    help="dt of the implicit dashpot's fast rows [s]")
     ap.add_argument("--out", default=str(ROOT / "results/bench/speed.csv"))
     args = ap.parse_args(argv)
 
@@ -188,8 +213,28 @@ def main(argv=None):
             scene = load_scene(SCENES["smoke_mono"])
             for k, n in enumerate(args.sizes):
                 steps = args.steps[min(k, len(args.steps) - 1)]
-                rows.append(scaling_row(n, args.warmup_steps, steps, scene))
-                print_table(rows[-1:])
+                if args.dashpot != "both":
+                    rows.append(scaling_row(n, args.warmup_steps, steps, scene, args.dashpot,
+                                            None if args.dashpot == "explicit"
+                                            else args.implicit_dt))
+                    print_table(rows[-1:])
+                    continue
+                variants = (("explicit", None), ("implicit", None),
+                            ("implicit", args.implicit_dt))
+                runs = [[] for _ in variants]
+                start = settled_block(n, scene, dt_s=args.implicit_dt)
+                for _ in range(args.repeat):              # alternating: same load for each
+                    for v, (dp, dt) in enumerate(variants):
+                        runs[v].append(scaling_row(n, args.warmup_steps, steps, scene, dp, dt,
+                                                   start))
+                for v, rs in enumerate(runs):
+                    rs.sort(key=lambda r: r["ns_per_particle_step"])
+                    rows.append(dict(rs[len(rs) // 2], note=rs[0]["note"] +
+                                     f"; median of {len(rs)}, alternating"))
+                base = rows[-3]["ns_per_particle_step"]
+                for r in rows[-2:]:
+                    r["note"] += f"; {r['ns_per_particle_step'] / base:.2f}x explicit per step"
+                print_table(rows[-3:])
     print()
     print_table(rows)
     print(f"\nwritten {write_table(args.out, COLUMNS, rows)}")

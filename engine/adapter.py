@@ -29,8 +29,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION,
-                           DEFAULT_SKIN_DIAMETERS)
+from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_DASHPOT_SWEEPS,
+                           DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
 from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, dashpot_scheme, diameter_range_m, sphere_mass_kg
@@ -98,7 +98,8 @@ def build_system(scene):
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
         skin_m=num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max),
         max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION),
-        dashpot=dashpot_scheme(scene))
+        dashpot=dashpot_scheme(scene),
+        dashpot_sweeps=num.get("dashpot_sweeps", DEFAULT_DASHPOT_SWEEPS))
 
 
 # -- tables of the contract -----------------------------------------------------------------------

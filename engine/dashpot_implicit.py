@@ -8,7 +8,7 @@ velocity half a step behind; for the paper's overdamped dashpots that pins dt be
     v  = D(v*)                                normal dashpots (this module, implicit)
     x += dt v
 
-D is a sequential sweep over the touching contacts of the last force evaluation (positions
+D is a symmetric sweep over the touching contacts of the last force evaluation (positions
 unchanged since), walls first, then pairs in list order.  Each contact, with the velocities
 as the sweep has left them, gives i and j equal and opposite impulses along its normal that
 remove the fraction a / (1 + a) of its relative normal velocity, a = cn dt / m_eff
@@ -35,13 +35,15 @@ from engine.layout import X, Z, VX, VZ, R, INV_M, VZ_WALL
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def damp_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, kn_N_m, cn_kg_s, dt_s,
-               clip_attractive, lam, first):
+               clip_attractive, lam, first, backward):
     """One sweep of the wall contacts listed by engine.kernels.touching_walls (rows
     wall_touch[:n_touch], (dx, dz, 1/distance) in wall_geom).  lam[q]: impulse of contact q so
-    far (reset when first).  Returns the work of the moving walls' damping impulses [J]."""
+    far (reset when first); backward: the contacts in reverse order.  Returns the work of the
+    moving walls' damping impulses [J]."""
     work = 0.0
     cdt = cn_kg_s * dt_s
-    for q in range(n_touch):
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
         c = wall_touch[q]
         i = cand[c, 0]
         k = cand[c, 1]
@@ -67,11 +69,12 @@ def damp_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, kn_N_m, cn_kg
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def damp_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, kn_N_m, cn_kg_s, dt_s,
-               clip_attractive, lam, first):
+               clip_attractive, lam, first, backward):
     """One sweep of the pair contacts listed by engine.kernels.touching_pairs (list indices
-    touch_k[:n_touch], 1/distance in touch_inv).  lam as damp_walls."""
+    touch_k[:n_touch], 1/distance in touch_inv).  lam, first, backward as damp_walls."""
     cdt = cn_kg_s * dt_s
-    for q in range(n_touch):
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
         k = touch_k[q]
         i = pair_i[k]
         j = pair_j[k]
@@ -101,12 +104,22 @@ def damp_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, kn_N_m, cn_kg_s, 
 def damp_contacts(n_sweeps, n_wtouch, wall_touch, wall_geom, cand, walls_now,
                   n_touch, touch_k, touch_inv, pair_i, pair_j, P,
                   kn_pp, cn_pp, kn_pw, cn_pw, dt_s, clip_attractive, lam_w, lam_p):
-    """n_sweeps Gauss-Seidel sweeps of the implicit normal dashpots (walls, then pairs);
-    returns the moving walls' work [J]."""
+    """n_sweeps symmetric Gauss-Seidel sweeps of the implicit normal dashpots: walls then
+    pairs, then the same contacts back in reverse order.  Returns the moving walls' work [J].
+
+    Symmetric, because the update a symmetric sweep makes, v = (I - M^-1 B' P^-1 B) v*, is
+    M-self-adjoint with eigenvalues in (0, 1]: backward Euler with some symmetric damping
+    matrix below C, which keeps the springs' stability limit.  A forward sweep alone is not
+    self-adjoint and blew up a jammed cluster at 0.8 of its springs' limit (2e-5 s, paper law).
+    """
     work = 0.0
     for s in range(n_sweeps):
         work += damp_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now, kn_pw, cn_pw,
-                           dt_s, clip_attractive, lam_w, s == 0)
+                           dt_s, clip_attractive, lam_w, s == 0, False)
         damp_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, kn_pp, cn_pp, dt_s,
-                   clip_attractive, lam_p, s == 0)
+                   clip_attractive, lam_p, s == 0, False)
+        damp_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, kn_pp, cn_pp, dt_s,
+                   clip_attractive, lam_p, False, True)
+        work += damp_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now, kn_pw, cn_pw,
+                           dt_s, clip_attractive, lam_w, False, True)
     return work

@@ -492,8 +492,10 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     done as one kick of dt (the same scheme; one pass over the particles per step instead of
     three); the call ends with the closing half kick, so P holds full-step velocities.
     implicit_dashpot: the forces hold no normal dashpot; after each kick dashpot_sweeps sweeps
-    of engine.dashpot_implicit damp the touching contacts of the last force evaluation, then
-    the drift (the reported full-step velocities carry the springs' half kick undamped).
+    of engine.dashpot_implicit damp the touching contacts of the last force evaluation over
+    the kick's interval, then the drift.  The call's opening and closing half kicks are damped
+    over dt/2 each (reported velocities are damped; a step across a call boundary is damped by
+    two half-step solves instead of one whole).
     REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
@@ -528,9 +530,10 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 lam_p = np.empty(touch_k.shape[0], np.float64)
             if lam_w.shape[0] < wall_touch.shape[0]:
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
+            # the damping of the velocity's own (half or whole) kick interval
             stats[1] += damp_contacts(dashpot_sweeps, n_wtouch, wall_touch, wall_geom, cand,
                                       walls_now, n_touch, touch_k, touch_inv, pair_i, pair_j, P,
-                                      kn_pp, cn_pp, kn_pw, cn_pw, dt_s, clip_attractive,
+                                      kn_pp, cn_pp, kn_pw, cn_pw, kick, clip_attractive,
                                       lam_w, lam_p)
             d2max = drift(n, dt_s, P, F, REF)
         else:
@@ -587,6 +590,16 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
             P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
             P[i, W] += half * F[i, TY] * P[i, INV_I]
+        if implicit_dashpot:
+            # and the damping of that half step: the reported velocities are damped ones
+            if lam_p.shape[0] < touch_k.shape[0]:
+                lam_p = np.empty(touch_k.shape[0], np.float64)
+            if lam_w.shape[0] < wall_touch.shape[0]:
+                lam_w = np.empty(wall_touch.shape[0], np.float64)
+            stats[1] += damp_contacts(dashpot_sweeps, n_wtouch, wall_touch, wall_geom, cand,
+                                      walls_now, n_touch, touch_k, touch_inv, pair_i, pair_j, P,
+                                      kn_pp, cn_pp, kn_pw, cn_pw, half, clip_attractive,
+                                      lam_w, lam_p)
     return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
             wall_geom,
             lift_ref)

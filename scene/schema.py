@@ -142,6 +142,8 @@ SCENE_SCHEMA = {
                 # backward-Euler damping impulses, engine.dashpot_implicit; bound set by the
                 # springs)
                 "dashpot": {"enum": ["explicit", "implicit"]},
+                # Gauss-Seidel sweeps of the implicit dashpot per step (engine default if absent)
+                "dashpot_sweeps": {"type": "integer", "minimum": 1},
             },
         },
         "seed": {"type": "integer", "minimum": 0},

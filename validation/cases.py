@@ -31,7 +31,7 @@ incidence angle, spin, friction of the oblique cases) is set here.
   case 7  convergence in dt of a damped normal wall impact and a partial-slip oblique impact
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from geometry.pile import Segment
@@ -167,6 +167,7 @@ class Scenario:
     t_end_s: float
     record_steps: int
     params: dict = field(default_factory=dict)
+    dashpot: str = "explicit"   # ours' numerics.dashpot (the other engines: explicit only)
 
     @property
     def dt_fraction(self):
@@ -187,6 +188,13 @@ class Scenario:
                     gravity_m_s2=self.gravity_m_s2, dt_s=self.dt_s, t_end_s=self.t_end_s,
                     record_interval_s=self.record_interval_s,
                     clip_attractive_normal=self.clip)
+
+    def with_dashpot(self, dashpot, dt_s=None):
+        """The same scenario under another dashpot scheme, and at dt_s if given (records
+        re-spaced; the end time kept)."""
+        dt = self.dt_s if dt_s is None else float(dt_s)
+        return replace(self, dashpot=dashpot, dt_s=dt,
+                       record_steps=record_steps_for(int(round(self.t_end_s / dt))))
 
 
 def base_wall():

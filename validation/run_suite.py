@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from scene.derived import leapfrog_dt_bound_s, INERTIA_FACTOR
+from scene.derived import leapfrog_dt_bound_s, normal_dt_bound_s, INERTIA_FACTOR
 from validation import cases as C
 from validation import observables as O
 from validation.runners import ENGINES, runner
@@ -46,11 +46,12 @@ def stability_refusal(s):
     bounds = {}
     if len(s.particles["mass_kg"]) > 1:
         pp = s.contact["particle_particle"]
-        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
-                                                                 m / 2)
+        bounds["particle-particle normal"] = normal_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
+                                                               m / 2, s.dashpot)
     if s.walls:
         pw = s.contact["particle_wall"]
-        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m)
+        bounds["particle-wall normal"] = normal_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m,
+                                                           s.dashpot)
         if pw["kt_N_m"] > 0:
             bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw["kt_N_m"],
                                                                      pw["ct_kg_s"], m_t)
@@ -317,6 +318,11 @@ def main(argv=None):
                     help=f"comma-separated subset of {','.join(ENGINES)}")
     ap.add_argument("--cases", default="", help="comma-separated case numbers (default all)")
     ap.add_argument("--no-figure", action="store_true")
+    ap.add_argument("--dashpot", default="explicit", choices=("explicit", "implicit"),
+                    help="ours' normal dashpot scheme (the other engines refuse implicit)")
+    ap.add_argument("--dt-s", type=float, default=None,
+                    help="run every scenario at this dt instead of its own (e.g. the largest "
+                         "dt proposed for the implicit dashpot)")
     args = ap.parse_args(argv)
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
     for e in engines:
@@ -328,6 +334,8 @@ def main(argv=None):
 
     t_start = time.perf_counter()
     scenarios = select(C.suite(quick=args.quick), cases)
+    if args.dashpot != "explicit" or args.dt_s is not None:
+        scenarios = [s.with_dashpot(args.dashpot, args.dt_s) for s in scenarios]
     t0 = time.perf_counter()
     refs = {s.name: O.reference(s) for s in scenarios}
     info = {"command": ["python", "-m", "validation.run_suite"] + argv,

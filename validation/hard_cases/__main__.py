@@ -22,7 +22,7 @@ from validation.hard_cases import cases as C
 from validation.hard_cases.figures import overdamped_figure, quiescent_figure
 
 CASES = ("dt_bounds", "liggghts_pile", "dense_packing", "overdamped_wall", "fast_particle",
-         "size_ratio", "stiff", "quiescent", "tall_pile")
+         "size_ratio", "stiff", "quiescent", "tall_pile", "implicit_dashpot")
 
 
 def markdown(table):
@@ -67,6 +67,8 @@ def run_case(case, engines, piles, out):
         quiescent_figure(series, str(out / "quiescent_energy"))
     elif case == "tall_pile":
         rows += C.case_tall_pile(engines)
+    elif case == "implicit_dashpot" and "ours" in engines:
+        rows += C.case_implicit_dashpot()
     return rows
 
 

@@ -77,14 +77,15 @@ def particle_set(x, z, r, density, vx=None, vz=None):
 
 
 def run_engine(engine, particles, walls, contact, inertia, g, dt, t_end, rec, clip,
-               max_overlap_fraction=None):
+               max_overlap_fraction=None, dashpot="explicit"):
     """(trajectory or None, outcome, message) of one run on ours or LIGGGHTS (no refusal there:
-    the verification runner passes dt through unchecked)."""
+    the verification runner passes dt through unchecked).  dashpot: ours' scheme."""
     t0 = time.perf_counter()
     try:
         if engine == "ours":
             kw = {} if max_overlap_fraction is None else {
                 "max_overlap_fraction": max_overlap_fraction}
+            kw["dashpot"] = dashpot
             traj = ours_run(particles, walls, contact, inertia, g, dt, t_end, rec,
                             clip_attractive_normal=clip, **kw)
         else:
@@ -761,4 +762,180 @@ def pile_collective_bounds(piles):
                         message=f"collective bound {coll:.4g} s = {coll / single:.3f} of the "
                                 f"per-contact bound; the run's dt is {dt / coll:.3f} of it",
                         measured=coll, expected="the run's dt below the collective bound"))
+    return rows
+
+
+# ---------------------------------------------------------------- 10. the implicit dashpot's real limit
+
+IMPLICIT_FRACTIONS = (0.3, 0.45, 0.55, 0.65, 0.75, 0.85, 0.99)
+
+
+def implicit_bound_s(scene):
+    """The tightest per-contact bound of the scene under numerics.dashpot: implicit."""
+    return min(stability_bounds_s(apply_overrides(scene, {"numerics.dashpot": "implicit"}))
+               .values())
+
+
+def largest_stable(rows, case):
+    ok = [r["dt_over_bound"] for r in rows if r["case"] == case and r["outcome"] == "stable"]
+    bad = [r["dt_over_bound"] for r in rows if r["case"] == case and r["outcome"] != "stable"]
+    first_bad = min(bad) if bad else None
+    below = max([f for f in ok if first_bad is None or f < first_bad], default=None)
+    return below, first_bad
+
+
+def implicit_dense_packing(scene, fractions, rows_n=6, cols=12, t_end=0.02, kick_m_s=1e-4):
+    d = scene["particles"]["diameter"]["value_m"]
+    xz = hex_block(rows_n, cols, d)
+    n = len(xz)
+    rng = np.random.default_rng(1)
+    p = particle_set(xz[:, 0], xz[:, 1], np.full(n, d / 2), scene["particles"]["density_kg_m3"],
+                     vx=rng.uniform(-kick_m_s, kick_m_s, n), vz=rng.uniform(-kick_m_s, kick_m_s, n))
+    half = float(np.max(np.abs(xz[:, 0]))) + d / 2
+    walls = box_walls(half, xz[:, 1].max() + d)
+    bound = implicit_bound_s(scene)
+    out = []
+    for f in fractions:
+        dt = f * bound
+        traj, outcome, msg, wall = run_engine("ours", p, walls, scene["contact"], "sphere",
+                                              scene["gravity_m_s2"], dt, t_end, t_end / 20, False,
+                                              dashpot="implicit")
+        kw = dict(dt_s=dt, dt_over_bound=f, wall_time_s=wall, acceptable=True,
+                  expected="stable below the real limit; above it detected")
+        name = f"implicit: dense packing, {n}-particle block in a box"
+        if traj is None:
+            out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
+                           message=msg, **kw))
+            continue
+        speed = np.hypot(traj["vx_m_s"], traj["vz_m_s"]).max(axis=1)
+        late = float(np.nanmax(speed[len(speed) // 2:]))
+        bad = not np.isfinite(late) or late > kick_m_s
+        out.append(row(name, f"dt = {f:g} x implicit bound", "ours",
+                       outcome="wrong" if bad else "stable",
+                       message=f"{t_end:g} s: largest speed over the second half {late:.3g} m/s "
+                               f"(kick {kick_m_s:g})", measured=late,
+                       **dict(kw, acceptable=not bad)))
+    return out
+
+
+def implicit_landing(scene, fractions, drop_m=5e-3, t_end=0.1):
+    r = scene["particles"]["diameter"]["value_m"] / 2
+    p = particle_set([0.0], [r + drop_m], [r], scene["particles"]["density_kg_m3"])
+    g = scene["gravity_m_s2"]
+    bound = implicit_bound_s(scene)
+    v_scale = math.sqrt(2 * g * drop_m)
+    out = []
+    for f in fractions:
+        dt = f * bound
+        traj, outcome, msg, wall = run_engine("ours", p, [base_wall()], scene["contact"],
+                                              "sphere", g, dt, t_end, max(dt, t_end / 2000),
+                                              False, dashpot="implicit")
+        kw = dict(dt_s=dt, dt_over_bound=f, wall_time_s=wall,
+                  expected="energy never rises; no rebound above the drop")
+        name = f"implicit: particle landing on the base from {1e3 * drop_m:g} mm"
+        if traj is None:
+            out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
+                           message=msg, **kw))
+            continue
+        rise, scale, over_r, _ = energy_check(traj, p, scene["contact"], "sphere", g)
+        v_max = float(np.nanmax(np.hypot(traj["vx_m_s"], traj["vz_m_s"])))
+        rebound = float(np.nanmax(traj["vz_m_s"][len(traj["t_s"]) // 4:]))
+        bad = (not np.isfinite(v_max)) or v_max > 1.5 * v_scale or rise > ENERGY_TOLERANCE * scale
+        out.append(row(name, f"dt = {f:g} x implicit bound", "ours",
+                       outcome="wrong" if bad else "stable",
+                       message=f"impact {v_scale:.3g} m/s: energy rise {rise / scale:.2g} of the "
+                               f"scale, deepest overlap {100 * over_r:.3g} % of r, largest "
+                               f"upward speed after landing {rebound:.3g} m/s",
+                       max_overlap_fraction_r=over_r, energy_rise_J=rise, energy_scale_J=scale,
+                       measured=v_max, **kw))
+    return out
+
+
+def implicit_tall_pile(scene, fractions, n=3000, t_end=0.05):
+    d = scene["particles"]["diameter"]["value_m"]
+    xy = heap_lattice(n, d)
+    p = particle_set(xy[:, 0], xy[:, 1], np.full(n, d / 2), scene["particles"]["density_kg_m3"])
+    bound = implicit_bound_s(scene)
+    g = scene["gravity_m_s2"]
+    weight = float(np.sum(p["mass_kg"]) * g)
+    out = []
+    for f in fractions:
+        dt = f * bound
+        traj, outcome, msg, wall = run_engine("ours", p, [base_wall()], scene["contact"],
+                                              "sphere", g, dt, t_end, t_end / 5, False,
+                                              dashpot="implicit")
+        kw = dict(dt_s=dt, dt_over_bound=f, wall_time_s=wall,
+                  expected="stable; deepest overlap below 1 % of d; base carries the weight")
+        name = f"implicit: tall pile, {n} particles at rest"
+        if traj is None:
+            out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
+                           message=msg, **kw))
+            continue
+        over_d = 0.5 * max_overlap_fraction_of_radius(traj["x_m"][-1], traj["z_m"][-1],
+                                                      p["radius_m"], HALF_BASE_M)
+        base_fz = -float(traj["wall_force_N"][-1, 0, 1])
+        v_max = float(np.nanmax(np.hypot(traj["vx_m_s"][-1], traj["vz_m_s"][-1])))
+        bad = not over_d < 0.01 or abs(base_fz / weight - 1) > 0.05 or not v_max < 0.01
+        ns = 1e9 * traj["wall_time_s"] / (traj["steps"] * n)
+        out.append(row(name, f"dt = {f:g} x implicit bound", "ours",
+                       outcome="wrong" if bad else "stable",
+                       message=f"{t_end:g} s: deepest overlap {100 * over_d:.3g} % of d, base "
+                               f"force / weight {base_fz / weight:.4f}, largest speed "
+                               f"{v_max:.3g} m/s; {ns:.0f} ns per particle-step",
+                       measured=over_d, **kw))
+    return out
+
+
+def implicit_full_funnel(scene_path, fractions, t_end=0.12):
+    """The scene's filled funnel: settling behind the gate, the gate gone, the first outflow
+    (engine.adapter's System, stepped to t_end)."""
+    from engine.adapter import build_system
+    base = load_scene(scene_path)
+    bound = implicit_bound_s(base)
+    out = []
+    for f in fractions:
+        dt = f * bound
+        scene = load_scene(scene_path, {"numerics.dashpot": "implicit", "numerics.dt_s": dt})
+        name = f"implicit: funnel full of particles ({scene['name']}, " \
+               f"{scene['particles']['count']})"
+        kw = dict(dt_s=dt, dt_over_bound=f,
+                  expected="stable (no blow-up) through the fill and the gate's opening")
+        t0 = time.perf_counter()
+        try:
+            s = build_system(scene)
+            n_steps = int(round(t_end / dt))
+            chunk = max(1, int(round(0.01 / dt)))
+            while s.step < n_steps:
+                s.advance(min(chunk, n_steps - s.step))
+            outcome = "stable"
+            over = float(s.stats[0]) / scene["particles"]["diameter"].get("value_m", 1.0)
+            msg = (f"{t_end:g} s ({n_steps} steps): deepest overlap seen {100 * over:.3g} % of "
+                   f"d, kinetic energy {s.kinetic_energy():.3g} J")
+        except EngineFailure as exc:
+            outcome, msg = "detected", exc.reason
+        out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
+                       message=msg, wall_time_s=time.perf_counter() - t0, **kw))
+    return out
+
+
+def case_implicit_dashpot(fractions=IMPLICIT_FRACTIONS):
+    """The implicit normal dashpot (numerics.dashpot: implicit) at fractions of its own
+    per-contact bound (the pair tangential spring's 2/w for the paper's law): the largest
+    fraction that is stable in each hard situation is the real limit."""
+    scene = smoke_scene()
+    rows = []
+    rows += implicit_dense_packing(scene, fractions)
+    rows += implicit_landing(scene, fractions)
+    rows += implicit_tall_pile(scene, fractions)
+    rows += implicit_full_funnel(SMOKE, fractions)
+    rows += implicit_full_funnel("config/scenes/paper_mono.yaml", fractions)
+    bound = implicit_bound_s(scene)
+    for case in dict.fromkeys(r["case"] for r in list(rows)):
+        below, first_bad = largest_stable(rows, case)
+        rows.append(row(case, "real stability limit", "analysis", dt_over_bound=below,
+                        dt_s=None if below is None else below * bound, outcome="stable",
+                        acceptable=True,
+                        message=f"stable up to {below} of the implicit bound {bound:.4g} s; "
+                                f"first failure at {first_bad}",
+                        measured=below))
     return rows

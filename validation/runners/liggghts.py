@@ -45,6 +45,8 @@ DISC_INERTIA_REASON = ("LIGGGHTS 3.8 gives sphere inertia only (fix nve/sphere: 
 
 
 def unsupported(scenario):
+    if scenario.dashpot != "explicit":
+        return "LIGGGHTS integrates the dashpot explicitly only"
     if scenario.inertia != "sphere":
         return DISC_INERTIA_REASON
     return None

@@ -29,11 +29,12 @@ def unsupported(scenario):
 
 
 def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
-                  record_interval_s, clip_attractive_normal=True):
+                  record_interval_s, clip_attractive_normal=True, dashpot="explicit"):
     from engine.api import run_particles as engine_run
     t0 = time.perf_counter()
     out = engine_run(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
-                     record_interval_s, clip_attractive_normal=clip_attractive_normal)
+                     record_interval_s, clip_attractive_normal=clip_attractive_normal,
+                     dashpot=dashpot)
     out = dict(out)
     out["engine_loop_s"] = float(out.pop("wall_time_s"))
     out["wall_time_s"] = time.perf_counter() - t0
@@ -43,7 +44,7 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
 def warm_up(scenario):
     """One run of a scenario so that numba compiles (or loads its cache) before timing."""
     t0 = time.perf_counter()
-    run_particles(**scenario.run_kwargs())
+    run_particles(**scenario.run_kwargs(), dashpot=scenario.dashpot)
     return time.perf_counter() - t0
 
 
@@ -51,7 +52,7 @@ def run_batch(scenarios):
     results = []
     for s in scenarios:
         try:
-            results.append(run_particles(**s.run_kwargs()))
+            results.append(run_particles(**s.run_kwargs(), dashpot=s.dashpot))
         except Exception as exc:           # a failed run is a row of the table, not a crash
             results.append({"error": f"{type(exc).__name__}: {exc}"})
     return results

@@ -48,6 +48,8 @@ def scene_like(contact, clip, inertia, density_kg_m3):
 
 def unsupported(scenario):
     """The pile adapter's own refusal (YADE always clips; series-rule limits)."""
+    if scenario.dashpot != "explicit":
+        return "YADE integrates the dashpot explicitly only"
     from decks.yade.adapter import check
     try:
         check(scene_like(scenario.contact, scenario.clip, scenario.inertia, 1.0))

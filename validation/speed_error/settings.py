@@ -17,6 +17,9 @@ A setting is a dict of knobs applied to the study's base scene (validation/speed
   neighbor_skin_diameters  numerics.neighbor_skin_m = this x the largest diameter (None: the
                            engine's own default: ours 0.2, LIGGGHTS 0.25)
   ke_threshold_J           end.kinetic_energy_per_particle_J (None: the scene's)
+  dashpot                  numerics.dashpot ("explicit", the scene's default, or "implicit":
+                           ours only; dt_fraction is then of the implicit scheme's bound)
+  dashpot_sweeps           numerics.dashpot_sweeps (None: the engine's default)
 
 Snapshots are switched off in every run (the study reads final states only).
 """
@@ -33,7 +36,10 @@ KNOB_DEFAULTS = {
     "restitution": None,
     "neighbor_skin_diameters": None,
     "ke_threshold_J": None,
+    "dashpot": "explicit",
+    "dashpot_sweeps": None,
 }
+DASHPOTS = ("explicit", "implicit")
 DAMPING_MODELS = ("printed_ratio", "printed_coefficient", "restitution")
 CONTACT_KINDS = ("particle_particle", "particle_wall")
 # dt printed with this many significant digits (run.json and the tables stay readable)
@@ -56,6 +62,8 @@ def full_knobs(knobs):
         raise SettingError(f"stiffness_scale must be positive, got {out['stiffness_scale']!r}")
     if out["damping"] not in DAMPING_MODELS:
         raise SettingError(f"damping must be one of {DAMPING_MODELS}, got {out['damping']!r}")
+    if out["dashpot"] not in DASHPOTS:
+        raise SettingError(f"dashpot must be one of {DASHPOTS}, got {out['dashpot']!r}")
     if out["damping"] == "restitution" and not (out["restitution"] and 0 < out["restitution"] <= 1):
         raise SettingError("damping 'restitution' needs restitution in (0, 1]")
     return out
@@ -95,6 +103,11 @@ def setting_overrides(scene, knobs):
                 over[f"contact.{kind}.{field}"] = value
     trial = copy.deepcopy(scene)
     trial["contact"] = contact
+    if knobs["dashpot"] != "explicit":
+        over["numerics.dashpot"] = knobs["dashpot"]
+        trial["numerics"]["dashpot"] = knobs["dashpot"]
+    if knobs["dashpot_sweeps"] is not None:
+        over["numerics.dashpot_sweeps"] = int(knobs["dashpot_sweeps"])
     bound = min(stability_bounds_s(trial).values())
     over["numerics.dt_s"] = round_sig(knobs["dt_fraction"] * bound)
     over["numerics.snapshots"] = False

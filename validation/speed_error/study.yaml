@@ -47,3 +47,19 @@ settings:
   # the end criterion and dt, the knobs that left the pile alone one at a time
   joint_end1e-8_dt0.6: {group: joint, knobs: {ke_threshold_J: 1.0e-8, dt_fraction: 0.6},
                         liggghts: true, liggghts_seeds: [11, 12, 13]}
+  # the implicit normal dashpot (numerics.dashpot: implicit, engine.dashpot_implicit; ours
+  # only).  dt_fraction is of its own bound, set by the springs: the pair tangential spring's
+  # 2/w = 5.28e-5 s here (the explicit scheme's was the wall dashpot's 1.44e-6 s).  0.02 is
+  # about the smoke preset's dt (the scheme change alone); 0.55 is below the smoke pile's own
+  # stability limit (0.57 ran, 0.76 blew up in the filled funnel: validation/hard_cases).
+  # 20 seeds each (a pile costs 0.3-5 s): narrower noise floors against the 8-seed reference.
+  implicit_dt0.02: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.02},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  implicit_dt0.1: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.1},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  implicit_dt0.2: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.2},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  implicit_dt0.4: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.4},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  implicit_dt0.55: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.55},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
