@@ -228,3 +228,53 @@ def test_bad_dashpot_is_refused():
     with pytest.raises(InputError, match="particle-wall normal"):
         run_particles(p, [BASE], PAPER, "sphere", G, 2e-5, 1e-4, 1e-4)
     assert contact_time_s(1471.47, MASS_KG / 2) > 2e-5
+
+
+# -- scenes and adapters ------------------------------------------------------------------------
+
+SMOKE = "config/scenes/smoke_mono.yaml"
+TINY_FAST = {"particles.count": 60, "geometry.base_length_m": 0.08,
+             "end.kinetic_energy_per_particle_J": 1e-11, "numerics.dashpot": "implicit",
+             "numerics.dt_s": 2.1e-5, "numerics.snapshots": False}
+
+
+def test_scene_takes_the_implicit_dt_only_with_the_implicit_dashpot():
+    from scene.load import SceneError, load_scene
+    load_scene(SMOKE, {"numerics.dashpot": "implicit", "numerics.dt_s": 2.1e-5})
+    with pytest.raises(SceneError, match="particle-wall normal"):
+        load_scene(SMOKE, {"numerics.dt_s": 2.1e-5})
+    with pytest.raises(SceneError, match="particle-particle tangential"):
+        load_scene(SMOKE, {"numerics.dashpot": "implicit", "numerics.dt_s": 5.3e-5})
+    with pytest.raises(SceneError, match="numerics.dashpot"):
+        load_scene(SMOKE, {"numerics.dashpot": "semi"})
+
+
+def test_liggghts_and_yade_refuse_the_implicit_dashpot():
+    from decks.liggghts import adapter as lig
+    from decks.yade import adapter as yade
+    from scene.load import SceneError, load_scene
+    scene = load_scene(SMOKE, {"numerics.dashpot": "implicit"})
+    for mod in (lig, yade):
+        with pytest.raises(SceneError, match="numerics.dashpot.*explicitly only"):
+            mod.check(scene)
+
+
+def test_tiny_pile_at_the_fast_dt_settles_and_carries_its_weight(tmp_path):
+    from engine import adapter
+    from rundir.contract import read_run, read_run_info
+    from scene.derived import sphere_mass_kg
+    from scene.load import load_scene
+    scene = load_scene(SMOKE, TINY_FAST)
+    out = adapter.run(scene, tmp_path / "fast", quiet=True)
+    info, run = read_run_info(out), read_run(out)
+    assert info["status"] == "ok"
+    p, base = run["particles"], run["base_contacts"]
+    mass = sphere_mass_kg(scene["particles"]["diameter"]["value_m"],
+                          scene["particles"]["density_kg_m3"])
+    weight = len(p) * mass * scene["gravity_m_s2"]
+    # as the explicit tiny pile (tests/test_engine_adapter.py): creeping, within 3 %
+    assert base["fn_N"].sum() == pytest.approx(weight, rel=0.03)
+    # the same again: bit-identical
+    again = adapter.run(scene, tmp_path / "again", quiet=True)
+    for name in ("particles.csv", "base_contacts.csv", "pair_contacts.csv", "timeseries.csv"):
+        assert (out / name).read_bytes() == (again / name).read_bytes(), name
