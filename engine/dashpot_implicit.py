@@ -53,8 +53,9 @@ def damp_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, kn_N_m, cn_kg
         vw = walls_now[k, VZ_WALL]
         vn = P[i, VX] * ex + (P[i, VZ] - vw) * ez
         w = P[i, INV_M]
+        inv_a1 = 1.0 / (1.0 + cdt * w)          # off the sweep's dependency chain
         old = 0.0 if first else lam[q]
-        new = old - (cdt * vn + old) / (1.0 + cdt * w)
+        new = old - (cdt * vn + old) * inv_a1
         if clip_attractive:
             delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
                                wall_geom[q, 1] * wall_geom[q, 1]) * inv
@@ -86,9 +87,9 @@ def damp_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, kn_N_m, cn_kg_s, 
         vn = (P[i, VX] - P[j, VX]) * ex + (P[i, VZ] - P[j, VZ]) * ez
         wi = P[i, INV_M]
         wj = P[j, INV_M]
-        a1 = 1.0 + cdt * (wi + wj)
+        inv_a1 = 1.0 / (1.0 + cdt * (wi + wj))  # off the sweep's dependency chain
         old = 0.0 if first else lam[q]
-        new = old - (cdt * vn + old) / a1
+        new = old - (cdt * vn + old) * inv_a1
         if clip_attractive:
             delta = P[i, R] + P[j, R] - (dx * dx + dz * dz) * inv
             new = max(new, -kn_N_m * delta * dt_s)

@@ -129,7 +129,7 @@ def wall_facets(scene):
 
 def check(scene):
     """SceneError for a scene this adapter cannot run exactly in YADE."""
-    if scene["numerics"].get("dashpot", "explicit") != "explicit":
+    if scene.get("numerics", {}).get("dashpot", "explicit") != "explicit":
         raise SceneError("scene field numerics.dashpot: YADE integrates the dashpot "
                          "explicitly only; 'implicit' is our engine's (engine.dashpot_implicit)")
     if not scene["contact"]["clip_attractive_normal"]:
