@@ -61,5 +61,11 @@ settings:
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
   implicit_dt0.4: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.4},
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  implicit_dt0.3: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.3},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  # is the error at 0.4 the sweep's (not converged) or the time step's?
+  implicit_dt0.4_sweeps3: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.4,
+                                                   dashpot_sweeps: 3},
+                   seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
   implicit_dt0.55: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.55},
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
