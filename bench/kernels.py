@@ -61,33 +61,33 @@ def loop_history_copy(reps, h0):
 
 
 @njit(cache=True)
-def loop_list_pass(reps, n_pairs, pair_i, pair_j, h0, P, touch_k, touch_inv):
+def loop_list_pass(reps, n_pairs, pair_i, pair_j, h0, P, touch_k, touch_inv, roll):
     m = 0
     for _ in range(reps):
         h = h0.copy()
-        m += K.touching_pairs(n_pairs, pair_i, pair_j, h, P, touch_k, touch_inv)
+        m += K.touching_pairs(n_pairs, pair_i, pair_j, h, P, touch_k, touch_inv, roll)
     return m
 
 
 @njit(cache=True)
-def loop_pair_forces(reps, n_pairs, pair_i, pair_j, h0, P, F, kn, kt, cn, ct, mu, clip, dt,
-                     overlap_limit, fail, touch_k, touch_inv):
+def loop_pair_forces(reps, n_pairs, pair_i, pair_j, h0, P, F, law, dt, overlap_limit, fail,
+                     touch_k, touch_inv):
     acc = 0.0
     for _ in range(reps):
         h = h0.copy()
-        acc += K.pair_forces(n_pairs, pair_i, pair_j, h, P, F, kn, kt, cn, ct, mu, clip, dt,
-                             overlap_limit, fail, touch_k, touch_inv)
+        acc += K.pair_forces(n_pairs, pair_i, pair_j, h, P, F, law, dt, True, overlap_limit,
+                             fail, touch_k, touch_inv)
     return acc
 
 
 @njit(cache=True)
-def loop_wall_forces(reps, n_cand, cand, P, F, wh0, wall_f, walls_now, kn, kt, cn, ct, mu,
-                     clip, dt, overlap_limit, fail, wall_touch, wall_geom):
+def loop_wall_forces(reps, n_cand, cand, P, F, wh0, wall_f, walls_now, law, dt, overlap_limit,
+                     fail, wall_touch, wall_geom):
     acc = 0.0
     for _ in range(reps):
         wh = wh0.copy()
-        acc += K.wall_forces(n_cand, cand, P, F, wh, wall_f, walls_now, kn, kt, cn, ct, mu,
-                             clip, dt, overlap_limit, fail, wall_touch, wall_geom)[0]
+        acc += K.wall_forces(n_cand, cand, P, F, wh, wall_f, walls_now, law, dt, True,
+                             overlap_limit, fail, wall_touch, wall_geom)[0]
     return acc
 
 
@@ -142,7 +142,7 @@ def build_c_reference(work):
 def c_args(s, F, h, touch_k, touch_inv, *, reps=None, h0=None):
     ptr = lambda a: a.ctypes.data_as(ctypes.c_void_p)     # noqa: E731
     D = ctypes.c_double
-    law = [D(v) for v in s.pp.args()]
+    law = [D(s.law_pp[c]) for c in (K.LAW_KN, K.LAW_KT, K.LAW_CN, K.LAW_CT, K.LAW_MU)]
     head = [ctypes.c_int64(reps)] if reps is not None else []
     hist = [ptr(h0), ptr(h)] if h0 is not None else [ptr(h)]
     return (*head, ctypes.c_int64(s.n_pairs), ptr(s.pair_i), ptr(s.pair_j), *hist, ptr(s.P),
@@ -151,15 +151,15 @@ def c_args(s, F, h, touch_k, touch_inv, *, reps=None, h0=None):
 
 def c_reference_ns(dll, s, reps):
     """ns per pass of the C pair pass; raises if it disagrees with the numba kernel."""
-    if s.clip:
-        raise SystemExit("the C reference implements the unclipped law only")
+    if s.clip or s.pp.rolling_friction > 0:
+        raise SystemExit("the C reference implements the unclipped law without rolling only")
     n_pairs = s.n_pairs
     h0 = np.ascontiguousarray(s.pair_h[:n_pairs])
     tk, tinv = np.empty(n_pairs, np.uint32), np.empty(n_pairs)
     F_c, h_c = np.zeros_like(s.F), h0.copy()
     dll.pair_forces(*c_args(s, F_c, h_c, tk, tinv))
     F_n, h_n = np.zeros_like(s.F), h0.copy()
-    K.pair_forces(n_pairs, s.pair_i, s.pair_j, h_n, s.P, F_n, *s.pp.args(), s.clip, s.dt,
+    K.pair_forces(n_pairs, s.pair_i, s.pair_j, h_n, s.P, F_n, s.law_pp, s.dt, True,
                   s.max_overlap_fraction, np.zeros(4, np.int64), s.touch_k, s.touch_inv)
     diff = max(np.abs(F_c[:, :3] - F_n[:, :3]).max() / np.abs(F_n[:, :3]).max(),
                np.abs(h_c - h_n).max() / max(np.abs(h_n).max(), 1e-300))
@@ -182,13 +182,13 @@ def state_rows(name, t, s, reps, steps, dll):
     n_contacts, n_wall, sliding = contact_counts(s)
     copy_ns = per_pass_ns(loop_history_copy, reps, h0)
     list_ns = per_pass_ns(loop_list_pass, reps, s.n_pairs, s.pair_i, s.pair_j, h0, P,
-                          s.touch_k, s.touch_inv) - copy_ns
+                          s.touch_k, s.touch_inv, s.pp.rolling_friction > 0) - copy_ns
     pair_ns = per_pass_ns(loop_pair_forces, reps, s.n_pairs, s.pair_i, s.pair_j, h0, P, F,
-                          *s.pp.args(), s.clip, s.dt, s.max_overlap_fraction, fail, s.touch_k,
+                          s.law_pp, s.dt, s.max_overlap_fraction, fail, s.touch_k,
                           s.touch_inv) - copy_ns
     wcopy_ns = per_pass_ns(loop_history_copy, reps, s.wall_h.reshape(n, -1))
     wall_ns = per_pass_ns(loop_wall_forces, reps, s.n_cand, s.cand, P, F, s.wall_h,
-                          s.wall_f.copy(), s.walls_now, *s.pw.args(), s.clip, s.dt,
+                          s.wall_f.copy(), s.walls_now, s.law_pw, s.dt,
                           s.max_overlap_fraction, fail, s.wall_touch, s.wall_geom) - wcopy_ns
     whole = copy.deepcopy(s)
     t0 = time.perf_counter()

@@ -14,7 +14,16 @@ Geometry of a contact (pair i-j or particle i on a wall, the wall playing j):
   vn = (v_i - v_j) . en                    normal relative velocity, > 0 separating
   u  = (v_i - v_j) . t + c_i w_i + c_j w_j relative tangential speed of the contact points,
                                            c = r - delta/2 (LIGGGHTS' contact radius), w = omega_y
-The force on i is Fn en + Ft t (on j the opposite); the torques (y) are c_i Ft on i, c_j Ft on j.
+The force on i is Fn en + Ft t (on j the opposite); the torques (y) are c_i Ft on i, c_j Ft on j,
+plus the rolling torque -M on i, +M on j.
+
+The contact law is a set of sub-models, in the manner of LAMMPS GRANULAR (granular_model.cpp,
+gran_sub_mod_*.cpp): contact_geometry, then normal_hooke_N (with normal_damping_N),
+tangential_history_N, rolling_epsd2_Nm.  Their coefficients come packed, one float64 array
+per contact kind (pair, wall; columns LAW_*, built by engine.system.ContactLaw.packed), and a
+contact's history is one row of H_SIZE columns (H_*).  pair_forces, wall_forces and
+pair_contact_table call the same sub-models; a new term is a new sub-model, a LAW_ column
+(and an H_ column if it has history), and its scene field.
 
 Data layout, for speed: one row of 8 float64 per particle (one cache line) holding everything
 a contact or a step reads, a row of 4 for the force and torque, pair and candidate indices as
@@ -37,41 +46,107 @@ FAIL_NONE = 0
 FAIL_OVERLAP = 1
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
-def spring_dashpot_coulomb(delta_m, vn_m_s, u_m_s, shear_m, kn_N_m, kt_N_m, cn_kg_s, ct_kg_s,
-                           friction, clip_attractive, dt_history_s):
-    """The contact law shared by pairs and walls: (Fn, Ft, new tangential displacement).
+# columns of a packed contact law (one float64 array per contact kind: pair, wall)
+LAW_KN, LAW_KT, LAW_CN, LAW_CT, LAW_MU, LAW_MU_R, LAW_CLIP = 0, 1, 2, 3, 4, 5, 6
+LAW_SIZE = 8                 # engine.kernels.law_values unpacks exactly this many
+# columns of a contact's history (pairs: pair_h[k]; walls: wall_h[i, k]): tangential
+# displacement vector (x, z) and the rolling spring's torque (y)
+H_SX, H_SZ, H_ROLL = 0, 1, 2
+H_SIZE = 3
 
-    Normal: Fn = kn delta - cn vn (dashpot on the approach speed), set to 0 where negative when
-    clip_attractive (LIGGGHTS limitForce).  Tangential (LIGGGHTS tangential_model_history):
-    the stored displacement, already projected on the current tangent, grows by u dt; Ft = -kt s;
+
+# -- the contact law, as sub-models (in the manner of LAMMPS GRANULAR) -----------------------------
+# geometry -> normal (spring, damping, clip) -> tangential (history spring, dashpot, Coulomb cap)
+# -> rolling (elastic-plastic spring).  Each takes the packed law array of its contact kind.
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def law_values(law):
+    """The packed law as a tuple: the force loops read their coefficients from it (a tuple is a
+    value, so the compiler keeps it in registers; array loads would be repeated after every
+    store to the force array, which might alias them)."""
+    return (law[0], law[1], law[2], law[3], law[4], law[5], law[6], law[7])
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def contact_geometry(dx_m, dz_m, inv_dist_1_m, ri_m, rj_m):
+    """(ex, ez, delta, ci, cj) of a contact whose centres are (dx, dz) apart at 1/distance inv:
+    unit normal from j to i, overlap, contact radii c = r - delta/2 (a wall: rj = 0)."""
+    ex = dx_m * inv_dist_1_m
+    ez = dz_m * inv_dist_1_m
+    delta = ri_m + rj_m - (dx_m * dx_m + dz_m * dz_m) * inv_dist_1_m
+    return ex, ez, delta, ri_m - 0.5 * delta, rj_m - 0.5 * delta
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def normal_damping_N(vn_m_s, law):
+    """Absolute normal dashpot (LIGGGHTS absolute_damping on): -cn vn, opposes the approach."""
+    return -law[LAW_CN] * vn_m_s
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def normal_hooke_N(delta_m, vn_m_s, law):
+    """Normal force: linear spring kn delta plus the dashpot, set to 0 where negative when the
+    law clips attractive forces (LIGGGHTS hooke/stiffness limitForce)."""
+    fn = law[LAW_KN] * delta_m + normal_damping_N(vn_m_s, law)
+    if law[LAW_CLIP] != 0.0:
+        fn = max(fn, 0.0)
+    return fn
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def tangential_history_N(shear_m, u_m_s, fn_N, law, dt_history_s):
+    """Tangential force (LIGGGHTS tangential_model_history, tangential_damping on): (Ft, new s).
+
+    The stored displacement, already projected on the current tangent, grows by u dt; Ft = -kt s;
     if kt |s| > mu |Fn| the force is scaled onto the Coulomb cap, Ft *= mu |Fn| / (kt |s|), and
     s = -Ft / kt (no dashpot while sliding), else the dashpot -ct u is added (so a sticking
     contact may exceed the cap by its dashpot part, as in LIGGGHTS).  dt_history_s = 0
     evaluates without touching the history (LIGGGHTS' setup pass).
     """
-    fn = kn_N_m * delta_m - cn_kg_s * vn_m_s
-    if clip_attractive:
-        fn = max(fn, 0.0)
+    kt = law[LAW_KT]
     s = shear_m + u_m_s * dt_history_s
-    ft = -kt_N_m * s
-    ft_shear = kt_N_m * abs(s)
-    ft_friction = friction * abs(fn)
+    ft = -kt * s
+    ft_shear = kt * abs(s)
+    ft_friction = law[LAW_MU] * abs(fn_N)
     if ft_shear > ft_friction:
         ratio = ft_friction / ft_shear
         ft *= ratio
         if dt_history_s > 0.0:
             s *= ratio
     else:
-        ft -= ct_kg_s * u_m_s
-    return fn, ft, s
+        ft -= law[LAW_CT] * u_m_s
+    return ft, s
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv):
+def rolling_epsd2_Nm(torque_old_Nm, w_roll_rad_s, fn_N, r_eff_m, law, dt_s):
+    """Rolling resistance torque M (LIGGGHTS rolling_model_epsd2): an elastic-plastic spring.
+
+    M = M_old + kr w_roll dt with kr = kt r_eff^2, w_roll the relative rotation rate (pair:
+    w_i - w_j; wall: LIGGGHTS' c w_i / distance), capped at |M| <= mu_r r_eff |Fn|; no dashpot.
+    The torque on i is -M (on j +M).  The caller stores M as the new history only when it
+    updates the history (LIGGGHTS adds the increment in its setup pass too, without storing).
+    """
+    m = torque_old_Nm + w_roll_rad_s * (dt_s * (law[LAW_KT] * r_eff_m * r_eff_m))
+    m_max = abs(fn_N) * r_eff_m * law[LAW_MU_R]
+    if abs(m) > m_max:
+        m *= m_max / abs(m)
+    return m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def rolling_on(law):
+    """Whether the law has a rolling term: mu_r = 0 is today's law (the epsd2 torque is then
+    0 exactly, so the term is skipped)."""
+    return law[LAW_MU_R] > 0.0
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll):
     """Compact the pairs of the Verlet list that overlap now into touch_k (their list index)
     and touch_inv (1/distance); reset the history of the others (LIGGGHTS forgets a contact's
-    history as soon as it opens).  Returns their count.
+    history as soon as it opens; the rolling column only when roll: else it is never written).
+    Returns their count.
 
     Two branch-free loops: the touching test is a coin toss for the branch predictor, and
     square roots and divisions done back to back pipeline instead of stalling the force loop.
@@ -88,59 +163,89 @@ def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv):
         touch_k[m] = k
         touch_inv[m] = rsq
         m += 1 if t else 0
-        pair_h[k, 0] = pair_h[k, 0] if t else 0.0
-        pair_h[k, 1] = pair_h[k, 1] if t else 0.0
+        pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
+        pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
+        if roll:                            # else never written: stays 0
+            pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
     for q in range(m):
         touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
     return m
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail, touch_k, touch_inv):
-    """Add the forces and torques of every touching pair of the list; update its history.
+def pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history):
+    """Add the rolling torques of the touching pairs of the list (rolling_epsd2_Nm, r_eff =
+    ri rj / (ri + rj), w_roll = w_i - w_j), the normal force recomputed as pair_forces does,
+    and update their rolling history (pair_forces resets it for the pairs apart).
 
-    pair_h[k] is the tangential displacement vector (x, z) of pair k, kept in the tangent plane
-    (LIGGGHTS projects it on the current tangent every step); it is reset when the pair is apart.
-    touch_k, touch_inv: scratch arrays of at least n_pairs entries.  Returns the largest
-    overlap; a contact deeper than overlap_limit_fraction of the smaller radius sets
-    fail = (FAIL_OVERLAP, i, j).
-    """
-    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv)
-    overlap_max = 0.0
-    worst = 0.0
-    worst_k = -1
-    for q in range(n_touch):
-        k = touch_k[q]
-        inv = touch_inv[q]
+    A pass of its own, called by the step only when the law has a rolling term: the same
+    term as a branch inside pair_forces' loop costs that pass 6-15 % even when it is never
+    taken (measured), so the law without it does not pay for it."""
+    for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
         dx = P[i, X] - P[j, X]
         dz = P[i, Z] - P[j, Z]
         ri = P[i, R]
         rj = P[j, R]
-        ex = dx * inv
-        ez = dz * inv
-        delta = ri + rj - (dx * dx + dz * dz) * inv
+        rsum = ri + rj
+        rsq = dx * dx + dz * dz
+        if not rsq < rsum * rsum:
+            continue
+        ex, ez, delta, _, _ = contact_geometry(dx, dz, 1.0 / math.sqrt(rsq), ri, rj)
+        vn = (P[i, VX] - P[j, VX]) * ex + (P[i, VZ] - P[j, VZ]) * ez
+        fn = normal_hooke_N(delta, vn, law)
+        m = rolling_epsd2_Nm(pair_h[k, H_ROLL], P[i, W] - P[j, W], fn, ri * rj / (ri + rj),
+                             law, dt_s)
+        if update_history:
+            pair_h[k, H_ROLL] = m
+        F[i, TY] -= m
+        F[j, TY] += m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
+                overlap_limit_fraction, fail, touch_k, touch_inv):
+    """Add the forces and torques of every touching pair of the list; update its history.
+
+    law: the packed pair law (LAW_* columns).  pair_h[k] is the history of pair k (H_*
+    columns): the tangential displacement vector (x, z), kept in the tangent plane (LIGGGHTS
+    projects it on the current tangent every step), and the rolling torque (written by
+    pair_rolling_torques); all reset here when the pair is apart.  update_history False evaluates without changing it (LIGGGHTS' setup pass).
+    touch_k, touch_inv: scratch arrays of at least n_pairs entries.  Returns the largest
+    overlap; a contact deeper than overlap_limit_fraction of the smaller radius sets
+    fail = (FAIL_OVERLAP, i, j).
+    """
+    roll = rolling_on(law)
+    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
+    dt_history = dt_s if update_history else 0.0
+    overlap_max = 0.0
+    worst = 0.0
+    worst_k = -1
+    for q in range(n_touch):
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        ri = P[i, R]
+        rj = P[j, R]
+        ex, ez, delta, ci, cj = contact_geometry(P[i, X] - P[j, X], P[i, Z] - P[j, Z],
+                                                 touch_inv[q], ri, rj)
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
         excess = delta - overlap_limit_fraction * min(ri, rj)
         if not excess <= worst:             # deeper, or NaN (coincident centres)
             worst = excess if excess > worst else math.inf
             worst_k = k
-        ci = ri - 0.5 * delta
-        cj = rj - 0.5 * delta
         vrx = P[i, VX] - P[j, VX]
         vrz = P[i, VZ] - P[j, VZ]
         vn = vrx * ex + vrz * ez
         # tangent t = (-ez, ex)
         u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
-        shear = ex * pair_h[k, 1] - ez * pair_h[k, 0]
-        fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                           ct_kg_s, friction, clip_attractive, dt_history_s)
-        pair_h[k, 0] = -s * ez
-        pair_h[k, 1] = s * ex
+        shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        pair_h[k, H_SX] = -s * ez
+        pair_h[k, H_SZ] = s * ex
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
         F[i, FX] += fxi
@@ -190,8 +295,8 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
         wall_geom[m, 1] = dz
         wall_geom[m, 2] = rsq
         m += 1 if t else 0
-        wall_h[i, k, 0] = wall_h[i, k, 0] if t else 0.0
-        wall_h[i, k, 1] = wall_h[i, k, 1] if t else 0.0
+        for c in range(H_SIZE):
+            wall_h[i, k, c] = wall_h[i, k, c] if t else 0.0
         wall_f[i, k, 0] = wall_f[i, k, 0] if t else 0.0
         wall_f[i, k, 1] = wall_f[i, k, 1] if t else 0.0
         wall_f[i, k, 2] = wall_f[i, k, 2] if t else 0.0
@@ -201,19 +306,22 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
+def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
                 overlap_limit_fraction, fail, wall_touch, wall_geom):
     """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
     vertical speed, active flag) on the particle-wall candidates cand[m] = (i, k) listed at
-    the last neighbour-list build.
+    the last neighbour-list build; law: the packed wall law.
 
-    wall_h[i, k] is the tangential displacement of particle i on wall k, wall_f[i, k] the
-    (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the gate
-    after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of at
-    least n_cand rows.  Returns (largest overlap, power of the moving walls on the particles [W]).
+    wall_h[i, k] is the history of particle i on wall k (H_* columns, as pair_h), wall_f[i, k]
+    the (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the
+    gate after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of
+    at least n_cand rows.  Returns (largest overlap, power of the moving walls on the particles
+    [W]).
     """
     n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
+    dt_history = dt_s if update_history else 0.0
+    law = law_values(law)
+    roll = rolling_on(law)
     overlap_max = 0.0
     power = 0.0
     for q in range(n_touch):
@@ -221,33 +329,34 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
         i = cand[c, 0]
         k = cand[c, 1]
         inv = wall_geom[q, 2]
-        dx = wall_geom[q, 0]
-        dz = wall_geom[q, 1]
         ri = P[i, R]
-        ex = dx * inv
-        ez = dz * inv
-        delta = ri - (dx * dx + dz * dz) * inv
+        ex, ez, delta, ci, _ = contact_geometry(wall_geom[q, 0], wall_geom[q, 1], inv, ri, 0.0)
         overlap_max = max(overlap_max, delta)
         if not delta <= overlap_limit_fraction * ri:        # deeper, or NaN
             fail[0] = FAIL_OVERLAP
             fail[1] = i
             fail[2] = -1 - k
-        ci = ri - 0.5 * delta
         vw = walls_now[k, VZ_WALL]
         vrx = P[i, VX]
         vrz = P[i, VZ] - vw
         vn = vrx * ex + vrz * ez
         u = ex * vrz - ez * vrx + ci * P[i, W]
-        shear = ex * wall_h[i, k, 1] - ez * wall_h[i, k, 0]
-        fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                           ct_kg_s, friction, clip_attractive, dt_history_s)
-        wall_h[i, k, 0] = -s * ez
-        wall_h[i, k, 1] = s * ex
+        shear = ex * wall_h[i, k, H_SZ] - ez * wall_h[i, k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        wall_h[i, k, H_SX] = -s * ez
+        wall_h[i, k, H_SZ] = s * ex
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
         F[i, FX] += fxi
         F[i, FZ] += fzi
         F[i, TY] += ci * ft
+        if roll:
+            # LIGGGHTS' wall rotation rate: c w / distance (surface_model_default); r_eff = r
+            m = rolling_epsd2_Nm(wall_h[i, k, H_ROLL], ci * P[i, W] * inv, fn, ri, law, dt_s)
+            if update_history:
+                wall_h[i, k, H_ROLL] = m
+            F[i, TY] -= m
         wall_f[i, k, 0] = fn
         wall_f[i, k, 1] = fxi
         wall_f[i, k, 2] = fzi
@@ -379,7 +488,7 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
             new_j[n_new] = found[a]
             n_new += 1
 
-    new_h = np.zeros((capacity, 2), np.float64)
+    new_h = np.zeros((capacity, H_SIZE), np.float64)
     # merge of two lists sorted by (i, j): carry the history of surviving pairs
     p = 0
     for k in range(n_new):
@@ -389,8 +498,8 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
                              (np.int64(old_i[p]) == ki and np.int64(old_j[p]) < kj)):
             p += 1
         if p < n_old and np.int64(old_i[p]) == ki and np.int64(old_j[p]) == kj:
-            new_h[k, 0] = old_h[p, 0]
-            new_h[k, 1] = old_h[p, 1]
+            for c in range(H_SIZE):
+                new_h[k, c] = old_h[p, c]
     return new_i, new_j, new_h, n_new
 
 
@@ -414,8 +523,8 @@ def build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f):
             if near:
                 mask |= 1 << k
             else:
-                wall_h[i, k, 0] = 0.0
-                wall_h[i, k, 1] = 0.0
+                for c in range(H_SIZE):
+                    wall_h[i, k, c] = 0.0
                 wall_f[i, k, 0] = 0.0
                 wall_f[i, k, 1] = 0.0
                 wall_f[i, k, 2] = 0.0
@@ -447,8 +556,7 @@ def wall_candidate_list(n, wall_mask, n_walls):
 def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
             pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
             wall_mask, cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
-            kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
-            clip_attractive, overlap_limit_fraction, fail, stats):
+            law_pp, law_pw, overlap_limit_fraction, fail, stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
 
         v += dt/2 a;  w += dt/2 tau/I;  x += dt v          (a = F/m + g, forces of the last step)
@@ -459,6 +567,7 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     Between two steps of one call the closing half kick and the next opening half kick are
     done as one kick of dt (the same scheme; one pass over the particles per step instead of
     three); the call ends with the closing half kick, so P holds full-step velocities.
+    law_pp, law_pw: the packed pair and wall laws (LAW_* columns).
     REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
@@ -470,6 +579,7 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     n_walls = walls0.shape[0]
     half = 0.5 * dt_s
     half_skin = 0.5 * skin_m
+    roll_pp = rolling_on(law_pp)
     done = 0
     kick = half
     for s in range(n_steps):
@@ -508,12 +618,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
-        ov_w, power = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                  kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, dt_s,
-                                  overlap_limit_fraction, fail, wall_touch, wall_geom)
-        ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                           kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
+        ov_w, power = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s,
+                                  True, overlap_limit_fraction, fail, wall_touch, wall_geom)
+        ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
                            overlap_limit_fraction, fail, touch_k, touch_inv)
+        if roll_pp:
+            pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True)
         stats[0] = max(stats[0], ov_w, ov_p)
         stats[1] += power * dt_s
         done += 1
@@ -533,57 +643,60 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand,
-                 wall_touch, wall_geom, wall_h, wall_f,
-                 walls_now, kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
-                 clip_attractive, overlap_limit_fraction, fail):
+                 wall_touch, wall_geom, wall_h, wall_f, walls_now, law_pp, law_pw, dt_s,
+                 overlap_limit_fraction, fail):
     """Forces of the initial state without touching the history (LIGGGHTS' setup pass)."""
     for i in range(P.shape[0]):
         F[i, FX] = 0.0
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
-    ov_w, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                          kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, 0.0,
+    ov_w, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, False,
                           overlap_limit_fraction, fail, wall_touch, wall_geom)
-    ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                       kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
+    ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False,
                        overlap_limit_fraction, fail, touch_k, touch_inv)
+    if rolling_on(law_pp):
+        pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False)
     return max(ov_w, ov_p)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P,
-                       kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive):
-    """Touching pairs of the current state: (k, contact x, contact z, Fn, |Ft|) per row,
-    evaluated with the stored history and the current velocities, history left unchanged."""
-    out = np.empty((n_pairs, 5), np.float64)
+def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P, law, dt_s):
+    """Touching pairs of the current state: (k, contact x, contact z, Fn, |Ft|, rolling torque
+    on i) per row, evaluated as the force pass does (same geometry and law) with the stored
+    history and the current velocities, history left unchanged."""
+    out = np.empty((n_pairs, 6), np.float64)
+    law = law_values(law)
+    roll = rolling_on(law)
     m = 0
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
         dx = P[i, X] - P[j, X]
         dz = P[i, Z] - P[j, Z]
-        rsum = P[i, R] + P[j, R]
+        ri = P[i, R]
+        rj = P[j, R]
+        rsum = ri + rj
         rsq = dx * dx + dz * dz
         if rsq >= rsum * rsum:
             continue
-        dist = math.sqrt(rsq)
-        ex = dx / dist
-        ez = dz / dist
-        delta = rsum - dist
-        ci = P[i, R] - 0.5 * delta
-        cj = P[j, R] - 0.5 * delta
+        ex, ez, delta, ci, cj = contact_geometry(dx, dz, 1.0 / math.sqrt(rsq), ri, rj)
         vrx = P[i, VX] - P[j, VX]
         vrz = P[i, VZ] - P[j, VZ]
         vn = vrx * ex + vrz * ez
         u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
-        shear = ex * pair_h[k, 1] - ez * pair_h[k, 0]
-        fn, ft, _ = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                           ct_kg_s, friction, clip_attractive, 0.0)
+        shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, _ = tangential_history_N(shear, u, fn, law, 0.0)
+        mr = 0.0
+        if roll:
+            mr = -rolling_epsd2_Nm(pair_h[k, H_ROLL], P[i, W] - P[j, W], fn,
+                                   ri * rj / (ri + rj), law, dt_s)
         out[m, 0] = k
         out[m, 1] = P[i, X] - ci * ex
         out[m, 2] = P[i, Z] - ci * ez
         out[m, 3] = fn
         out[m, 4] = abs(ft)
+        out[m, 5] = mr
         m += 1
     return out[:m]
 

@@ -26,20 +26,33 @@ ENERGY_GROWTH_FACTOR = 2.0
 
 @dataclass(frozen=True)
 class ContactLaw:
-    """One coefficient set of the linear spring-dashpot-Coulomb law (SI)."""
+    """The coefficients of one contact kind (pair or wall), SI: normal spring kn and absolute
+    dashpot cn, tangential spring kt, dashpot ct and Coulomb friction, rolling friction mu_r
+    (dimensionless; 0 = no rolling term).  The sub-models are in engine.kernels."""
     kn_N_m: float
     kt_N_m: float
     cn_kg_s: float
     ct_kg_s: float
     friction: float
+    rolling_friction: float = 0.0
 
     @classmethod
     def from_scene(cls, d):
         return cls(float(d["kn_N_m"]), float(d["kt_N_m"]), float(d["cn_kg_s"]),
-                   float(d["ct_kg_s"]), float(d["friction"]))
+                   float(d["ct_kg_s"]), float(d["friction"]),
+                   float(d.get("rolling_friction", 0.0)))
 
-    def args(self):
-        return (self.kn_N_m, self.kt_N_m, self.cn_kg_s, self.ct_kg_s, self.friction)
+    def packed(self, clip_attractive_normal):
+        """The law as the kernels take it: one float64 array, columns K.LAW_*."""
+        law = np.zeros(K.LAW_SIZE)
+        law[K.LAW_KN] = self.kn_N_m
+        law[K.LAW_KT] = self.kt_N_m
+        law[K.LAW_CN] = self.cn_kg_s
+        law[K.LAW_CT] = self.ct_kg_s
+        law[K.LAW_MU] = self.friction
+        law[K.LAW_MU_R] = self.rolling_friction
+        law[K.LAW_CLIP] = 1.0 if clip_attractive_normal else 0.0
+        return law
 
 
 @dataclass(frozen=True)
@@ -97,6 +110,7 @@ class System:
         self.gx, self.gz = (float(g) for g in gravity_m_s2)
         self.pp, self.pw = pp, pw
         self.clip = bool(clip_attractive_normal)
+        self.law_pp, self.law_pw = pp.packed(self.clip), pw.packed(self.clip)
         self.max_overlap_fraction = float(max_overlap_fraction)
 
         nw = len(walls)
@@ -113,7 +127,7 @@ class System:
         self.wall_off = np.asarray(schedule.off_s, np.float64)
         self.walls_now = np.zeros((nw, 8))
         self.wall_mask = np.zeros(n, np.int64)
-        self.wall_h = np.zeros((n, nw, 2))
+        self.wall_h = np.zeros((n, nw, K.H_SIZE))
         self.wall_f = np.zeros((n, nw, 3))
 
         self.step = 0
@@ -121,7 +135,7 @@ class System:
         self.stats = np.zeros(3)          # overlap max (since reset), wall work, list builds
         self.pair_i = np.zeros(0, np.uint32)
         self.pair_j = np.zeros(0, np.uint32)
-        self.pair_h = np.zeros((0, 2))
+        self.pair_h = np.zeros((0, K.H_SIZE))
         self.n_pairs = 0
         self.lift_ref = 0.0
         self.gravity_work_lost = 0.0      # gravity work on particles since removed
@@ -132,7 +146,7 @@ class System:
         ov = K.setup_forces(self.P, self.F, self.pair_i, self.pair_j, self.pair_h, self.n_pairs,
                             self.touch_k, self.touch_inv, self.cand, self.n_cand,
                             self.wall_touch, self.wall_geom, self.wall_h, self.wall_f,
-                            self.walls_now, *pp.args(), *pw.args(), self.clip,
+                            self.walls_now, self.law_pp, self.law_pw, self.dt,
                             self.max_overlap_fraction, self.fail)
         self.stats[0] = ov
         self._check_fail()
@@ -214,8 +228,7 @@ class System:
             self.wall_touch, self.wall_geom, self.wall_h,
             self.wall_f, self.walls0, self.wall_moves, self.wall_off,
             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
-            *self.pp.args(), *self.pw.args(), self.clip, self.max_overlap_fraction,
-            self.fail, self.stats)
+            self.law_pp, self.law_pw, self.max_overlap_fraction, self.fail, self.stats)
         self.step += done
         self._check_fail()
         self._check_energy()
@@ -305,7 +318,7 @@ class System:
     def pair_contacts(self):
         """Touching pairs now: arrays (i, j, contact x, contact z, Fn, |Ft|) (indices, not ids)."""
         rows = K.pair_contact_table(self.n_pairs, self.pair_i, self.pair_j, self.pair_h,
-                                    self.P, *self.pp.args(), self.clip)
+                                    self.P, self.law_pp, self.dt)
         k = rows[:, 0].astype(np.int64)
         return (self.pair_i[k].astype(np.int64), self.pair_j[k].astype(np.int64),
                 rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4])

@@ -1,7 +1,7 @@
 /* The pair pass of engine/kernels.py (touching_pairs + pair_forces, the paper's unclipped
  * law) written in plain C, to tell the cost of the algorithm on this CPU from the cost of
  * numba's code generation.  Same data layout: P rows of 8 doubles (x, z, vx, vz, w, r, 1/m,
- * 1/I), F rows of 4, history rows of 2, uint32 pair indices.  bench/kernels.py compiles it
+ * 1/I), F rows of 4, history rows of H (3: tangential x, z, rolling), uint32 pair indices.  bench/kernels.py compiles it
  * (gcc -O3 -march=native) with --c-reference, checks its forces and history against the numba
  * kernel on the same state, then times `reps` passes. */
 #include <math.h>
@@ -9,6 +9,7 @@
 #include <string.h>
 
 enum { X, Z, VX, VZ, W, R };
+enum { H = 3 };   /* columns of a history row (engine.kernels.H_SIZE) */
 
 static int64_t touching_pairs(int64_t n_pairs, const uint32_t *pi, const uint32_t *pj,
                               double *h, const double *P, uint32_t *touch_k, double *touch_inv)
@@ -22,7 +23,7 @@ static int64_t touching_pairs(int64_t n_pairs, const uint32_t *pi, const uint32_
         touch_k[m] = (uint32_t)k;
         touch_inv[m] = rsq;
         m += t;
-        if (!t) { h[2 * k] = 0.0; h[2 * k + 1] = 0.0; }
+        if (!t) { h[H * k] = 0.0; h[H * k + 1] = 0.0; h[H * k + 2] = 0.0; }
     }
     for (int64_t q = 0; q < m; q++) touch_inv[q] = 1.0 / sqrt(touch_inv[q]);
     return m;
@@ -48,7 +49,7 @@ double pair_forces(int64_t n_pairs, const uint32_t *pi, const uint32_t *pj, doub
         double vrx = a[VX] - b[VX], vrz = a[VZ] - b[VZ];
         double vn = vrx * ex + vrz * ez;
         double u = ex * vrz - ez * vrx + ci * a[W] + cj * b[W];
-        double shear = ex * h[2 * k + 1] - ez * h[2 * k];
+        double shear = ex * h[H * k + 1] - ez * h[H * k];
         double fn = kn * delta - cn * vn;
         double s = shear + u * dt;
         double ft = -kt * s;
@@ -60,8 +61,8 @@ double pair_forces(int64_t n_pairs, const uint32_t *pi, const uint32_t *pj, doub
         } else {
             ft -= ct * u;
         }
-        h[2 * k] = -s * ez;
-        h[2 * k + 1] = s * ex;
+        h[H * k] = -s * ez;
+        h[H * k + 1] = s * ex;
         double fx = fn * ex - ft * ez, fz = fn * ez + ft * ex;
         double *fi = F + 4 * i, *fj = F + 4 * j;
         fi[0] += fx; fi[1] += fz; fi[2] += ci * ft;
@@ -78,7 +79,7 @@ double time_pair_forces(int64_t reps, int64_t n_pairs, const uint32_t *pi, const
 {
     double acc = 0.0;
     for (int64_t r = 0; r < reps; r++) {
-        memcpy(h, h0, sizeof(double) * 2 * (size_t)n_pairs);
+        memcpy(h, h0, sizeof(double) * H * (size_t)n_pairs);
         acc += pair_forces(n_pairs, pi, pj, h, P, F, kn, kt, cn, ct, mu, dt, touch_k, touch_inv);
     }
     return acc;
