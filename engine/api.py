@@ -8,8 +8,9 @@ particles  dict of equal-length 1-D arrays: x_m, z_m, vx_m_s, vz_m_s, omega_y_ra
            mass_kg (optional: id, reported in failure diagnostics; default 1..N)
 walls      list of geometry.pile.Segment, static (closest-point contact, both sides)
 contact    a scene's contact dict: {particle_particle: {kn_N_m, kt_N_m, cn_kg_s, ct_kg_s,
-           friction}, particle_wall: {...}} (clip_attractive_normal in it is ignored: the
-           argument decides)
+           friction, rolling_friction (optional, default 0)}, particle_wall: {...}}
+           (clip_attractive_normal in it is ignored: the argument decides); any other field
+           is refused
 inertia    "sphere" (I = 2/5 m r^2) or "disc" (I = 1/2 m r^2)
 gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 
@@ -27,9 +28,9 @@ round(record_interval_s / dt_s) steps and at the last step:
   steps (int), wall_time_s (time-stepping only).
 Velocities are full-step (velocity Verlet) values.  Particles keep their input order.
 
-Refusals: a dt at or above the leapfrog stability bound of the lightest particle
-(scene.derived.leapfrog_dt_bound_s, every contact mode present) raises InputError naming the
-bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
+Refusals: a contact field it does not know; a dt at or above the leapfrog stability bound of
+the lightest particle (scene.derived.contact_mode_bounds_s, every contact mode present) raises
+InputError naming the bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
 """
 import math
 import time
@@ -37,34 +38,26 @@ import time
 import numpy as np
 
 from engine.system import ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION
-from scene.derived import INERTIA_FACTOR, leapfrog_dt_bound_s
+from scene.derived import INERTIA_FACTOR, contact_mode_bounds_s
 
 PARTICLE_FIELDS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "radius_m", "mass_kg")
 # re-sort particles along the cell curve at most this often (cache locality)
 SORT_EVERY_STEPS = 2000
 CONTACT_FIELDS = ("kn_N_m", "kt_N_m", "cn_kg_s", "ct_kg_s", "friction")
+OPTIONAL_CONTACT_FIELDS = ("rolling_friction",)          # default 0: scene.schema
+CONTACT_KINDS = ("particle_particle", "particle_wall")
 
 
 class InputError(ValueError):
     """Input run_particles cannot run; the message says which and why."""
 
 
-def stability_bounds_s(mass_kg, inertia, pp, pw, has_pairs, has_walls):
-    """Leapfrog dt bound of each contact mode for the lightest particle (as scene.derived)."""
-    m = float(np.min(mass_kg))
-    kappa = INERTIA_FACTOR[inertia]
-    m_t = m * kappa / (1.0 + kappa)
-    bounds = {}
-    if has_pairs:
-        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp.kn_N_m, pp.cn_kg_s, m / 2)
-        if pp.kt_N_m > 0:
-            bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
-                pp.kt_N_m, pp.ct_kg_s, m_t / 2)
-    if has_walls:
-        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw.kn_N_m, pw.cn_kg_s, m)
-        if pw.kt_N_m > 0:
-            bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw.kt_N_m, pw.ct_kg_s, m_t)
-    return bounds
+def stability_bounds_s(mass_kg, inertia, contact, has_pairs, has_walls):
+    """Leapfrog dt bound of each contact mode present, for the lightest particle
+    (scene.derived.contact_mode_bounds_s)."""
+    return contact_mode_bounds_s(float(np.min(mass_kg)), INERTIA_FACTOR[inertia],
+                                 contact["particle_particle"] if has_pairs else None,
+                                 contact["particle_wall"] if has_walls else None)
 
 
 def check_dt(dt_s, bounds):
@@ -78,15 +71,28 @@ def check_dt(dt_s, bounds):
 
 
 def contact_laws(contact):
+    """The two ContactLaw of a contact dict; InputError for a missing, bad or unknown field."""
+    if not isinstance(contact, dict):
+        raise InputError(f"contact must be a dict, got {contact!r}")
+    for key in contact:
+        if key not in CONTACT_KINDS + ("clip_attractive_normal",):
+            raise InputError(f"contact.{key} is not a contact field this engine knows "
+                             f"(it knows {', '.join(CONTACT_KINDS)}, clip_attractive_normal)")
     laws = []
-    for key in ("particle_particle", "particle_wall"):
-        d = contact.get(key) if isinstance(contact, dict) else None
+    for key in CONTACT_KINDS:
+        d = contact.get(key)
         if not isinstance(d, dict):
             raise InputError(f"contact.{key} is missing")
+        for f in d:
+            if f not in CONTACT_FIELDS + OPTIONAL_CONTACT_FIELDS:
+                raise InputError(f"contact.{key}.{f} is not a contact field this engine knows "
+                                 f"(it knows {', '.join(CONTACT_FIELDS + OPTIONAL_CONTACT_FIELDS)})")
         for f in CONTACT_FIELDS:
             if f not in d:
                 raise InputError(f"contact.{key}.{f} is missing")
-            if not (isinstance(d[f], (int, float)) and math.isfinite(d[f]) and d[f] >= 0):
+        for f in d:
+            if not (isinstance(d[f], (int, float)) and not isinstance(d[f], bool)
+                    and math.isfinite(d[f]) and d[f] >= 0):
                 raise InputError(f"contact.{key}.{f} must be a finite number >= 0, got {d[f]!r}")
         if d["kn_N_m"] <= 0:
             raise InputError(f"contact.{key}.kn_N_m must be positive")
@@ -135,7 +141,8 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
     if not 0 < max_overlap_fraction <= 1:
         raise InputError(f"max_overlap_fraction must be in (0, 1], got {max_overlap_fraction!r}")
     pp, pw = contact_laws(contact)
-    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, pp, pw, n > 1, len(walls) > 0))
+    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, contact, n > 1,
+                                      len(walls) > 0))
     rec_every = max(1, int(round(record_interval_s / dt_s)))
     n_steps = int(round(t_end_s / dt_s))
     ids = np.asarray(particles.get("id", np.arange(1, n + 1)), dtype=np.int64)

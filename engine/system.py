@@ -14,6 +14,7 @@ import numpy as np
 
 from engine import kernels as K
 from rundir.contract import EngineFailure
+from scene.derived import rolling_friction
 
 # Contacts deeper than this fraction of the smaller radius stop the run (a blow-up).
 DEFAULT_MAX_OVERLAP_FRACTION = 0.3
@@ -39,8 +40,7 @@ class ContactLaw:
     @classmethod
     def from_scene(cls, d):
         return cls(float(d["kn_N_m"]), float(d["kt_N_m"]), float(d["cn_kg_s"]),
-                   float(d["ct_kg_s"]), float(d["friction"]),
-                   float(d.get("rolling_friction", 0.0)))
+                   float(d["ct_kg_s"]), float(d["friction"]), rolling_friction(d))
 
     def packed(self, clip_attractive_normal):
         """The law as the kernels take it: one float64 array, columns K.LAW_*."""

@@ -75,30 +75,74 @@ def leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
     return 2.0 / w * (math.sqrt(1.0 + zeta ** 2) - zeta)
 
 
-def stability_bounds_s(scene):
-    """Timestep bound of every contact mode, for the lightest particle (the tightest case).
+def rolling_friction(law):
+    """mu_r of a contact law dict (scene contact.particle_particle or .particle_wall): the
+    field, or the schema's default (0, no rolling resistance)."""
+    from scene.schema import CONTACT
+    return float(law.get("rolling_friction", CONTACT["properties"]["rolling_friction"]["default"]))
 
-    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair) and m (wall).  Tangential modes
-    include the rotational compliance: a contact point of a particle with I = kappa m r^2 moves
-    as a mass m kappa / (1 + kappa).
+
+def wall_tangential_rolling_mode(kt_N_m, ct_kg_s, m_kg, kappa):
+    """(stiffness, damping, mass) of the stiffest mode of a particle on a wall held by the
+    tangential spring kt on its contact point and the rolling spring kt r^2 on its rotation.
+
+    In coordinates (x, y = r theta): M = m diag(1, kappa), K = kt [[1, 1], [1, 2]], the
+    tangential dashpot C = ct [[1, 1], [1, 1]] (it acts on x + y).  The largest eigenvalue of
+    M^-1 K is lambda = kt ((2 + kappa) + sqrt((2 + kappa)^2 - 4 kappa)) / (2 kappa m), with mode
+    phi = (kt, lambda m - kt); the modal mass, stiffness and damping (phi^T M phi, lambda times
+    it, phi^T C phi) give its bound (damping projected on the mode: exact without damping)."""
+    lam = kt_N_m * ((2.0 + kappa) + math.sqrt((2.0 + kappa) ** 2 - 4.0 * kappa)) / (
+        2.0 * kappa * m_kg)
+    p1, p2 = kt_N_m, lam * m_kg - kt_N_m
+    m_mode = m_kg * (p1 * p1 + kappa * p2 * p2)
+    return lam * m_mode, ct_kg_s * (p1 + p2) ** 2, m_mode
+
+
+def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None):
+    """Timestep bound of every contact mode of a particle of mass m (I = kappa m r^2), for the
+    laws present: pp (particle-particle) and pw (particle-wall) law dicts, None when absent.
+
+    The one place where bounds are computed (scenes, engine.api, the verification suite).
+    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair of such particles) and m (wall).
+    Tangential modes include the rotational compliance: a contact point of a particle moves as
+    a mass m kappa / (1 + kappa) (halved for a pair).  With rolling friction (mu_r > 0) the
+    rolling spring kt r_eff^2 adds: for a pair of equal particles, the relative rotation
+    (w_i - w_j, decoupled from the tangential mode, which turns both the same way) with
+    r_eff = r/2 and inertia I/2: k/m_eff = kt / (2 kappa m), undamped; on a wall it couples with
+    the tangential spring (wall_tangential_rolling_mode), which replaces the tangential mode.
+    """
+    m_t = m_kg * kappa / (1.0 + kappa)
+    bounds = {}
+    if pp is not None:
+        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
+                                                                 m_kg / 2.0)
+        if pp["kt_N_m"] > 0:
+            bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
+                pp["kt_N_m"], pp["ct_kg_s"], m_t / 2.0)
+            if rolling_friction(pp) > 0:
+                bounds["particle-particle rolling"] = leapfrog_dt_bound_s(
+                    pp["kt_N_m"], 0.0, 2.0 * kappa * m_kg)
+    if pw is not None:
+        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m_kg)
+        if pw["kt_N_m"] > 0 and rolling_friction(pw) > 0:
+            bounds["particle-wall tangential and rolling"] = leapfrog_dt_bound_s(
+                *wall_tangential_rolling_mode(pw["kt_N_m"], pw["ct_kg_s"], m_kg, kappa))
+        elif pw["kt_N_m"] > 0:
+            bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw["kt_N_m"],
+                                                                     pw["ct_kg_s"], m_t)
+    return bounds
+
+
+def stability_bounds_s(scene):
+    """Timestep bound of every contact mode, for the lightest particle (the tightest case):
+    contact_mode_bounds_s of the sphere mass of the smallest diameter.  Returns {mode: bound_s}.
     """
     p = scene["particles"]
     d_min, _ = diameter_range_m(scene)
     m = sphere_mass_kg(d_min, p["density_kg_m3"])
-    kappa = INERTIA_FACTOR[p["inertia"]]
-    m_tangential = m * kappa / (1.0 + kappa)
-    pp, pw = scene["contact"]["particle_particle"], scene["contact"]["particle_wall"]
-    bounds = {
-        "particle-particle normal": leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"], m / 2.0),
-        "particle-wall normal": leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m),
-    }
-    if pp["kt_N_m"] > 0:
-        bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
-            pp["kt_N_m"], pp["ct_kg_s"], m_tangential / 2.0)
-    if pw["kt_N_m"] > 0:
-        bounds["particle-wall tangential"] = leapfrog_dt_bound_s(
-            pw["kt_N_m"], pw["ct_kg_s"], m_tangential)
-    return bounds
+    return contact_mode_bounds_s(m, INERTIA_FACTOR[p["inertia"]],
+                                 scene["contact"]["particle_particle"],
+                                 scene["contact"]["particle_wall"])
 
 
 def summary(scene):

@@ -18,6 +18,12 @@ CONTACT = {
         "cn_kg_s": NONNEGATIVE,      # normal dashpot (force = cn * normal relative speed)
         "ct_kg_s": NONNEGATIVE,      # tangential dashpot (while sticking)
         "friction": NONNEGATIVE,     # Coulomb coefficient mu
+        "rolling_friction": {        # optional; engine.kernels.rolling_epsd2_Nm
+            "type": "number", "minimum": 0, "default": 0.0,
+            "description": "rolling friction mu_r (dimensionless): an elastic-plastic rolling "
+                           "spring (LIGGGHTS rolling_friction epsd2) of stiffness kt r_eff^2 "
+                           "whose torque is capped at mu_r r_eff |Fn|; 0 = no rolling "
+                           "resistance (the paper's law)"},
     },
 }
 

@@ -179,7 +179,7 @@ def test_dt_above_stability_bound_is_refused():
     contact = settling_contact()
     pp = ContactLaw.from_scene(contact["particle_particle"])
     pw = ContactLaw.from_scene(contact["particle_wall"])
-    bounds = stability_bounds_s(np.array([MASS_KG]), "sphere", pp, pw, True, True)
+    bounds = stability_bounds_s(np.array([MASS_KG]), "sphere", contact, True, True)
     bound = min(bounds.values())
     m_t = MASS_KG * 0.4 / 1.4
     assert bound == pytest.approx(min(

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from scene.derived import leapfrog_dt_bound_s, INERTIA_FACTOR
+from scene.derived import contact_mode_bounds_s, INERTIA_FACTOR
 from validation import cases as C
 from validation import observables as O
 from validation.runners import ENGINES, runner
@@ -40,20 +40,10 @@ ROW_COLUMNS = ["case", "case_title", "scenario", "kind", "variant", "sweep_name"
 
 def stability_refusal(s):
     """Why a scenario's dt cannot be run (above the leapfrog bound), or None."""
-    m = min(s.particles["mass_kg"])
-    kappa = INERTIA_FACTOR[s.inertia]
-    m_t = m * kappa / (1.0 + kappa)
-    bounds = {}
-    if len(s.particles["mass_kg"]) > 1:
-        pp = s.contact["particle_particle"]
-        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
-                                                                 m / 2)
-    if s.walls:
-        pw = s.contact["particle_wall"]
-        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m)
-        if pw["kt_N_m"] > 0:
-            bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw["kt_N_m"],
-                                                                     pw["ct_kg_s"], m_t)
+    bounds = contact_mode_bounds_s(min(s.particles["mass_kg"]), INERTIA_FACTOR[s.inertia],
+                                   s.contact["particle_particle"]
+                                   if len(s.particles["mass_kg"]) > 1 else None,
+                                   s.contact["particle_wall"] if s.walls else None)
     mode = min(bounds, key=bounds.get)
     if s.dt_s >= bounds[mode]:
         return (f"not run: dt = {s.dt_s:.3g} s is above the leapfrog stability bound "

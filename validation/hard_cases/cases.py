@@ -19,7 +19,7 @@ import numpy as np
 from engine.api import InputError, run_particles as ours_run
 from geometry.pile import Segment
 from rundir.contract import EngineFailure, read_run
-from scene.derived import (INERTIA_FACTOR, leapfrog_dt_bound_s, sphere_mass_kg,
+from scene.derived import (INERTIA_FACTOR, contact_mode_bounds_s, sphere_mass_kg,
                            stability_bounds_s)
 from scene.load import SceneError, apply_overrides, load_scene
 from validation.analytic import lagged_dashpot_mass_kg, overdamped_unclipped_overlap_m
@@ -304,7 +304,8 @@ def case_overdamped_wall(engines, fractions=(0.1, 0.369, 0.69, 0.9, 0.99)):
     pw = scene["contact"]["particle_wall"]
     m = sphere_mass_kg(scene["particles"]["diameter"]["value_m"],
                        scene["particles"]["density_kg_m3"])
-    bound = leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m)
+    bound = contact_mode_bounds_s(m, INERTIA_FACTOR[scene["particles"]["inertia"]],
+                                  pw=pw)["particle-wall normal"]
     rows, series = [], []
     for f in fractions:
         for engine in engines:
