@@ -8,14 +8,16 @@ particles  dict of equal-length 1-D arrays: x_m, z_m, vx_m_s, vz_m_s, omega_y_ra
            mass_kg (optional: id, reported in failure diagnostics; default 1..N)
 walls      list of geometry.pile.Segment, static (closest-point contact, both sides)
 contact    a scene's contact dict: {particle_particle: {kn_N_m, kt_N_m, cn_kg_s, ct_kg_s,
-           friction}, particle_wall: {...}} (clip_attractive_normal in it is ignored: the
-           argument decides)
+           friction, rolling_friction (optional, default 0)}, particle_wall: {...}}
+           (clip_attractive_normal in it is ignored: the argument decides); any other field
+           is refused
 inertia    "sphere" (I = 2/5 m r^2) or "disc" (I = 1/2 m r^2)
 gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 
 Optional: max_overlap_fraction (blow-up limit, default 0.3 of the smaller radius), skin_m
 (Verlet skin, default 0.2 largest diameters), dashpot ("explicit", LIGGGHTS' scheme, default;
-or "implicit": engine.dashpot_implicit, with dashpot_sweeps Gauss-Seidel sweeps per step).
+or "implicit": backward-Euler damping impulses, engine/README.md, with dashpot_sweeps
+symmetric Gauss-Seidel sweeps per step).
 
 Runs round(t_end_s / dt_s) steps and returns a dict of arrays recorded at t = 0, every
 round(record_interval_s / dt_s) steps and at the last step:
@@ -28,46 +30,37 @@ round(record_interval_s / dt_s) steps and at the last step:
   steps (int), wall_time_s (time-stepping only).
 Velocities are full-step (velocity Verlet) values.  Particles keep their input order.
 
-Refusals: a dt at or above the stability bound of the lightest particle under the dashpot
-scheme (scene.derived.normal_dt_bound_s, every contact mode present) raises InputError naming
-the bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
+Refusals: a contact field it does not know; a dt at or above the stability bound of the
+lightest particle under the dashpot scheme (scene.derived.contact_mode_bounds_s, every contact
+mode present) raises InputError naming the bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
 """
 import math
 import time
 
 import numpy as np
 
-from engine.system import (ContactLaw, System, WallSchedule, DASHPOTS,
-                           DEFAULT_DASHPOT_SWEEPS, DEFAULT_MAX_OVERLAP_FRACTION)
-from scene.derived import INERTIA_FACTOR, leapfrog_dt_bound_s, normal_dt_bound_s
+from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_DASHPOT_SWEEPS,
+                           DEFAULT_MAX_OVERLAP_FRACTION)
+from scene.derived import DASHPOTS, INERTIA_FACTOR, contact_mode_bounds_s
 
 PARTICLE_FIELDS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "radius_m", "mass_kg")
 # re-sort particles along the cell curve at most this often (cache locality)
 SORT_EVERY_STEPS = 2000
 CONTACT_FIELDS = ("kn_N_m", "kt_N_m", "cn_kg_s", "ct_kg_s", "friction")
+OPTIONAL_CONTACT_FIELDS = ("rolling_friction",)          # default 0: scene.schema
+CONTACT_KINDS = ("particle_particle", "particle_wall")
 
 
 class InputError(ValueError):
     """Input run_particles cannot run; the message says which and why."""
 
 
-def stability_bounds_s(mass_kg, inertia, pp, pw, has_pairs, has_walls, dashpot="explicit"):
-    """dt bound of each contact mode for the lightest particle (as scene.derived)."""
-    m = float(np.min(mass_kg))
-    kappa = INERTIA_FACTOR[inertia]
-    m_t = m * kappa / (1.0 + kappa)
-    bounds = {}
-    if has_pairs:
-        bounds["particle-particle normal"] = normal_dt_bound_s(pp.kn_N_m, pp.cn_kg_s, m / 2,
-                                                               dashpot)
-        if pp.kt_N_m > 0:
-            bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
-                pp.kt_N_m, pp.ct_kg_s, m_t / 2)
-    if has_walls:
-        bounds["particle-wall normal"] = normal_dt_bound_s(pw.kn_N_m, pw.cn_kg_s, m, dashpot)
-        if pw.kt_N_m > 0:
-            bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw.kt_N_m, pw.ct_kg_s, m_t)
-    return bounds
+def stability_bounds_s(mass_kg, inertia, contact, has_pairs, has_walls, dashpot="explicit"):
+    """dt bound of each contact mode present, for the lightest particle, under the normal
+    dashpot scheme (scene.derived.contact_mode_bounds_s)."""
+    return contact_mode_bounds_s(float(np.min(mass_kg)), INERTIA_FACTOR[inertia],
+                                 contact["particle_particle"] if has_pairs else None,
+                                 contact["particle_wall"] if has_walls else None, dashpot)
 
 
 def check_dt(dt_s, bounds):
@@ -81,15 +74,28 @@ def check_dt(dt_s, bounds):
 
 
 def contact_laws(contact):
+    """The two ContactLaw of a contact dict; InputError for a missing, bad or unknown field."""
+    if not isinstance(contact, dict):
+        raise InputError(f"contact must be a dict, got {contact!r}")
+    for key in contact:
+        if key not in CONTACT_KINDS + ("clip_attractive_normal",):
+            raise InputError(f"contact.{key} is not a contact field this engine knows "
+                             f"(it knows {', '.join(CONTACT_KINDS)}, clip_attractive_normal)")
     laws = []
-    for key in ("particle_particle", "particle_wall"):
-        d = contact.get(key) if isinstance(contact, dict) else None
+    for key in CONTACT_KINDS:
+        d = contact.get(key)
         if not isinstance(d, dict):
             raise InputError(f"contact.{key} is missing")
+        for f in d:
+            if f not in CONTACT_FIELDS + OPTIONAL_CONTACT_FIELDS:
+                raise InputError(f"contact.{key}.{f} is not a contact field this engine knows "
+                                 f"(it knows {', '.join(CONTACT_FIELDS + OPTIONAL_CONTACT_FIELDS)})")
         for f in CONTACT_FIELDS:
             if f not in d:
                 raise InputError(f"contact.{key}.{f} is missing")
-            if not (isinstance(d[f], (int, float)) and math.isfinite(d[f]) and d[f] >= 0):
+        for f in d:
+            if not (isinstance(d[f], (int, float)) and not isinstance(d[f], bool)
+                    and math.isfinite(d[f]) and d[f] >= 0):
                 raise InputError(f"contact.{key}.{f} must be a finite number >= 0, got {d[f]!r}")
         if d["kn_N_m"] <= 0:
             raise InputError(f"contact.{key}.kn_N_m must be positive")
@@ -143,8 +149,8 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
     if not (isinstance(dashpot_sweeps, int) and dashpot_sweeps >= 1):
         raise InputError(f"dashpot_sweeps must be an integer >= 1, got {dashpot_sweeps!r}")
     pp, pw = contact_laws(contact)
-    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, pp, pw, n > 1, len(walls) > 0,
-                                      dashpot))
+    check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, contact, n > 1,
+                                      len(walls) > 0, dashpot))
     rec_every = max(1, int(round(record_interval_s / dt_s)))
     n_steps = int(round(t_end_s / dt_s))
     ids = np.asarray(particles.get("id", np.arange(1, n + 1)), dtype=np.int64)

@@ -14,7 +14,16 @@ Geometry of a contact (pair i-j or particle i on a wall, the wall playing j):
   vn = (v_i - v_j) . en                    normal relative velocity, > 0 separating
   u  = (v_i - v_j) . t + c_i w_i + c_j w_j relative tangential speed of the contact points,
                                            c = r - delta/2 (LIGGGHTS' contact radius), w = omega_y
-The force on i is Fn en + Ft t (on j the opposite); the torques (y) are c_i Ft on i, c_j Ft on j.
+The force on i is Fn en + Ft t (on j the opposite); the torques (y) are c_i Ft on i, c_j Ft on j,
+plus the rolling torque -M on i, +M on j.
+
+The contact law is a set of sub-models, in the manner of LAMMPS GRANULAR (granular_model.cpp,
+gran_sub_mod_*.cpp): contact_geometry, then normal_hooke_N (with normal_damping_N),
+tangential_history_N, rolling_epsd2_Nm.  Their coefficients come packed, one float64 array
+per contact kind (pair, wall; columns LAW_*, built by engine.system.ContactLaw.packed), and a
+contact's history is one row of H_SIZE columns (H_*).  pair_forces, wall_forces and
+pair_contact_table call the same sub-models; a new term is a new sub-model, a LAW_ column
+(and an H_ column if it has history), and its scene field.
 
 Data layout, for speed: one row of 8 float64 per particle (one cache line) holding everything
 a contact or a step reads, a row of 4 for the force and torque, pair and candidate indices as
@@ -25,51 +34,244 @@ import math
 import numpy as np
 from numba import njit
 
-from engine.dashpot_implicit import damp_contacts
-# columns of the particle state P, the forces F and the current walls (engine/layout.py)
-from engine.layout import (X, Z, VX, VZ, W, R, INV_M, INV_I, FX, FZ, TY,  # noqa: F401
-                           AX, AZ, BX, BZ, INV_LEN_SQ, VZ_WALL, ACTIVE)
+# columns of the particle state P (N, 8)
+X, Z, VX, VZ, W, R, INV_M, INV_I = 0, 1, 2, 3, 4, 5, 6, 7
+# columns of the force array F (N, 4): force x, force z, torque y
+FX, FZ, TY = 0, 1, 2
+# columns of the current walls (n_walls, 8): segment a-b, 1/|b-a|^2, vertical speed, active
+AX, AZ, BX, BZ, INV_LEN_SQ, VZ_WALL, ACTIVE = 0, 1, 2, 3, 4, 5, 6
 
 # failure kinds written to fail[0] by the kernels
 FAIL_NONE = 0
 FAIL_OVERLAP = 1
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
-def spring_dashpot_coulomb(delta_m, vn_m_s, u_m_s, shear_m, kn_N_m, kt_N_m, cn_kg_s, ct_kg_s,
-                           friction, clip_attractive, dt_history_s):
-    """The contact law shared by pairs and walls: (Fn, Ft, new tangential displacement).
+# columns of a packed contact law (one float64 array per contact kind: pair, wall)
+LAW_KN, LAW_KT, LAW_CN, LAW_CT, LAW_MU, LAW_MU_R, LAW_CLIP = 0, 1, 2, 3, 4, 5, 6
+# 1: the normal dashpot is implicit (numerics.dashpot): the force pass then gets the law with
+# LAW_CN = 0 (force_pass_law) and implicit_damping_sweeps applies the dashpot; 0: explicit
+LAW_IMPLICIT = 7
+LAW_SIZE = 8                 # engine.kernels.law_values unpacks exactly this many
+# columns of a contact's history (pairs: pair_h[k]; walls: wall_h[i, k]): tangential
+# displacement vector (x, z) and the rolling spring's torque (y)
+H_SX, H_SZ, H_ROLL = 0, 1, 2
+H_SIZE = 3
 
-    Normal: Fn = kn delta - cn vn (dashpot on the approach speed), set to 0 where negative when
-    clip_attractive (LIGGGHTS limitForce).  Tangential (LIGGGHTS tangential_model_history):
-    the stored displacement, already projected on the current tangent, grows by u dt; Ft = -kt s;
+
+# -- the contact law, as sub-models (in the manner of LAMMPS GRANULAR) -----------------------------
+# geometry -> normal (spring, damping, clip) -> tangential (history spring, dashpot, Coulomb cap)
+# -> rolling (elastic-plastic spring).  Each takes the packed law array of its contact kind.
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def law_values(law):
+    """The packed law as a tuple: the force loops read their coefficients from it (a tuple is a
+    value, so the compiler keeps it in registers; array loads would be repeated after every
+    store to the force array, which might alias them)."""
+    return (law[0], law[1], law[2], law[3], law[4], law[5], law[6], law[7])
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def contact_geometry(dx_m, dz_m, inv_dist_1_m, ri_m, rj_m):
+    """(ex, ez, delta, ci, cj) of a contact whose centres are (dx, dz) apart at 1/distance inv:
+    unit normal from j to i, overlap, contact radii c = r - delta/2 (a wall: rj = 0)."""
+    ex = dx_m * inv_dist_1_m
+    ez = dz_m * inv_dist_1_m
+    delta = ri_m + rj_m - (dx_m * dx_m + dz_m * dz_m) * inv_dist_1_m
+    return ex, ez, delta, ri_m - 0.5 * delta, rj_m - 0.5 * delta
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def normal_damping_N(vn_m_s, law):
+    """Absolute normal dashpot (LIGGGHTS absolute_damping on): -cn vn, opposes the approach."""
+    return -law[LAW_CN] * vn_m_s
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def normal_hooke_N(delta_m, vn_m_s, law):
+    """Normal force: linear spring kn delta plus the dashpot, set to 0 where negative when the
+    law clips attractive forces (LIGGGHTS hooke/stiffness limitForce)."""
+    fn = law[LAW_KN] * delta_m + normal_damping_N(vn_m_s, law)
+    if law[LAW_CLIP] != 0.0:
+        fn = max(fn, 0.0)
+    return fn
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def tangential_history_N(shear_m, u_m_s, fn_N, law, dt_history_s):
+    """Tangential force (LIGGGHTS tangential_model_history, tangential_damping on): (Ft, new s).
+
+    The stored displacement, already projected on the current tangent, grows by u dt; Ft = -kt s;
     if kt |s| > mu |Fn| the force is scaled onto the Coulomb cap, Ft *= mu |Fn| / (kt |s|), and
     s = -Ft / kt (no dashpot while sliding), else the dashpot -ct u is added (so a sticking
     contact may exceed the cap by its dashpot part, as in LIGGGHTS).  dt_history_s = 0
     evaluates without touching the history (LIGGGHTS' setup pass).
     """
-    fn = kn_N_m * delta_m - cn_kg_s * vn_m_s
-    if clip_attractive:
-        fn = max(fn, 0.0)
+    kt = law[LAW_KT]
     s = shear_m + u_m_s * dt_history_s
-    ft = -kt_N_m * s
-    ft_shear = kt_N_m * abs(s)
-    ft_friction = friction * abs(fn)
+    ft = -kt * s
+    ft_shear = kt * abs(s)
+    ft_friction = law[LAW_MU] * abs(fn_N)
     if ft_shear > ft_friction:
         ratio = ft_friction / ft_shear
         ft *= ratio
         if dt_history_s > 0.0:
             s *= ratio
     else:
-        ft -= ct_kg_s * u_m_s
-    return fn, ft, s
+        ft -= law[LAW_CT] * u_m_s
+    return ft, s
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv):
+def rolling_epsd2_Nm(torque_old_Nm, w_roll_rad_s, fn_N, r_eff_m, law, dt_s):
+    """Rolling resistance torque M (LIGGGHTS rolling_model_epsd2): an elastic-plastic spring.
+
+    M = M_old + kr w_roll dt with kr = kt r_eff^2, w_roll the relative rotation rate (pair:
+    w_i - w_j; wall: LIGGGHTS' c w_i / distance), capped at |M| <= mu_r r_eff |Fn|; no dashpot.
+    The torque on i is -M (on j +M).  The caller stores M as the new history only when it
+    updates the history (LIGGGHTS adds the increment in its setup pass too, without storing).
+    """
+    m = torque_old_Nm + w_roll_rad_s * (dt_s * (law[LAW_KT] * r_eff_m * r_eff_m))
+    m_max = abs(fn_N) * r_eff_m * law[LAW_MU_R]
+    if abs(m) > m_max:
+        m *= m_max / abs(m)
+    return m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def rolling_on(law):
+    """Whether the law has a rolling term: mu_r = 0 is today's law (the epsd2 torque is then
+    0 exactly, so the term is skipped)."""
+    return law[LAW_MU_R] > 0.0
+
+
+# -- the normal dashpot, implicit (numerics.dashpot: implicit; engine/README.md derives it) -----
+# The force pass then gets the law without its dashpot (force_pass_law: the spring alone in
+# the normal force, the Coulomb and rolling caps on it); after each kick the step
+# damps the touching contacts of the last force evaluation (positions unchanged since) by
+# pairwise impulses along their normals: contact by contact, with the velocities as the sweep
+# left them, the backward-Euler (Gauss-Seidel) update of that contact, removing the fraction
+# a / (1 + a) of its relative normal velocity on the first visit (a = cn dt / m_eff,
+# 1/m_eff = 1/m_i + 1/m_j, wall 1/m_i).  Momentum conserved to round-off, no torque, a
+# touching pair in free fall untouched, kinetic energy never raised, stable for any cn.
+# Clipped law: the step's total normal impulse may not pull (lam >= -kn delta dt).
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def force_pass_law(law):
+    """The packed law the force pass uses: the law itself (explicit dashpot), or with the
+    implicit dashpot the same law with LAW_CN = 0 (the sweeps apply the dashpot).  The force
+    kernels themselves are the explicit ones, unchanged: the explicit scheme stays
+    bit-identical."""
+    out = law.copy()
+    if law[LAW_IMPLICIT] != 0.0:
+        out[LAW_CN] = 0.0
+    return out
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, law, dt_s, lam,
+                           first, backward):
+    """One sweep of the wall contacts listed by touching_walls (rows
+    wall_touch[:n_touch], (dx, dz, 1/distance) in wall_geom).  lam[q]: impulse of contact q so
+    far (reset when first); backward: the contacts in reverse order.  Returns the work of the
+    moving walls' damping impulses [J]."""
+    work = 0.0
+    cdt = law[LAW_CN] * dt_s
+    kn_N_m = law[LAW_KN]
+    clip_attractive = law[LAW_CLIP] != 0.0
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
+        c = wall_touch[q]
+        i = cand[c, 0]
+        k = cand[c, 1]
+        inv = wall_geom[q, 2]
+        ex = wall_geom[q, 0] * inv
+        ez = wall_geom[q, 1] * inv
+        vw = walls_now[k, VZ_WALL]
+        vn = P[i, VX] * ex + (P[i, VZ] - vw) * ez
+        w = P[i, INV_M]
+        inv_a1 = 1.0 / (1.0 + cdt * w)          # off the sweep's dependency chain
+        old = 0.0 if first else lam[q]
+        new = old - (cdt * vn + old) * inv_a1
+        if clip_attractive:
+            delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
+                               wall_geom[q, 1] * wall_geom[q, 1]) * inv
+            new = max(new, -kn_N_m * delta * dt_s)
+        dp = new - old
+        lam[q] = new
+        P[i, VX] += dp * w * ex
+        P[i, VZ] += dp * w * ez
+        work += dp * ez * vw
+    return work
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, dt_s, lam, first,
+                           backward):
+    """One sweep of the pair contacts listed by touching_pairs (list indices
+    touch_k[:n_touch], 1/distance in touch_inv).  lam, first, backward as
+    implicit_damping_walls."""
+    cdt = law[LAW_CN] * dt_s
+    kn_N_m = law[LAW_KN]
+    clip_attractive = law[LAW_CLIP] != 0.0
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        inv = touch_inv[q]
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        ex = dx * inv
+        ez = dz * inv
+        vn = (P[i, VX] - P[j, VX]) * ex + (P[i, VZ] - P[j, VZ]) * ez
+        wi = P[i, INV_M]
+        wj = P[j, INV_M]
+        inv_a1 = 1.0 / (1.0 + cdt * (wi + wj))  # off the sweep's dependency chain
+        old = 0.0 if first else lam[q]
+        new = old - (cdt * vn + old) * inv_a1
+        if clip_attractive:
+            delta = P[i, R] + P[j, R] - (dx * dx + dz * dz) * inv
+            new = max(new, -kn_N_m * delta * dt_s)
+        dp = new - old
+        lam[q] = new
+        P[i, VX] += dp * wi * ex
+        P[i, VZ] += dp * wi * ez
+        P[j, VX] -= dp * wj * ex
+        P[j, VZ] -= dp * wj * ez
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_sweeps(n_sweeps, n_wtouch, wall_touch, wall_geom, cand, walls_now,
+                            n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, law_pw,
+                            dt_s, lam_w, lam_p):
+    """The implicit normal dashpot over dt_s: n_sweeps symmetric Gauss-Seidel sweeps of the
+    backward-Euler damping of the touching contacts of the last force evaluation (walls then
+    pairs, then the same contacts back in reverse order).  Returns the moving walls' work [J].
+
+    Symmetric, because the update a symmetric sweep makes, v = (I - M^-1 B' P^-1 B) v*, is
+    M-self-adjoint with eigenvalues in (0, 1]: backward Euler with some symmetric damping
+    matrix below C, which keeps the springs' stability limit.  A forward sweep alone is not
+    self-adjoint and blew up a jammed cluster at 0.8 of its springs' limit (2e-5 s, paper law).
+    """
+    work = 0.0
+    for s in range(n_sweeps):
+        work += implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now,
+                                       law_pw, dt_s, lam_w, s == 0, False)
+        implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, dt_s,
+                               lam_p, s == 0, False)
+        implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, dt_s,
+                               lam_p, False, True)
+        work += implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now,
+                                       law_pw, dt_s, lam_w, False, True)
+    return work
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll):
     """Compact the pairs of the Verlet list that overlap now into touch_k (their list index)
     and touch_inv (1/distance); reset the history of the others (LIGGGHTS forgets a contact's
-    history as soon as it opens).  Returns their count.
+    history as soon as it opens; the rolling column only when roll: else it is never written).
+    Returns their count.
 
     Two branch-free loops: the touching test is a coin toss for the branch predictor, and
     square roots and divisions done back to back pipeline instead of stalling the force loop.
@@ -86,66 +288,90 @@ def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv):
         touch_k[m] = k
         touch_inv[m] = rsq
         m += 1 if t else 0
-        pair_h[k, 0] = pair_h[k, 0] if t else 0.0
-        pair_h[k, 1] = pair_h[k, 1] if t else 0.0
+        pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
+        pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
+        if roll:                            # else never written: stays 0
+            pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
     for q in range(m):
         touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
     return m
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail, touch_k, touch_inv, implicit_dashpot):
-    """Add the forces and torques of every touching pair of the list; update its history.
+def pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history):
+    """Add the rolling torques of the touching pairs of the list (rolling_epsd2_Nm, r_eff =
+    ri rj / (ri + rj), w_roll = w_i - w_j), the normal force recomputed as pair_forces does,
+    and update their rolling history (pair_forces resets it for the pairs apart).
 
-    pair_h[k] is the tangential displacement vector (x, z) of pair k, kept in the tangent plane
-    (LIGGGHTS projects it on the current tangent every step); it is reset when the pair is apart.
-    touch_k, touch_inv: scratch arrays of at least n_pairs entries; they list the touching
-    pairs afterwards.  implicit_dashpot: the normal force applied is the spring kn delta alone
-    (engine.dashpot_implicit applies the dashpot; the Coulomb cap still sees kn delta - cn vn).
-    Returns (largest overlap, touching pairs); a contact deeper than overlap_limit_fraction of
-    the smaller radius sets fail = (FAIL_OVERLAP, i, j).
-    """
-    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv)
-    overlap_max = 0.0
-    worst = 0.0
-    worst_k = -1
-    for q in range(n_touch):
-        k = touch_k[q]
-        inv = touch_inv[q]
+    A pass of its own, called by the step only when the law has a rolling term: the same
+    term as a branch inside pair_forces' loop costs that pass 6-15 % even when it is never
+    taken (measured), so the law without it does not pay for it."""
+    for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
         dx = P[i, X] - P[j, X]
         dz = P[i, Z] - P[j, Z]
         ri = P[i, R]
         rj = P[j, R]
-        ex = dx * inv
-        ez = dz * inv
-        delta = ri + rj - (dx * dx + dz * dz) * inv
+        rsum = ri + rj
+        rsq = dx * dx + dz * dz
+        if not rsq < rsum * rsum:
+            continue
+        ex, ez, delta, _, _ = contact_geometry(dx, dz, 1.0 / math.sqrt(rsq), ri, rj)
+        vn = (P[i, VX] - P[j, VX]) * ex + (P[i, VZ] - P[j, VZ]) * ez
+        fn = normal_hooke_N(delta, vn, law)
+        m = rolling_epsd2_Nm(pair_h[k, H_ROLL], P[i, W] - P[j, W], fn, ri * rj / (ri + rj),
+                             law, dt_s)
+        if update_history:
+            pair_h[k, H_ROLL] = m
+        F[i, TY] -= m
+        F[j, TY] += m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
+                overlap_limit_fraction, fail, touch_k, touch_inv):
+    """Add the forces and torques of every touching pair of the list; update its history.
+
+    law: the packed pair law (LAW_* columns).  pair_h[k] is the history of pair k (H_*
+    columns): the tangential displacement vector (x, z), kept in the tangent plane (LIGGGHTS
+    projects it on the current tangent every step), and the rolling torque (written by
+    pair_rolling_torques); all reset here when the pair is apart.  update_history False evaluates without changing it (LIGGGHTS' setup pass).
+    touch_k, touch_inv: scratch arrays of at least n_pairs entries; afterwards they list the
+    touching pairs (implicit_damping_sweeps reads them).  Returns (largest overlap, touching
+    pairs); a contact deeper than overlap_limit_fraction of the smaller radius sets
+    fail = (FAIL_OVERLAP, i, j).
+    """
+    roll = rolling_on(law)
+    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
+    dt_history = dt_s if update_history else 0.0
+    overlap_max = 0.0
+    worst = 0.0
+    worst_k = -1
+    for q in range(n_touch):
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        ri = P[i, R]
+        rj = P[j, R]
+        ex, ez, delta, ci, cj = contact_geometry(P[i, X] - P[j, X], P[i, Z] - P[j, Z],
+                                                 touch_inv[q], ri, rj)
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
         excess = delta - overlap_limit_fraction * min(ri, rj)
         if not excess <= worst:             # deeper, or NaN (coincident centres)
             worst = excess if excess > worst else math.inf
             worst_k = k
-        ci = ri - 0.5 * delta
-        cj = rj - 0.5 * delta
         vrx = P[i, VX] - P[j, VX]
         vrz = P[i, VZ] - P[j, VZ]
         vn = vrx * ex + vrz * ez
         # tangent t = (-ez, ex)
         u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
-        shear = ex * pair_h[k, 1] - ez * pair_h[k, 0]
-        fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                           ct_kg_s, friction, clip_attractive, dt_history_s)
-        pair_h[k, 0] = -s * ez
-        pair_h[k, 1] = s * ex
-        if implicit_dashpot:
-            # the spring alone (the dashpot is engine.dashpot_implicit's).  "+ 0.0" keeps this
-            # product apart from the law's kn delta, whose FMA contraction would otherwise
-            # change and the explicit scheme would no longer be bit-identical
-            fn = kn_N_m * (delta + 0.0)
+        shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        pair_h[k, H_SX] = -s * ez
+        pair_h[k, H_SZ] = s * ex
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
         F[i, FX] += fxi
@@ -195,8 +421,8 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
         wall_geom[m, 1] = dz
         wall_geom[m, 2] = rsq
         m += 1 if t else 0
-        wall_h[i, k, 0] = wall_h[i, k, 0] if t else 0.0
-        wall_h[i, k, 1] = wall_h[i, k, 1] if t else 0.0
+        for c in range(H_SIZE):
+            wall_h[i, k, c] = wall_h[i, k, c] if t else 0.0
         wall_f[i, k, 0] = wall_f[i, k, 0] if t else 0.0
         wall_f[i, k, 1] = wall_f[i, k, 1] if t else 0.0
         wall_f[i, k, 2] = wall_f[i, k, 2] if t else 0.0
@@ -206,21 +432,22 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive, dt_history_s,
-                overlap_limit_fraction, fail, wall_touch, wall_geom, implicit_dashpot):
+def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
+                overlap_limit_fraction, fail, wall_touch, wall_geom):
     """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
     vertical speed, active flag) on the particle-wall candidates cand[m] = (i, k) listed at
-    the last neighbour-list build.
+    the last neighbour-list build; law: the packed wall law.
 
-    wall_h[i, k] is the tangential displacement of particle i on wall k, wall_f[i, k] the
-    (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the gate
-    after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of at
-    least n_cand rows (they list the touching contacts afterwards).  implicit_dashpot as
-    pair_forces.  Returns (largest overlap, power of the moving walls on the particles [W],
-    touching contacts).
+    wall_h[i, k] is the history of particle i on wall k (H_* columns, as pair_h), wall_f[i, k]
+    the (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the
+    gate after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of
+    at least n_cand rows (afterwards they list the touching contacts).  Returns (largest
+    overlap, power of the moving walls on the particles [W], touching contacts).
     """
     n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
+    dt_history = dt_s if update_history else 0.0
+    law = law_values(law)
+    roll = rolling_on(law)
     overlap_max = 0.0
     power = 0.0
     for q in range(n_touch):
@@ -228,38 +455,34 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
         i = cand[c, 0]
         k = cand[c, 1]
         inv = wall_geom[q, 2]
-        dx = wall_geom[q, 0]
-        dz = wall_geom[q, 1]
         ri = P[i, R]
-        ex = dx * inv
-        ez = dz * inv
-        delta = ri - (dx * dx + dz * dz) * inv
+        ex, ez, delta, ci, _ = contact_geometry(wall_geom[q, 0], wall_geom[q, 1], inv, ri, 0.0)
         overlap_max = max(overlap_max, delta)
         if not delta <= overlap_limit_fraction * ri:        # deeper, or NaN
             fail[0] = FAIL_OVERLAP
             fail[1] = i
             fail[2] = -1 - k
-        ci = ri - 0.5 * delta
         vw = walls_now[k, VZ_WALL]
         vrx = P[i, VX]
         vrz = P[i, VZ] - vw
         vn = vrx * ex + vrz * ez
         u = ex * vrz - ez * vrx + ci * P[i, W]
-        shear = ex * wall_h[i, k, 1] - ez * wall_h[i, k, 0]
-        fn, ft, s = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                           ct_kg_s, friction, clip_attractive, dt_history_s)
-        wall_h[i, k, 0] = -s * ez
-        wall_h[i, k, 1] = s * ex
-        if implicit_dashpot:
-            # the spring alone (the dashpot is engine.dashpot_implicit's).  "+ 0.0" keeps this
-            # product apart from the law's kn delta, whose FMA contraction would otherwise
-            # change and the explicit scheme would no longer be bit-identical
-            fn = kn_N_m * (delta + 0.0)
+        shear = ex * wall_h[i, k, H_SZ] - ez * wall_h[i, k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        wall_h[i, k, H_SX] = -s * ez
+        wall_h[i, k, H_SZ] = s * ex
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
         F[i, FX] += fxi
         F[i, FZ] += fzi
         F[i, TY] += ci * ft
+        if roll:
+            # LIGGGHTS' wall rotation rate: c w / distance (surface_model_default); r_eff = r
+            m = rolling_epsd2_Nm(wall_h[i, k, H_ROLL], ci * P[i, W] * inv, fn, ri, law, dt_s)
+            if update_history:
+                wall_h[i, k, H_ROLL] = m
+            F[i, TY] -= m
         wall_f[i, k, 0] = fn
         wall_f[i, k, 1] = fxi
         wall_f[i, k, 2] = fzi
@@ -391,7 +614,7 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
             new_j[n_new] = found[a]
             n_new += 1
 
-    new_h = np.zeros((capacity, 2), np.float64)
+    new_h = np.zeros((capacity, H_SIZE), np.float64)
     # merge of two lists sorted by (i, j): carry the history of surviving pairs
     p = 0
     for k in range(n_new):
@@ -401,8 +624,8 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
                              (np.int64(old_i[p]) == ki and np.int64(old_j[p]) < kj)):
             p += 1
         if p < n_old and np.int64(old_i[p]) == ki and np.int64(old_j[p]) == kj:
-            new_h[k, 0] = old_h[p, 0]
-            new_h[k, 1] = old_h[p, 1]
+            for c in range(H_SIZE):
+                new_h[k, c] = old_h[p, c]
     return new_i, new_j, new_h, n_new
 
 
@@ -426,8 +649,8 @@ def build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f):
             if near:
                 mask |= 1 << k
             else:
-                wall_h[i, k, 0] = 0.0
-                wall_h[i, k, 1] = 0.0
+                for c in range(H_SIZE):
+                    wall_h[i, k, c] = 0.0
                 wall_f[i, k, 0] = 0.0
                 wall_f[i, k, 1] = 0.0
                 wall_f[i, k, 2] = 0.0
@@ -478,9 +701,7 @@ def drift(n, dt_s, P, F, REF):
 def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
             pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
             wall_mask, cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
-            kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
-            clip_attractive, overlap_limit_fraction, implicit_dashpot, dashpot_sweeps, fail,
-            stats):
+            law_pp, law_pw, overlap_limit_fraction, dashpot_sweeps, fail, stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
 
         v += dt/2 a;  w += dt/2 tau/I;  x += dt v          (a = F/m + g, forces of the last step)
@@ -491,11 +712,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     Between two steps of one call the closing half kick and the next opening half kick are
     done as one kick of dt (the same scheme; one pass over the particles per step instead of
     three); the call ends with the closing half kick, so P holds full-step velocities.
-    implicit_dashpot: the forces hold no normal dashpot; after each kick dashpot_sweeps sweeps
-    of engine.dashpot_implicit damp the touching contacts of the last force evaluation over
-    the kick's interval, then the drift.  The call's opening and closing half kicks are damped
-    over dt/2 each (reported velocities are damped; a step across a call boundary is damped by
-    two half-step solves instead of one whole).
+    law_pp, law_pw: the packed pair and wall laws (LAW_* columns).  With the implicit dashpot
+    (LAW_IMPLICIT; the pair law's flag decides) the forces hold no normal dashpot: after each
+    kick dashpot_sweeps sweeps of implicit_damping_sweeps damp the touching contacts of the
+    last force evaluation over the kick's interval, then the drift.  The call's opening and
+    closing half kicks are damped over dt/2 each (reported velocities are damped; a step across
+    a call boundary is damped by two half-step solves instead of one whole).
     REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
@@ -507,21 +729,26 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     n_walls = walls0.shape[0]
     half = 0.5 * dt_s
     half_skin = 0.5 * skin_m
+    roll_pp = rolling_on(law_pp)
+    implicit = law_pp[LAW_IMPLICIT] != 0.0
+    force_pp = force_pass_law(law_pp)
+    force_pw = force_pass_law(law_pw)
     done = 0
     kick = half
     n_touch = 0
     n_wtouch = 0
-    lam_p = np.empty(touch_k.shape[0] if implicit_dashpot else 0, np.float64)
-    lam_w = np.empty(wall_touch.shape[0] if implicit_dashpot else 0, np.float64)
-    if implicit_dashpot:
+    lam_p = np.empty(touch_k.shape[0] if implicit else 0, np.float64)
+    lam_w = np.empty(wall_touch.shape[0] if implicit else 0, np.float64)
+    if implicit:
         # the touching contacts of the state the call starts from (the last force evaluation)
-        n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv)
+        n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
+                                 roll_pp)
         n_wtouch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
                                   wall_geom)
     for s in range(n_steps):
         # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0
-        if implicit_dashpot:
+        if implicit:
             for i in range(n):
                 P[i, VX] += kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
                 P[i, VZ] += kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
@@ -531,10 +758,10 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             if lam_w.shape[0] < wall_touch.shape[0]:
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
             # the damping of the velocity's own (half or whole) kick interval
-            stats[1] += damp_contacts(dashpot_sweeps, n_wtouch, wall_touch, wall_geom, cand,
-                                      walls_now, n_touch, touch_k, touch_inv, pair_i, pair_j, P,
-                                      kn_pp, cn_pp, kn_pw, cn_pw, kick, clip_attractive,
-                                      lam_w, lam_p)
+            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wtouch, wall_touch, wall_geom,
+                                                cand, walls_now, n_touch, touch_k, touch_inv,
+                                                pair_i, pair_j, P, law_pp, law_pw, kick,
+                                                lam_w, lam_p)
             d2max = drift(n, dt_s, P, F, REF)
         else:
             for i in range(n):
@@ -571,13 +798,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             lift_ref = lift
             stats[2] += 1.0
         ov_w, power, n_wtouch = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                            kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive,
-                                            dt_s, overlap_limit_fraction, fail, wall_touch,
-                                            wall_geom, implicit_dashpot)
-        ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                                    kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, dt_s,
-                                    overlap_limit_fraction, fail, touch_k, touch_inv,
-                                    implicit_dashpot)
+                                            force_pw, dt_s, True, overlap_limit_fraction, fail,
+                                            wall_touch, wall_geom)
+        ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, True,
+                                    overlap_limit_fraction, fail, touch_k, touch_inv)
+        if roll_pp:
+            pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, True)
         stats[0] = max(stats[0], ov_w, ov_p)
         stats[1] += power * dt_s
         done += 1
@@ -590,16 +816,16 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
             P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
             P[i, W] += half * F[i, TY] * P[i, INV_I]
-        if implicit_dashpot:
+        if implicit:
             # and the damping of that half step: the reported velocities are damped ones
             if lam_p.shape[0] < touch_k.shape[0]:
                 lam_p = np.empty(touch_k.shape[0], np.float64)
             if lam_w.shape[0] < wall_touch.shape[0]:
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
-            stats[1] += damp_contacts(dashpot_sweeps, n_wtouch, wall_touch, wall_geom, cand,
-                                      walls_now, n_touch, touch_k, touch_inv, pair_i, pair_j, P,
-                                      kn_pp, cn_pp, kn_pw, cn_pw, half, clip_attractive,
-                                      lam_w, lam_p)
+            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wtouch, wall_touch, wall_geom,
+                                                cand, walls_now, n_touch, touch_k, touch_inv,
+                                                pair_i, pair_j, P, law_pp, law_pw, half,
+                                                lam_w, lam_p)
     return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
             wall_geom,
             lift_ref)
@@ -607,58 +833,62 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand,
-                 wall_touch, wall_geom, wall_h, wall_f,
-                 walls_now, kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, kn_pw, kt_pw, cn_pw, ct_pw, mu_pw,
-                 clip_attractive, overlap_limit_fraction, implicit_dashpot, fail):
+                 wall_touch, wall_geom, wall_h, wall_f, walls_now, law_pp, law_pw, dt_s,
+                 overlap_limit_fraction, fail):
     """Forces of the initial state without touching the history (LIGGGHTS' setup pass)."""
     for i in range(P.shape[0]):
         F[i, FX] = 0.0
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
+    force_pp = force_pass_law(law_pp)
     ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                             kn_pw, kt_pw, cn_pw, ct_pw, mu_pw, clip_attractive, 0.0,
-                             overlap_limit_fraction, fail, wall_touch, wall_geom,
-                             implicit_dashpot)
-    ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F,
-                          kn_pp, kt_pp, cn_pp, ct_pp, mu_pp, clip_attractive, 0.0,
-                          overlap_limit_fraction, fail, touch_k, touch_inv, implicit_dashpot)
+                             force_pass_law(law_pw), dt_s, False, overlap_limit_fraction, fail,
+                             wall_touch, wall_geom)
+    ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, False,
+                          overlap_limit_fraction, fail, touch_k, touch_inv)
+    if rolling_on(law_pp):
+        pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, False)
     return max(ov_w, ov_p)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P,
-                       kn_N_m, kt_N_m, cn_kg_s, ct_kg_s, friction, clip_attractive):
-    """Touching pairs of the current state: (k, contact x, contact z, Fn, |Ft|) per row,
-    evaluated with the stored history and the current velocities, history left unchanged."""
-    out = np.empty((n_pairs, 5), np.float64)
+def pair_contact_table(n_pairs, pair_i, pair_j, pair_h, P, law, dt_s):
+    """Touching pairs of the current state: (k, contact x, contact z, Fn, |Ft|, rolling torque
+    on i) per row, evaluated as the force pass does (same geometry and law) with the stored
+    history and the current velocities, history left unchanged."""
+    out = np.empty((n_pairs, 6), np.float64)
+    law = law_values(law)
+    roll = rolling_on(law)
     m = 0
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
         dx = P[i, X] - P[j, X]
         dz = P[i, Z] - P[j, Z]
-        rsum = P[i, R] + P[j, R]
+        ri = P[i, R]
+        rj = P[j, R]
+        rsum = ri + rj
         rsq = dx * dx + dz * dz
         if rsq >= rsum * rsum:
             continue
-        dist = math.sqrt(rsq)
-        ex = dx / dist
-        ez = dz / dist
-        delta = rsum - dist
-        ci = P[i, R] - 0.5 * delta
-        cj = P[j, R] - 0.5 * delta
+        ex, ez, delta, ci, cj = contact_geometry(dx, dz, 1.0 / math.sqrt(rsq), ri, rj)
         vrx = P[i, VX] - P[j, VX]
         vrz = P[i, VZ] - P[j, VZ]
         vn = vrx * ex + vrz * ez
         u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
-        shear = ex * pair_h[k, 1] - ez * pair_h[k, 0]
-        fn, ft, _ = spring_dashpot_coulomb(delta, vn, u, shear, kn_N_m, kt_N_m, cn_kg_s,
-                                           ct_kg_s, friction, clip_attractive, 0.0)
+        shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, _ = tangential_history_N(shear, u, fn, law, 0.0)
+        mr = 0.0
+        if roll:
+            mr = -rolling_epsd2_Nm(pair_h[k, H_ROLL], P[i, W] - P[j, W], fn,
+                                   ri * rj / (ri + rj), law, dt_s)
         out[m, 0] = k
         out[m, 1] = P[i, X] - ci * ex
         out[m, 2] = P[i, Z] - ci * ez
         out[m, 3] = fn
         out[m, 4] = abs(ft)
+        out[m, 5] = mr
         m += 1
     return out[:m]
 

@@ -18,6 +18,12 @@ CONTACT = {
         "cn_kg_s": NONNEGATIVE,      # normal dashpot (force = cn * normal relative speed)
         "ct_kg_s": NONNEGATIVE,      # tangential dashpot (while sticking)
         "friction": NONNEGATIVE,     # Coulomb coefficient mu
+        "rolling_friction": {        # optional; engine.kernels.rolling_epsd2_Nm
+            "type": "number", "minimum": 0, "default": 0.0,
+            "description": "rolling friction mu_r (dimensionless): an elastic-plastic rolling "
+                           "spring (LIGGGHTS rolling_friction epsd2) of stiffness kt r_eff^2 "
+                           "whose torque is capped at mu_r r_eff |Fn|; 0 = no rolling "
+                           "resistance (the paper's law)"},
     },
 }
 
@@ -139,10 +145,11 @@ SCENE_SCHEMA = {
                                          "maximum": 1},
                 # normal dashpot: explicit (the force with the half-step velocity, LIGGGHTS'
                 # scheme, bound ~2 m_eff / cn for strong dashpots) or implicit (our engine only:
-                # backward-Euler damping impulses, engine.dashpot_implicit; bound set by the
-                # springs)
+                # backward-Euler damping impulses, engine.kernels implicit_damping_*; bound set
+                # by the springs)
                 "dashpot": {"enum": ["explicit", "implicit"]},
-                # Gauss-Seidel sweeps of the implicit dashpot per step (engine default if absent)
+                # symmetric Gauss-Seidel sweeps of the implicit dashpot per step (engine
+                # default if absent)
                 "dashpot_sweeps": {"type": "integer", "minimum": 1},
             },
         },

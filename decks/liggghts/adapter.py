@@ -42,7 +42,7 @@ def check(scene):
     validate(scene)
     if scene["numerics"].get("dashpot", "explicit") != "explicit":
         raise SceneError("scene field numerics.dashpot: LIGGGHTS integrates the dashpot "
-                         "explicitly only; 'implicit' is our engine's (engine.dashpot_implicit)")
+                         "explicitly only; 'implicit' is our engine's (engine/README.md)")
     if scene["particles"]["inertia"] != "sphere":
         raise SceneError(
             "scene field particles.inertia: LIGGGHTS can only give sphere inertia here "

@@ -131,7 +131,7 @@ def check(scene):
     """SceneError for a scene this adapter cannot run exactly in YADE."""
     if scene.get("numerics", {}).get("dashpot", "explicit") != "explicit":
         raise SceneError("scene field numerics.dashpot: YADE integrates the dashpot "
-                         "explicitly only; 'implicit' is our engine's (engine.dashpot_implicit)")
+                         "explicitly only; 'implicit' is our engine's (engine/README.md)")
     if not scene["contact"]["clip_attractive_normal"]:
         raise SceneError("scene field contact.clip_attractive_normal is false, but YADE's "
                          "Law2_ScGeom_ViscElPhys_Basic always clips the normal force at zero")

@@ -47,7 +47,7 @@ settings:
   # the end criterion and dt, the knobs that left the pile alone one at a time
   joint_end1e-8_dt0.6: {group: joint, knobs: {ke_threshold_J: 1.0e-8, dt_fraction: 0.6},
                         liggghts: true, liggghts_seeds: [11, 12, 13]}
-  # the implicit normal dashpot (numerics.dashpot: implicit, engine.dashpot_implicit; ours
+  # the implicit normal dashpot (numerics.dashpot: implicit, engine/README.md; ours
   # only).  dt_fraction is of its own bound, set by the springs: the pair tangential spring's
   # 2/w = 5.28e-5 s here (the explicit scheme's was the wall dashpot's 1.44e-6 s).  0.02 is
   # about the smoke preset's dt (the scheme change alone); 0.55 is below the smoke pile's own
