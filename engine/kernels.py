@@ -48,8 +48,8 @@ FAIL_OVERLAP = 1
 
 # columns of a packed contact law (one float64 array per contact kind: pair, wall)
 LAW_KN, LAW_KT, LAW_CN, LAW_CT, LAW_MU, LAW_MU_R, LAW_CLIP = 0, 1, 2, 3, 4, 5, 6
-# 1: the normal dashpot is implicit (numerics.dashpot): the force pass then gets the law with
-# LAW_CN = 0 (force_pass_law) and implicit_damping_sweeps applies the dashpot; 0: explicit
+# 1: the normal dashpot is implicit (numerics.dashpot): the step then calls the force passes
+# *_implicit_dashpot and implicit_damping_sweeps applies the dashpot; 0: explicit
 LAW_IMPLICIT = 7
 LAW_SIZE = 8                 # engine.kernels.law_values unpacks exactly this many
 # columns of a contact's history (pairs: pair_h[k]; walls: wall_h[i, k]): tangential
@@ -145,8 +145,8 @@ def rolling_on(law):
 
 
 # -- the normal dashpot, implicit (numerics.dashpot: implicit; engine/README.md derives it) -----
-# The force pass then gets the law without its dashpot (force_pass_law: the spring alone in
-# the normal force, the Coulomb and rolling caps on it); after each kick the step
+# The force pass then applies the spring alone in the normal force (pair_forces_implicit_dashpot,
+# wall_forces_implicit_dashpot: the caps still see the law's kn delta - cn vn); after each kick the step
 # damps the touching contacts of the last force evaluation (positions unchanged since) by
 # pairwise impulses along their normals: contact by contact, with the velocities as the sweep
 # left them, the backward-Euler (Gauss-Seidel) update of that contact, removing the fraction
@@ -154,18 +154,6 @@ def rolling_on(law):
 # 1/m_eff = 1/m_i + 1/m_j, wall 1/m_i).  Momentum conserved to round-off, no torque, a
 # touching pair in free fall untouched, kinetic energy never raised, stable for any cn.
 # Clipped law: the step's total normal impulse may not pull (lam >= -kn delta dt).
-
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
-def force_pass_law(law):
-    """The packed law the force pass uses: the law itself (explicit dashpot), or with the
-    implicit dashpot the same law with LAW_CN = 0 (the sweeps apply the dashpot).  The force
-    kernels themselves are the explicit ones, unchanged: the explicit scheme stays
-    bit-identical."""
-    out = law.copy()
-    if law[LAW_IMPLICIT] != 0.0:
-        out[LAW_CN] = 0.0
-    return out
-
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, law, dt_s, lam,
@@ -388,6 +376,61 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
+                overlap_limit_fraction, fail, touch_k, touch_inv):
+    """pair_forces for the implicit dashpot: the normal force applied is the spring alone
+    (implicit_damping_sweeps applies the dashpot), while the Coulomb cap sees the law's
+    normal force kn delta - cn vn with the (already damped) velocity the forces see, i.e. the
+    dashpot force the contact just had, as in the explicit scheme.  A copy of pair_forces'
+    loop, not a branch in it: any change inside that loop changed the compiler's FMA
+    contraction and the explicit scheme's bits (measured); the sub-models are shared."""
+    roll = rolling_on(law)
+    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
+    dt_history = dt_s if update_history else 0.0
+    overlap_max = 0.0
+    worst = 0.0
+    worst_k = -1
+    for q in range(n_touch):
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        ri = P[i, R]
+        rj = P[j, R]
+        ex, ez, delta, ci, cj = contact_geometry(P[i, X] - P[j, X], P[i, Z] - P[j, Z],
+                                                 touch_inv[q], ri, rj)
+        overlap_max = max(overlap_max, delta)
+        # too deep: beyond the limit fraction of the smaller radius (no division needed)
+        excess = delta - overlap_limit_fraction * min(ri, rj)
+        if not excess <= worst:             # deeper, or NaN (coincident centres)
+            worst = excess if excess > worst else math.inf
+            worst_k = k
+        vrx = P[i, VX] - P[j, VX]
+        vrz = P[i, VZ] - P[j, VZ]
+        vn = vrx * ex + vrz * ez
+        # tangent t = (-ez, ex)
+        u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
+        shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        pair_h[k, H_SX] = -s * ez
+        pair_h[k, H_SZ] = s * ex
+        fn = law[LAW_KN] * delta               # the spring alone is applied
+        fxi = fn * ex - ft * ez
+        fzi = fn * ez + ft * ex
+        F[i, FX] += fxi
+        F[i, FZ] += fzi
+        F[i, TY] += ci * ft
+        F[j, FX] -= fxi
+        F[j, FZ] -= fzi
+        F[j, TY] += cj * ft
+    if worst_k >= 0:
+        fail[0] = FAIL_OVERLAP
+        fail[1] = pair_i[worst_k]
+        fail[2] = pair_j[worst_k]
+    return overlap_max, n_touch
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def closest_point_on_segment(px, pz, ax, az, bx, bz, inv_len_sq):
     """Closest point to p on the segment a-b (endpoints included)."""
     abx = bx - ax
@@ -484,6 +527,59 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update
                 wall_h[i, k, H_ROLL] = m
             F[i, TY] -= m
         wall_f[i, k, 0] = fn
+        wall_f[i, k, 1] = fxi
+        wall_f[i, k, 2] = fzi
+        power += fzi * vw
+    return overlap_max, power, n_touch
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
+                overlap_limit_fraction, fail, wall_touch, wall_geom):
+    """wall_forces for the implicit dashpot: the spring alone applied, the Coulomb and
+    rolling caps on the law's normal force (as pair_forces_implicit_dashpot); wall_f holds the
+    applied (spring) normal force."""
+    n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
+    dt_history = dt_s if update_history else 0.0
+    law = law_values(law)
+    roll = rolling_on(law)
+    overlap_max = 0.0
+    power = 0.0
+    for q in range(n_touch):
+        c = wall_touch[q]
+        i = cand[c, 0]
+        k = cand[c, 1]
+        inv = wall_geom[q, 2]
+        ri = P[i, R]
+        ex, ez, delta, ci, _ = contact_geometry(wall_geom[q, 0], wall_geom[q, 1], inv, ri, 0.0)
+        overlap_max = max(overlap_max, delta)
+        if not delta <= overlap_limit_fraction * ri:        # deeper, or NaN
+            fail[0] = FAIL_OVERLAP
+            fail[1] = i
+            fail[2] = -1 - k
+        vw = walls_now[k, VZ_WALL]
+        vrx = P[i, VX]
+        vrz = P[i, VZ] - vw
+        vn = vrx * ex + vrz * ez
+        u = ex * vrz - ez * vrx + ci * P[i, W]
+        shear = ex * wall_h[i, k, H_SZ] - ez * wall_h[i, k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        wall_h[i, k, H_SX] = -s * ez
+        wall_h[i, k, H_SZ] = s * ex
+        fs = law[LAW_KN] * delta                # the spring alone is applied
+        fxi = fs * ex - ft * ez
+        fzi = fs * ez + ft * ex
+        F[i, FX] += fxi
+        F[i, FZ] += fzi
+        F[i, TY] += ci * ft
+        if roll:
+            # LIGGGHTS' wall rotation rate: c w / distance (surface_model_default); r_eff = r
+            m = rolling_epsd2_Nm(wall_h[i, k, H_ROLL], ci * P[i, W] * inv, fn, ri, law, dt_s)
+            if update_history:
+                wall_h[i, k, H_ROLL] = m
+            F[i, TY] -= m
+        wall_f[i, k, 0] = fs
         wall_f[i, k, 1] = fxi
         wall_f[i, k, 2] = fzi
         power += fzi * vw
@@ -731,8 +827,6 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     half_skin = 0.5 * skin_m
     roll_pp = rolling_on(law_pp)
     implicit = law_pp[LAW_IMPLICIT] != 0.0
-    force_pp = force_pass_law(law_pp)
-    force_pw = force_pass_law(law_pw)
     done = 0
     kick = half
     n_touch = 0
@@ -797,13 +891,21 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
-        ov_w, power, n_wtouch = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                            force_pw, dt_s, True, overlap_limit_fraction, fail,
-                                            wall_touch, wall_geom)
-        ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, True,
-                                    overlap_limit_fraction, fail, touch_k, touch_inv)
+        if implicit:
+            ov_w, power, n_wtouch = wall_forces_implicit_dashpot(
+                n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, True,
+                overlap_limit_fraction, fail, wall_touch, wall_geom)
+            ov_p, n_touch = pair_forces_implicit_dashpot(
+                n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
+                overlap_limit_fraction, fail, touch_k, touch_inv)
+        else:
+            ov_w, power, n_wtouch = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                                law_pw, dt_s, True, overlap_limit_fraction, fail,
+                                                wall_touch, wall_geom)
+            ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s,
+                                        True, overlap_limit_fraction, fail, touch_k, touch_inv)
         if roll_pp:
-            pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, True)
+            pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True)
         stats[0] = max(stats[0], ov_w, ov_p)
         stats[1] += power * dt_s
         done += 1
@@ -840,14 +942,20 @@ def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand
         F[i, FX] = 0.0
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
-    force_pp = force_pass_law(law_pp)
-    ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                             force_pass_law(law_pw), dt_s, False, overlap_limit_fraction, fail,
-                             wall_touch, wall_geom)
-    ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, False,
-                          overlap_limit_fraction, fail, touch_k, touch_inv)
+    if law_pp[LAW_IMPLICIT] != 0.0:
+        ov_w, _, _ = wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                                  law_pw, dt_s, False, overlap_limit_fraction,
+                                                  fail, wall_touch, wall_geom)
+        ov_p, _ = pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp,
+                                               dt_s, False, overlap_limit_fraction, fail,
+                                               touch_k, touch_inv)
+    else:
+        ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s,
+                                 False, overlap_limit_fraction, fail, wall_touch, wall_geom)
+        ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False,
+                              overlap_limit_fraction, fail, touch_k, touch_inv)
     if rolling_on(law_pp):
-        pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, force_pp, dt_s, False)
+        pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False)
     return max(ov_w, ov_p)
 
 

@@ -164,7 +164,7 @@ def block_in_box(rows=5, cols=8):
     return particles(x, z), walls
 
 
-@pytest.mark.parametrize("friction, tolerance", [(0.0, 0.015), (1.0, 0.15)])
+@pytest.mark.parametrize("friction, tolerance", [(0.0, 0.015), (1.0, 0.1)])
 def test_settled_block_creeps_like_the_explicit_reference(friction, tolerance):
     """A hexagonal block let go in a box, unclipped: the overdamped contacts relax at the slow
     rates k / cn (0.7 ms pairs, 3.4 ms base); from 2 ms on, the top particle's sag at 2e-5 s
@@ -172,9 +172,9 @@ def test_settled_block_creeps_like_the_explicit_reference(friction, tolerance):
     1.5 % of the final sag (measured 1.1 % at 2 ms, 3e-5 at 20 ms; the first ms, where the
     fast mode is unresolved, differs by 4.8 %).  With the paper's friction the static state
     depends on the path: the tangential springs keep a different history of the first
-    transient (and the Coulomb cap sees the spring force alone), and the block settles lower:
-    1.3 / 3 / 6 / 11 % at 1e-6 / 5e-6 / 1e-5 / 2e-5 s (measured; explicit at 1/4 and 1/2 of its
-    bound differ by 0.4 %)."""
+    transient, and the block settles lower: -0.1 / 0.6 / 4.2 / 6.1 % at 1e-6 / 5e-6 / 1e-5 /
+    2e-5 s (8.5 % at 3 ms at 2e-5 s; measured; explicit at 1/4 and 1/2 of its bound differ by
+    0.4 %)."""
     p, walls = block_in_box()
     contact = {k: dict(v, friction=friction) for k, v in PAPER.items()}
     t_end = 0.02
