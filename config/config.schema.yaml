@@ -4,7 +4,8 @@ type: object
 additionalProperties: false
 required: [engine, seeds, bin_width_m, variants, figures]
 properties:
-  engine: {enum: [ours, liggghts, yade]}
+  # engine names: rundir/engines.py (checked in workflow/rules/common.smk)
+  engine: {type: string}
   seeds:
     type: array
     minItems: 1
@@ -27,7 +28,7 @@ properties:
       type: object
       required: [kind]
       properties:
-        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains, engines]}
+        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains]}
         groups: {type: array, items: {type: string}}
         labels: {type: array, items: {type: string}}
         series: {type: object}
@@ -37,4 +38,4 @@ properties:
   liggghts_mpi_ranks: {type: integer, minimum: 1}
   # dotted scene overrides applied to every variant, after its own set
   set_all: {type: object}
-  compare_engines: {type: array, items: {enum: [ours, liggghts, yade]}}
+  compare_engines: {type: array, items: {type: string}}

@@ -14,7 +14,7 @@ bin_width_m: 5.0e-3
 # the paper's dt.  What this choice costs in accuracy is measured by the speed_error target.
 # Variants: a scene preset plus dotted overrides (see `python -m scene.load --help`).
 # Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
-# (NOTES.md); the measured heights are in results/tables.
+# (docs/paper.md); the measured heights are in results/tables.
 variants:
   # every variant ends by the presets' rule (scene/protocol.py: the heap -- the contact cluster
   # under the outlet -- at rest at 3 checks in a row; debris rolling on the base counts only
@@ -32,7 +32,7 @@ variants:
   multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
   # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
   multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, numerics.dt_s: 0.9e-6}}
-  # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
+  # damping sensitivity (docs/paper.md: the printed damping is strongly overdamped)
   multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
                         contact.particle_wall.cn_kg_s: 0.0313272,

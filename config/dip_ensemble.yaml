@@ -1,5 +1,5 @@
 # The dip under the apex with enough piles to see it, or not (Luding: single runs fluctuate
-# more than the signal; NOTES.md): the two paper piles of Fig. 5 and the rain control with 20
+# more than the signal; docs/paper.md): the two paper piles of Fig. 5 and the rain control with 20
 # seeds each instead of 5.  Laid over the main study, not instead of it (Snakemake merges config files key by key):
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/config.yaml config/dip_ensemble.yaml \

@@ -24,20 +24,19 @@ contacts report the force of the last step (positions at the end, half-step velo
 import math
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION,
-                           DEFAULT_SKIN_DIAMETERS)
+from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,
+                           DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
 from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
 from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
                             gate_open_time_s, heap_at_rest, heap_cluster, in_funnel_mask,
-                            outlet_height_m, rest_checks)
+                            rest_checks)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -256,7 +255,7 @@ def run(scene, out_dir, quiet=False):
                 elif s.step >= n_max:
                     status = "did not settle"
             progress.show(s.t, s.kinetic_energy(), n_in_funnel(), wall)
-    except EngineFailure as exc:
+    except SimulationFailure as exc:
         progress.done()
         info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
         info.update(exc.run_info)

@@ -29,14 +29,15 @@ Velocities are full-step (velocity Verlet) values.  Particles keep their input o
 
 Refusals: a dt at or above the leapfrog stability bound of the lightest particle
 (scene.derived.leapfrog_dt_bound_s, every contact mode present) raises InputError naming the
-bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
+bound; a blow-up during the run raises engine.api.SimulationFailure with diagnostics.
 """
 import math
 import time
 
 import numpy as np
 
-from engine.system import ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION
+from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,  # noqa: F401
+                           DEFAULT_MAX_OVERLAP_FRACTION)
 from scene.derived import INERTIA_FACTOR, leapfrog_dt_bound_s
 
 PARTICLE_FIELDS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "radius_m", "mass_kg")

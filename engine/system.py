@@ -4,8 +4,9 @@ A `System` owns numpy arrays (positions, velocities, forces, lists, histories) a
 them with engine.kernels.advance, many steps per call.  Between calls (chunk boundaries) it can
 drop particles and re-sort the rest along a cell curve (cache locality); the neighbour list and
 its tangential history are remapped, not rebuilt, so a re-sort does not change the physics.
-Blow-ups (NaN, too deep an overlap, kinetic energy above the energy put in) raise
-rundir.contract.EngineFailure with {kind, step, t_s, particle_ids}.
+Blow-ups (NaN, too deep an overlap, kinetic energy above the energy put in) raise the engine's
+own SimulationFailure with {kind, step, t_s, particle_ids} (engine.adapter records it in the run
+directory as rundir.contract.EngineFailure; the engine does not import the run contract).
 """
 import math
 from dataclasses import dataclass
@@ -13,7 +14,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine import kernels as K
-from rundir.contract import EngineFailure
+
+
+class SimulationFailure(RuntimeError):
+    """A blow-up of the simulation: reason, diagnostics {kind, step, t_s, particle_ids, ...}
+    and what run.json should record of the run so far (run_info)."""
+
+    def __init__(self, reason, diagnostics=None, run_info=None):
+        super().__init__(reason)
+        self.reason = reason
+        self.diagnostics = diagnostics
+        self.run_info = run_info or {}
+
 
 # Contacts deeper than this fraction of the smaller radius stop the run (a blow-up).
 DEFAULT_MAX_OVERLAP_FRACTION = 0.3
@@ -203,7 +215,7 @@ class System:
 
     # -- time stepping --------------------------------------------------------------------------
     def advance(self, n_steps):
-        """Run n_steps steps in one kernel call; raise EngineFailure on a blow-up."""
+        """Run n_steps steps in one kernel call; raise SimulationFailure on a blow-up."""
         if n_steps <= 0:
             return
         (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k, self.touch_inv,
@@ -224,7 +236,7 @@ class System:
         ids = [int(self.pid[i]) for i in indices]
         diag = {"kind": kind, "step": int(self.step), "t_s": self.t, "particle_ids": ids}
         diag.update(extra)
-        raise EngineFailure(reason, diagnostics=diag,
+        raise SimulationFailure(reason, diagnostics=diag,
                             run_info={"steps": int(self.step), "simulated_time_s": self.t})
 
     def _check_fail(self):
@@ -266,7 +278,7 @@ class System:
         keep = np.ones(n, bool) if keep is None else np.asarray(keep, bool)
         kept = np.flatnonzero(keep)
         if len(kept) == 0:
-            raise EngineFailure("every particle was removed", diagnostics={
+            raise SimulationFailure("every particle was removed", diagnostics={
                 "kind": "empty", "step": int(self.step), "t_s": self.t, "particle_ids": []})
         gone = np.flatnonzero(~keep)
         if len(gone):

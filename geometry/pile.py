@@ -112,6 +112,23 @@ def funnel_capacity(scene):
     return len(funnel_lattice_sites(scene))
 
 
+def check_fits(scene):
+    """SceneError (one line, the field named) when the scene's particles do not fit the
+    geometry it builds: a funnel scene whose count exceeds the funnel's lattice sites.  Called
+    by the launcher before any work (geometry sits above scene/, so scene.load cannot)."""
+    from scene.load import SceneError
+    if scene["construction"]["method"] != "funnel":
+        return
+    cap = funnel_capacity(scene)
+    n = scene["particles"]["count"]
+    if cap < n:
+        _, d_max = diameter_range_m(scene)
+        raise SceneError(
+            f"scene field particles.count: the funnel holds at most {cap} particles of "
+            f"diameter {d_max:.3g} m (geometry.funnel_height_m = "
+            f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
+
+
 def initial_particles(scene, seed):
     """Initial particle table (numpy structured arrays as a dict): ids, positions, diameters.
 

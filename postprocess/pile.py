@@ -129,3 +129,45 @@ def surface_points(run, surface_bin_m=None, mask=None):
     df = pd.DataFrame({"bin": bin_index(x, ax, w), "x_m": x, "top_m": top})
     best = df.loc[df.groupby("bin")["top_m"].idxmax()].sort_values("x_m")
     return best[["x_m", "top_m"]].reset_index(drop=True)
+
+
+# Flank fits (the rules: postprocess.metrics' docstring).  They belong with the pile's
+# geometry: the profile aligns on their apex and the metrics report them.
+FLANK_FIT_FRACTION = (0.2, 0.8)
+MIN_FLANK_POINTS = 3
+
+
+def fit_line(x, z):
+    """(intercept, slope) of the least-squares line z = a + b x."""
+    b, a = np.polyfit(x, z, 1)
+    return float(a), float(b)
+
+
+def flank_fits(run, surface_bin_m=None, fit_fraction=FLANK_FIT_FRACTION, mask=None):
+    """Linear fits to the two flanks of the free surface (module docstring) and what follows."""
+    mask = pile_mask(run) if mask is None else mask
+    ax, height = apex(run, mask)
+    surf = surface_points(run, surface_bin_m, mask)
+    lo, hi = fit_fraction[0] * height, fit_fraction[1] * height
+    band = surf[(surf["top_m"] >= lo) & (surf["top_m"] <= hi)]
+    out = {"apex_x_m": ax, "height_m": height}
+    lines = {}
+    for side, sel, sign in (("left", band["x_m"] < ax, 1.0), ("right", band["x_m"] > ax, -1.0)):
+        pts = band[sel]
+        out[f"n_surface_points_{side}"] = len(pts)
+        if len(pts) < MIN_FLANK_POINTS:
+            out[f"angle_{side}_deg"] = np.nan
+            lines[side] = None
+            continue
+        a, b = fit_line(pts["x_m"].to_numpy(), pts["top_m"].to_numpy())
+        lines[side] = (a, b)
+        out[f"angle_{side}_deg"] = float(np.degrees(np.arctan(sign * b)))
+    out["angle_of_repose_deg"] = 0.5 * (out["angle_left_deg"] + out["angle_right_deg"])
+    if lines["left"] and lines["right"] and lines["left"][1] != lines["right"][1]:
+        (al, bl), (ar, br) = lines["left"], lines["right"]
+        out["apex_fit_x_m"] = (ar - al) / (bl - br)
+        out["base_width_fit_m"] = (-ar / br) - (-al / bl)
+    else:
+        out["apex_fit_x_m"] = np.nan
+        out["base_width_fit_m"] = np.nan
+    return out

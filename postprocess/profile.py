@@ -29,7 +29,7 @@ import sys
 import numpy as np
 import pandas as pd
 
-from postprocess.pile import apex_x_m, bin_index, default_bin_width_m
+from postprocess.pile import apex_x_m, bin_index, default_bin_width_m, flank_fits
 from rundir.contract import RunDirError, read_run
 
 ALIGNS = ("apex", "apex_fit", "base")
@@ -39,7 +39,6 @@ def reference_x_m(run, align):
     if align == "apex":
         return apex_x_m(run)
     if align == "apex_fit":
-        from postprocess.metrics import flank_fits
         x = flank_fits(run)["apex_fit_x_m"]
         if not np.isfinite(x):
             raise ValueError(f"run {run.get('dir')}: the flank fits do not give an apex "

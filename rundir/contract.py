@@ -153,7 +153,6 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
     extra_files: {file name in the run directory: existing source path}, copied verbatim (engine
     logs and the like); a name may not shadow a contract file.
     """
-    from scene.load import scene_hash
 
     _check_columns(particles, PARTICLE_COLUMNS, "particles table")
     _check_columns(base_contacts, BASE_CONTACT_COLUMNS, "base contacts table")

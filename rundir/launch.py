@@ -14,20 +14,16 @@ import importlib
 import sys
 from pathlib import Path
 
+from geometry.pile import check_fits
 from rundir.contract import EngineFailure, write_failed_run
+from rundir.engines import ENGINES
 from scene.load import SceneError, load_scene_with_cli_overrides
-
-ADAPTERS = {
-    "ours": "engine.adapter",
-    "liggghts": "decks.liggghts.adapter",
-    "yade": "decks.yade.adapter",
-}
 
 
 def adapter(engine):
-    if engine not in ADAPTERS:
-        raise SceneError(f"unknown engine '{engine}' (known: {', '.join(ADAPTERS)})")
-    return importlib.import_module(ADAPTERS[engine])
+    if engine not in ENGINES:
+        raise SceneError(f"unknown engine '{engine}' (known: {', '.join(ENGINES)})")
+    return importlib.import_module(ENGINES[engine].adapter)
 
 
 def launch(engine, scene, out_dir, quiet=False):
@@ -46,7 +42,7 @@ def launch(engine, scene, out_dir, quiet=False):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Run one pile scene on one engine.")
-    ap.add_argument("--engine", required=True, choices=sorted(ADAPTERS))
+    ap.add_argument("--engine", required=True, choices=sorted(ENGINES))
     ap.add_argument("--scene", required=True)
     ap.add_argument("--seed", type=int)
     ap.add_argument("--out", required=True)
@@ -56,6 +52,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
+        check_fits(scene)
         adapter(args.engine).check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)

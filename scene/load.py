@@ -87,14 +87,6 @@ def check_physics(scene):
         if "funnel_rise_speed_m_s" not in c:
             raise SceneError("scene field construction.funnel_rise_speed_m_s is missing "
                              "(needed by method funnel)")
-        from geometry.pile import funnel_capacity
-        cap = funnel_capacity(scene)
-        n = scene["particles"]["count"]
-        if cap < n:
-            raise SceneError(
-                f"scene field particles.count: the funnel holds at most {cap} particles of "
-                f"diameter {hi:.3g} m (geometry.funnel_height_m = "
-                f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
     else:
         for k in ("rain_width_m", "rain_height_m"):
             if k not in c:

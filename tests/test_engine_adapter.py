@@ -1,8 +1,6 @@
 """Our engine through its adapter: a tiny funnel pile writes the run-directory contract."""
-import json
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from engine import adapter

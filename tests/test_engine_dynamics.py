@@ -4,10 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from engine.api import InputError, run_particles, stability_bounds_s
+from engine.api import InputError, SimulationFailure, run_particles, stability_bounds_s
 from engine.system import ContactLaw
 from geometry.pile import Segment
-from rundir.contract import EngineFailure
 from scene.derived import (INERTIA_FACTOR, contact_time_s, damping_for_restitution_kg_s,
                            leapfrog_dt_bound_s)
 
@@ -200,7 +199,7 @@ def test_blow_up_stops_the_run_with_diagnostics():
     dt = contact_time_s(KN_N_M, MASS_KG) / 50
     p = one(z=RADIUS_M * 1.01, vz=-30.0)
     p["id"] = [7]
-    with pytest.raises(EngineFailure) as info:
+    with pytest.raises(SimulationFailure) as info:
         run_particles(p, [BASE], contact, "sphere", 0.0, dt, 0.01, 0.01)
     d = info.value.diagnostics
     assert d["kind"] == "overlap" and d["particle_ids"] == [7]
@@ -224,7 +223,7 @@ def test_coincident_particles_are_refused_at_setup():
     contact = {"particle_particle": law(), "particle_wall": law()}
     p = dict(x_m=[0.0, 0.0], z_m=[0.01, 0.01], vx_m_s=[0.0, 0.0], vz_m_s=[0.0, 0.0],
              omega_y_rad_s=[0.0, 0.0], radius_m=[RADIUS_M] * 2, mass_kg=[MASS_KG] * 2)
-    with pytest.raises(EngineFailure) as info:
+    with pytest.raises(SimulationFailure) as info:
         run_particles(p, [BASE], contact, "sphere", G, 1e-6, 1e-4, 1e-4)
     d = info.value.diagnostics
     assert d["kind"] == "overlap" and d["step"] == 0 and sorted(d["particle_ids"]) == [1, 2]
@@ -233,7 +232,7 @@ def test_coincident_particles_are_refused_at_setup():
 def test_non_finite_state_stops_the_run():
     contact = {"particle_particle": law(), "particle_wall": law()}
     p = one(z=0.01, vx=1e200)
-    with pytest.raises(EngineFailure) as info:
+    with pytest.raises(SimulationFailure) as info:
         run_particles(p, [BASE], contact, "sphere", G, 1e-6, 1e-4, 1e-4)
     d = info.value.diagnostics
     assert d["kind"] == "nan" and d["particle_ids"] == [1]

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from geometry.pile import initial_particles, wall_segments
+from geometry.pile import check_fits, funnel_capacity, initial_particles, wall_segments
 from geometry.stl import write_stl_meshes
-from scene.load import load_scene
+from scene.load import SceneError, load_scene
 
 
 @pytest.fixture
@@ -91,3 +91,21 @@ def test_multi_sized_diameters_in_range():
     d = initial_particles(s, 1)["diameter_m"]
     assert d.min() >= 1.35e-3 and d.max() <= 1.65e-3
     assert d.std() > 0.05e-3
+
+
+def test_a_funnel_too_small_for_its_particles_is_refused_before_any_work(scene):
+    cap = funnel_capacity(scene)
+    scene["particles"]["count"] = cap
+    check_fits(scene)                       # exactly full: accepted
+    scene["particles"]["count"] = cap + 1
+    with pytest.raises(SceneError, match=f"the funnel holds at most {cap} particles"):
+        check_fits(scene)
+
+
+def test_the_launcher_refuses_an_overfull_funnel_with_exit_2(tmp_path, capsys):
+    from rundir.launch import main
+    rc = main(["--engine", "ours", "--scene", str(ROOT / "config/scenes/smoke_mono.yaml"),
+               "--out", str(tmp_path / "run"), "--set", "particles.count=5000"])
+    assert rc == 2
+    assert "the funnel holds at most" in capsys.readouterr().err
+    assert not (tmp_path / "run").exists()

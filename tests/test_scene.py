@@ -68,7 +68,6 @@ def test_hash_changes_with_any_field():
     (lambda s: s["contact"]["particle_wall"].__setitem__("kn_N_m", -5.0),
      "contact.particle_wall.kn_N_m"),
     (lambda s: s["numerics"].__setitem__("dt_s", 1e-4), "above the stability bound"),
-    (lambda s: s["particles"].__setitem__("count", 5000), "the funnel holds at most"),
     (lambda s: s.pop("seed"), "seed is missing"),
     (lambda s: s["particles"].__setitem__("inertia", "cube"), "particles.inertia"),
     (lambda s: s["particles"].__setitem__("diameter", {"distribution": "uniform", "min_m": 2e-3,

@@ -1,9 +1,7 @@
 """Speed against error: knobs -> scenes, errors and noise floors, the analysis on synthetic runs,
 one real pile of a tiny study, the fast presets."""
 import math
-import shutil
 
-import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -15,8 +13,8 @@ from scene.derived import (damping_ratio, mean_diameter_m, restitution_coefficie
 from scene.load import load_scene
 from validation.speed_error import compare, settings
 from validation.speed_error.__main__ import main as se_main, preset_scene
-from validation.speed_error.study import (STUDY_FILE, analyse, cheapest_below_noise, knobs_of,
-                                          load_study, resolved_scene, run_one, runs_of)
+from validation.speed_error.study import (analyse, cheapest_below_noise, load_study, resolved_scene,
+                                          run_one, runs_of)
 
 SMOKE = "config/scenes/smoke_mono.yaml"
 

@@ -211,7 +211,6 @@ def panel_energy(ax, df, mat):
 def panel_convergence(ax, conv):
     shown = [("wall_normal", "restitution", "-"), ("wall_normal", "contact_time_s", "--"),
              ("wall_oblique", "tangential_restitution", ":")]
-    colors = {"ours": "C0", "liggghts": "C1", "yade": "C2"}
     for kind, q, ls in shown:
         for e in STYLE:
             g = conv[(conv.engine == e) & (conv.kind == kind) & (conv.quantity == q)]

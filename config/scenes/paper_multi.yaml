@@ -5,12 +5,12 @@
 # (= 2.47487e-4 kg/s),  dt = value * sqrt(d0/g) (= 1.01015e-2 s).
 #   Kn,pp = Kn,pw = 6.006e4 -> 1471.47 N/m;  Ks = 3.006e4 -> 736.47 N/m
 #   Cn,pp = 4.024e3 -> 0.995889 kg/s;  Cn,pw = 2.01e4 -> 4.97450 kg/s  (damping as printed:
-#   zeta ~ 9.7 pp and ~ 34 pw, strongly overdamped; see NOTES.md)
+#   zeta ~ 9.7 pp and ~ 34 pw, strongly overdamped; see docs/paper.md)
 #   dt = 5.2711e-5 -> 5.32462e-7 s
 # Normal force not clipped: the paper's eq. (4) shows no clamp and the Cundall-Strack law (and
-# LIGGGHTS' default) has none; the clipped law is a sensitivity variant (NOTES.md).
+# LIGGGHTS' default) has none; the clipped law is a sensitivity variant (docs/paper.md).
 # Sizes: Section 3's uniform 1.35-1.65 mm (Table 1's 0.71-0.79 read as radii: 1.42-1.58 mm).
-# N = 1055 targets the paper's 29 mm height (N = 1.26 H^2, H in mm, NOTES.md).
+# N = 1055 targets the paper's 29 mm height (N = 1.26 H^2, H in mm, docs/paper.md).
 name: paper_multi
 description: paper multi-sized pile, uniform 1.35-1.65 mm, damping as printed, rising funnel
 gravity_m_s2: 9.8

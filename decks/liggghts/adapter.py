@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from decks.liggghts.render import DECK_PATH, MESH_ORDER, deck_sha256, render
+# check lives with the deck it guards (render.py), so the render CLI refuses the same scenes
+from decks.liggghts.render import DECK_PATH, MESH_ORDER, check, deck_sha256, render
 from rundir.contract import EngineFailure, write_run
-from scene.load import SceneError, validate
 
 BINARY = "liggghts"
 MPI_RANKS_ENV = "STRESSDIP_MPI_RANKS"
@@ -33,26 +33,6 @@ VERSION_LINE = re.compile(r"LIGGGHTS \(Version ([^,]+)")
 # the deck's reasons are single words for LIGGGHTS' string variables; the contract's are prose
 REASONS = {"did_not_settle": "did not settle", "clogged": "clogged",
            "all_lost": "all particles lost"}
-
-
-def check(scene):
-    """Raise SceneError for what pile.liggghts cannot run, before any work."""
-    # the scene's own checks first (dt against the stability bound above all): LIGGGHTS runs a
-    # dt above it to the end without a word (validation/hard_cases, "dt at the bound")
-    validate(scene)
-    if scene["particles"]["inertia"] != "sphere":
-        raise SceneError(
-            "scene field particles.inertia: LIGGGHTS can only give sphere inertia here "
-            "(fix nve/sphere uses I = 2/5 m r^2 in 3D; its disc inertia needs dimension 2, which "
-            "fails with mesh walls in LIGGGHTS 3.8, see decks/liggghts/README.md); got "
-            f"'{scene['particles']['inertia']}'")
-    if scene["construction"]["method"] != "funnel":
-        raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel "
-                         f"piles only, got '{scene['construction']['method']}'")
-    # the deck advances in chunks of round(check_interval_s / dt_s) steps
-    if round(scene["end"]["check_interval_s"] / scene["numerics"]["dt_s"]) < 1:
-        raise SceneError("scene field end.check_interval_s is shorter than numerics.dt_s; the "
-                         "LIGGGHTS deck checks the end criterion every whole number of steps")
 
 
 def engine_version():

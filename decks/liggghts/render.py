@@ -1,7 +1,7 @@
 """Render a scene into a LIGGGHTS work directory for decks/liggghts/pile.liggghts.
 
     python -m decks.liggghts.render config/scenes/smoke_mono.yaml --seed 1 --out RUNWORK
-    cd RUNWORK && liggghts -in /work/main/decks/liggghts/pile.liggghts -var vars vars.liggghts
+    cd RUNWORK && liggghts -in ../decks/liggghts/pile.liggghts -var vars vars.liggghts
 
 writes
     vars.liggghts    every number the deck uses, as index-style variables (so -var NAME VALUE on
@@ -19,10 +19,10 @@ import hashlib
 import sys
 from pathlib import Path
 
-from geometry.pile import initial_particles
+from geometry.pile import check_fits, initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
 from scene.derived import diameter_range_m
-from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash
+from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash, validate
 from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, rest_checks
 
 DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
@@ -40,6 +40,26 @@ DEFAULT_SKIN_DIAMETERS = 0.25
 # Order of the funnel meshes in the deck's single mesh wall (LIGGGHTS allows one mesh wall fix);
 # index 0, the base, is how the deck and the adapter tell base contacts apart.
 MESH_ORDER = ("base", "funnel_left", "funnel_right")
+
+
+def check(scene):
+    """Raise SceneError for what pile.liggghts cannot run, before any work."""
+    # the scene's own checks first (dt against the stability bound above all): LIGGGHTS runs a
+    # dt above it to the end without a word (validation/hard_cases, "dt at the bound")
+    validate(scene)
+    if scene["particles"]["inertia"] != "sphere":
+        raise SceneError(
+            "scene field particles.inertia: LIGGGHTS can only give sphere inertia here "
+            "(fix nve/sphere uses I = 2/5 m r^2 in 3D; its disc inertia needs dimension 2, which "
+            "fails with mesh walls in LIGGGHTS 3.8, see decks/liggghts/README.md); got "
+            f"'{scene['particles']['inertia']}'")
+    if scene["construction"]["method"] != "funnel":
+        raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel "
+                         f"piles only, got '{scene['construction']['method']}'")
+    # the deck advances in chunks of round(check_interval_s / dt_s) steps
+    if round(scene["end"]["check_interval_s"] / scene["numerics"]["dt_s"]) < 1:
+        raise SceneError("scene field end.check_interval_s is shorter than numerics.dt_s; the "
+                         "LIGGGHTS deck checks the end criterion every whole number of steps")
 
 
 def on_off(flag):
@@ -109,7 +129,7 @@ def scene_variables(scene, seed):
 
 def vars_text(scene, seed):
     lines = [
-        f"# LIGGGHTS variables for decks/liggghts/pile.liggghts, rendered by decks/liggghts/render.py",
+        "# LIGGGHTS variables for decks/liggghts/pile.liggghts, rendered by decks/liggghts/render.py",
         f"# scene {scene['name']} (sha256 {scene_hash(scene)}), seed {seed}.  SI units.",
         "# index-style: a -var NAME VALUE on the liggghts command line takes precedence.",
     ]
@@ -184,7 +204,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
-        from decks.liggghts.adapter import check
+        check_fits(scene)
         check(scene)
         render(scene, scene["seed"], args.out)
     except SceneError as exc:

@@ -16,13 +16,11 @@ import time
 
 import numpy as np
 
-from engine.api import InputError, run_particles as ours_run
+from engine.api import InputError, SimulationFailure, run_particles as ours_run
 from geometry.pile import Segment
 from rundir.contract import EngineFailure, read_run
-from scene.derived import (INERTIA_FACTOR, leapfrog_dt_bound_s, sphere_mass_kg,
-                           stability_bounds_s)
+from scene.derived import (leapfrog_dt_bound_s, sphere_mass_kg, stability_bounds_s)
 from scene.load import SceneError, apply_overrides, load_scene
-from validation.analytic import lagged_dashpot_mass_kg, overdamped_unclipped_overlap_m
 from validation.hard_cases.energy import (energy_series, largest_rise_J,
                                           max_overlap_fraction_of_radius)
 from validation.speed_error.settings import setting_overrides
@@ -93,7 +91,7 @@ def run_engine(engine, particles, walls, contact, inertia, g, dt, t_end, rec, cl
                                           clip_attractive_normal=clip)
     except InputError as exc:
         return None, "refused", str(exc), time.perf_counter() - t0
-    except EngineFailure as exc:
+    except (EngineFailure, SimulationFailure) as exc:
         return None, "detected", exc.reason, time.perf_counter() - t0
     except RuntimeError as exc:
         return None, "detected", " ".join(str(exc).split())[:300], time.perf_counter() - t0

@@ -16,7 +16,10 @@ and a runner's single-scenario run_particles(...) takes engine.api.run_particles
 import importlib
 import shutil
 
-ENGINES = ("ours", "liggghts", "yade")
+from rundir.engines import ENGINES as _REGISTRY
+
+# the registry's engines that have a verification runner, in its order
+ENGINES = tuple(name for name, e in _REGISTRY.items() if e.verification_runner)
 
 
 def runner(name):

@@ -23,7 +23,6 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from rundir.contract import read_run_info
 from scene.load import SceneError, load_scene
 from validation.speed_error.compare import LABELS, QUANTITIES
 from validation.speed_error.figures import pareto_figure

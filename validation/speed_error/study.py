@@ -4,7 +4,6 @@ Run directories: RUNS/<setting>/<engine>/seed<N> (rundir contract).  A run that 
 that does not settle, a blow-up) is a result too: its run directory records why, the table
 counts it, and its errors are left out.
 """
-import copy
 import os
 import time
 from pathlib import Path

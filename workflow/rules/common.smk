@@ -5,10 +5,13 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, workflow.basedir)
+from rundir.engines import ENGINES
 from rundir.fingerprint import content_fingerprint
 
 ENGINE = config["engine"]
-
+for _name in [ENGINE, *config.get("compare_engines", [])]:
+    if _name not in ENGINES:
+        raise ValueError(f"config: unknown engine '{_name}' (known: {', '.join(ENGINES)})")
 
 
 def python_files(*folders):
@@ -19,11 +22,8 @@ def python_files(*folders):
 
 
 # Files whose change must rerun an engine's piles (code and deck templates).
-ENGINE_SOURCES = {
-    "ours": python_files("engine"),
-    "liggghts": ["decks/liggghts/pile.liggghts"] + python_files("decks/liggghts"),
-    "yade": python_files("decks/yade"),
-}
+ENGINE_SOURCES = {name: [*e.code_files, *python_files(*e.code_folders)]
+                  for name, e in ENGINES.items()}
 SHARED_SOURCES = python_files("scene", "geometry", "rundir")
 # Code of the tables and figures made from run directories.
 POSTPROCESS_SOURCES = python_files("postprocess", "rundir", "workflow/scripts")

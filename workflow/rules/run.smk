@@ -10,14 +10,14 @@ rule run_pile:
     params:
         overrides=scene_overrides,
     resources:
-        # LIGGGHTS may run under MPI (config liggghts_mpi_ranks); the others are serial.
-        tasks=lambda w: config.get("liggghts_mpi_ranks", 1) if w.engine == "liggghts" else 1,
+        # an MPI engine (rundir/engines.py: LIGGGHTS) runs on config liggghts_mpi_ranks ranks
+        tasks=lambda w: config.get("liggghts_mpi_ranks", 1) if ENGINES[w.engine].mpi else 1,
     log:
         "logs/run/{engine}/{variant}/seed{seed}.log",
     benchmark:
         "results/benchmarks/run/{engine}/{variant}/seed{seed}.tsv"
     wildcard_constraints:
-        engine="ours|liggghts|yade",
+        engine="|".join(ENGINES),
         seed=r"\d+",
     shell:
         "STRESSDIP_MPI_RANKS={resources.tasks} python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "

@@ -4,7 +4,7 @@ rule verification_suite:
         code=fingerprint("verification", *SHARED_SOURCES,
                          *sorted(str(p) for p in Path("validation").rglob("*.py")),
                          *sorted(str(p) for p in Path("decks").glob("*/verify/*")),
-                         *ENGINE_SOURCES["ours"], *ENGINE_SOURCES["liggghts"], *ENGINE_SOURCES["yade"],
+                         *(f for files in ENGINE_SOURCES.values() for f in files),
                          "config/scenes/smoke_mono.yaml", "config/scenes/paper_mono.yaml"),
     output:
         table="results/validation/verification.csv",
