@@ -34,9 +34,8 @@ from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
-from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
-                            gate_open_time_s, heap_at_rest, heap_cluster, in_funnel_mask,
-                            rest_checks)
+from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
+                            in_funnel_mask, step_schedule)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -66,8 +65,6 @@ def check(scene):
 
 # -- building the system ------------------------------------------------------------------------
 
-def step_count(time_s, dt_s):
-    return int(round(time_s / dt_s))
 
 
 def build_system(scene):
@@ -80,7 +77,7 @@ def build_system(scene):
     walls = wall_segments(scene)
     funnel = scene["construction"]["method"] == "funnel"
     # the gate goes, and the funnel starts rising, at the step that reaches the gate-open time
-    t_open = step_count(gate_open_time_s(scene), dt) * dt if funnel else math.inf
+    t_open = step_schedule(scene).gate_open_step * dt if funnel else math.inf
     # a wall acts while t < off: the gate still acts in the force evaluation at t_open
     off = np.array([t_open + 0.5 * dt if s.name == "gate" else math.inf for s in walls])
     schedule = WallSchedule(
@@ -193,10 +190,9 @@ def run(scene, out_dir, quiet=False):
     warm_up()
     num, end = scene["numerics"], scene["end"]
     dt = num["dt_s"]
-    n_out = max(1, step_count(num["output_interval_s"], dt))
-    n_check = max(1, step_count(end["check_interval_s"], dt))
-    n_min = step_count(end["min_time_s"], dt)
-    n_max = step_count(end["max_time_s"], dt)
+    sched = step_schedule(scene)          # every step number of the protocol, as in the decks
+    n_out, n_check = sched.output_every_steps, sched.check_every_steps
+    n_min, n_max = sched.first_check_step, sched.max_steps
     ke_limit = end["kinetic_energy_per_particle_J"]
     snapshots_on = bool(num.get("snapshots", False))
     n_total = scene["particles"]["count"]
@@ -226,9 +222,9 @@ def run(scene, out_dir, quiet=False):
 
     record()
     next_check = n_min
-    calm_needed, calm = rest_checks(scene), 0      # consecutive checks with the heap at rest
+    calm_needed, calm = sched.rest_checks, 0       # consecutive checks with the heap at rest
     rest = None                                    # the last check's heap_rest
-    clog_steps, funnel_since = clog_window_steps(scene), None
+    clog_steps, funnel_since = sched.clog_window_steps, None
     status = None
     try:
         while status is None:

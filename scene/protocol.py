@@ -24,6 +24,8 @@ Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base an
          failed, "clogged" (funnel_clogged).  At end.max_time_s without rest the run failed,
          "did not settle".  Order at a check: at rest, then clogged, then out of time.
 """
+from dataclasses import dataclass
+
 from scene.derived import diameter_range_m
 
 LOST_BELOW_Z_M = -0.01
@@ -58,6 +60,52 @@ def clog_window_steps(scene):
         return None
     window_s = CLOG_RISE_DIAMETERS * diameter_range_m(scene)[1] / c["funnel_rise_speed_m_s"]
     return max(1, round(window_s / scene["numerics"]["dt_s"]))
+
+
+def step_count(time_s, dt_s):
+    """A protocol time as a step number: the nearest step (LIGGGHTS' round(), every engine)."""
+    return int(round(time_s / dt_s))
+
+
+@dataclass(frozen=True)
+class StepSchedule:
+    """Every step number of the protocol, computed once (step_schedule) and handed to every
+    engine: ours reads it, the LIGGGHTS variables and YADE's input are rendered from it, so
+    one scene gives the same gate, check and output steps in all three."""
+    dt_s: float
+    gate_open_step: int          # the step whose force evaluation first lacks the gate
+    first_check_step: int        # end.min_time_s
+    check_every_steps: int       # end.check_interval_s (at least 1)
+    max_steps: int               # end.max_time_s: the last check
+    output_every_steps: int      # numerics.output_interval_s (at least 1)
+    clog_window_steps: object    # int, or None without a rising funnel
+    rest_checks: int
+
+    def check_steps(self):
+        """The end-test checks in order: first_check_step, then every check_every_steps,
+        and the last at max_steps."""
+        steps = list(range(self.first_check_step, self.max_steps, self.check_every_steps))
+        return steps + [self.max_steps]
+
+    def output_steps(self):
+        """Time-series (and snapshot) records: every output_every_steps from step 0 to
+        max_steps (a run also records its final state)."""
+        return list(range(0, self.max_steps + 1, self.output_every_steps))
+
+
+def step_schedule(scene):
+    """The scene's StepSchedule."""
+    dt = scene["numerics"]["dt_s"]
+    end = scene["end"]
+    return StepSchedule(
+        dt_s=dt,
+        gate_open_step=step_count(gate_open_time_s(scene), dt),
+        first_check_step=step_count(end["min_time_s"], dt),
+        check_every_steps=max(1, step_count(end["check_interval_s"], dt)),
+        max_steps=step_count(end["max_time_s"], dt),
+        output_every_steps=max(1, step_count(scene["numerics"]["output_interval_s"], dt)),
+        clog_window_steps=clog_window_steps(scene),
+        rest_checks=rest_checks(scene))
 
 
 def funnel_clogged(n_in_funnel, step, since, window_steps):

@@ -29,16 +29,14 @@ CLOGGING_FUNNEL = {"particles.count": 30, "geometry.funnel_outlet_width_m": 1.0e
                    "end.min_time_s": 0.1, "end.max_time_s": 1.0}
 
 
-def clog_step(scene, check_steps=None):
+def clog_step(scene):
     """The step at which a run of CLOGGING_FUNNEL must end "clogged": the first check at least
     clog_window_steps (5 diameters of rise: 0.14 s) after the first check at min_time.  Checks
-    at round(min_time/dt) + k round(check_interval/dt) (ours, LIGGGHTS), or at the steps
-    check_steps(k) gives (YADE: the first step at or after min_time + k check_interval)."""
+    at round(min_time/dt) + k round(check_interval/dt) in every engine (scene.protocol)."""
     from scene.protocol import clog_window_steps
     dt, end = scene["numerics"]["dt_s"], scene["end"]
-    if check_steps is None:
-        n_min, n_check = round(end["min_time_s"] / dt), round(end["check_interval_s"] / dt)
-        check_steps = lambda k: n_min + k * n_check                      # noqa: E731
+    n_min, n_check = round(end["min_time_s"] / dt), round(end["check_interval_s"] / dt)
+    check_steps = lambda k: n_min + k * n_check                          # noqa: E731
     window = clog_window_steps(scene)
     assert window == round(5 * 1.4e-3 / 0.05 / dt)
     k = 0

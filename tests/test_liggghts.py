@@ -73,12 +73,15 @@ def test_rendered_vars_are_exactly_the_scene_numbers(tmp_path):
         "outlet_gap_m": scene["geometry"]["outlet_gap_m"],
         "base_length_m": scene["geometry"]["base_length_m"],
         "funnel_height_m": scene["geometry"]["funnel_height_m"],
-        "settle_time_s": scene["construction"]["settle_time_s"],
         "funnel_rise_speed_m_s": scene["construction"]["funnel_rise_speed_m_s"],
         "ke_per_particle_limit_J": scene["end"]["kinetic_energy_per_particle_J"],
-        "min_time_s": scene["end"]["min_time_s"], "max_time_s": scene["end"]["max_time_s"],
-        "check_interval_s": scene["end"]["check_interval_s"],
-        "output_interval_s": scene["numerics"]["output_interval_s"],
+        # the protocol's step numbers (scene.protocol.step_schedule): nearest steps of its times
+        "schedule_dt_s": scene["numerics"]["dt_s"],
+        "settle_steps": round(scene["construction"]["settle_time_s"] / scene["numerics"]["dt_s"]),
+        "min_steps": round(scene["end"]["min_time_s"] / scene["numerics"]["dt_s"]),
+        "max_steps": round(scene["end"]["max_time_s"] / scene["numerics"]["dt_s"]),
+        "check_steps": round(scene["end"]["check_interval_s"] / scene["numerics"]["dt_s"]),
+        "output_steps": round(scene["numerics"]["output_interval_s"] / scene["numerics"]["dt_s"]),
         "lost_below_z_m": LOST_BELOW_Z_M, "n_particles": scene["particles"]["count"],
         "d_max_m": 1.4e-3, "mesh_half_depth_m": 2 * 1.4e-3,
         # 5 diameters of funnel rise (scene.protocol.CLOG_RISE_DIAMETERS) in steps
@@ -290,12 +293,12 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
 def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):
     require_binary("liggghts")
     render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
-    rc, log = run_by_hand(tmp_path, ("dt_s", "2.0e-6"), ("max_time_s", "0.08"))
+    rc, log = run_by_hand(tmp_path, ("max_steps", "40000"))
     assert rc == 0, log[-2000:]
     end = adapter.end_record(log)
-    # the override wins over the rendered 2.2e-6 s and 0.1 s: 0.08 s / 2.0e-6 s steps
+    # the override wins over the rendered round(0.1 s / 2.2e-6 s) = 45455 steps
     assert end["steps"] == 40000
-    assert end["simulated_time_s"] == pytest.approx(0.08, rel=1e-9)
+    assert end["simulated_time_s"] == pytest.approx(40000 * 2.2e-6, rel=1e-12)
     assert (end["status"], end["reason"]) == ("failed", "did_not_settle")
     final = adapter.read_dump(tmp_path / "post" / "particles_final.txt")
     assert len(final) == 40
@@ -304,8 +307,18 @@ def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):
     spin_y = final["omegay"].abs().max()
     assert spin_y > 1.0
     assert final[["omegax", "omegaz"]].abs().to_numpy().max() < 1e-9 * spin_y
-    snaps = adapter.snapshot_list(tmp_path / "post", 2.0e-6)
-    assert [round(t, 9) for t, _ in snaps] == pytest.approx([0.0, 0.02, 0.04, 0.06, 0.08])
+    snaps = adapter.snapshot_list(tmp_path / "post", 2.2e-6)
+    # every output_steps = round(0.02 s / 2.2e-6 s) = 9091 steps (scene.protocol.step_schedule)
+    assert [t for t, _ in snaps][:5] == pytest.approx([k * 9091 * 2.2e-6 for k in range(5)],
+                                                      rel=1e-12, abs=1e-15)
+
+
+def test_a_dt_override_by_hand_is_refused_not_run_on_stale_step_numbers(tmp_path):
+    require_binary("liggghts")
+    render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
+    rc, log = run_by_hand(tmp_path, ("dt_s", "2.0e-6"))
+    assert rc != 0
+    assert "re-render" in log
 
 
 def test_run_that_does_not_settle_is_recorded_as_failed(tmp_path):
@@ -343,7 +356,7 @@ def test_mpi_two_ranks_run_the_same_deck(tmp_path):
     require_binary("liggghts")
     require_binary("mpirun")
     render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
-    rc, log = run_by_hand(tmp_path, ("max_time_s", "0.07"), mpi_ranks=2)
+    rc, log = run_by_hand(tmp_path, ("max_steps", str(round(0.07 / 2.2e-6))), mpi_ranks=2)
     assert rc == 0, log[-2000:]
     assert "1 by 1 by 2 MPI processor grid" in log or "2 by 1 by 1 MPI processor grid" in log
     end = adapter.end_record(log)

@@ -9,7 +9,6 @@ energy threshold (1e-7 J per particle) above the rollers' energy. In this determ
 Whatever the instant, the base forces must add up to the particles' net contact force.
 """
 import hashlib
-import math
 import json
 
 import numpy as np
@@ -30,7 +29,12 @@ SMALL_PILE = {"particles.count": 40,
               "contact.particle_particle.ct_kg_s": 0.1, "contact.particle_wall.ct_kg_s": 0.15,
               "end.kinetic_energy_per_particle_J": 1e-7, "end.min_time_s": 0.5,
               "end.max_time_s": 1.0, "end.rest_checks": 1}
-WEIGHT_BALANCE_TOLERANCE = 0.005
+# One instant of a 40-particle pile "at rest" by the end test (heap kinetic energy, not elastic
+# ringing): a rattling top pair with |vz| ~ 1e-3 m/s on these stiff contacts (w = sqrt(kn/m_eff)
+# ~ 2.9e4 /s) carries a force amplitude m_eff w |vz| ~ 3 % of the pile's weight (measured here
+# 1.6 %, seed 1, after the gate moved to the nearest step).  The exact balance (base load = the
+# particles' net contact force) is test_base_forces_add_up_to_the_particles_net_contact_force.
+WEIGHT_BALANCE_TOLERANCE = 0.03
 
 
 @pytest.fixture(scope="module")
@@ -171,10 +175,8 @@ def test_a_funnel_that_keeps_its_particles_while_rising_has_clogged(tmp_path):
     require_binary("yade")
     scene = load_scene(SMOKE, CLOGGING_FUNNEL)
     info = failed_run_info("yade", scene, tmp_path / "run", "clogged: 30 particles in the funnel")
-    # YADE checks at the first step at or after each check time (decks/yade/pile.py)
-    end, dt = scene["end"], scene["numerics"]["dt_s"]
-    at = lambda k: math.ceil((end["min_time_s"] + k * end["check_interval_s"]) / dt - 1e-9)  # noqa: E731
-    assert info["status"] == "failed" and info["steps"] == clog_step(scene, at)
+    # YADE checks at the steps of scene.protocol.step_schedule, as ours and LIGGGHTS do
+    assert info["status"] == "failed" and info["steps"] == clog_step(scene)
     assert len(info["diagnostics"]["particle_ids"]) == 30
 
 

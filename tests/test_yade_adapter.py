@@ -109,7 +109,9 @@ def test_run_input_carries_the_scene_particles_and_walls():
     assert inp["particles"]["inertia_kg_m2"][0] == pytest.approx(0.5 * m * r ** 2, rel=1e-15)
     assert [w["name"] for w in inp["walls"]] == ["base", "funnel_left", "funnel_right", "gate"]
     assert inp["dt_s"] == scene["numerics"]["dt_s"]
-    assert inp["protocol"]["gate_open_time_s"] == scene["construction"]["settle_time_s"]
+    # the gate goes at the nearest step of settle_time_s (scene.protocol.step_schedule)
+    dt = scene["numerics"]["dt_s"]
+    assert inp["protocol"]["gate_open_time_s"] == round(scene["construction"]["settle_time_s"] / dt) * dt
     assert inp["protocol"]["lost_below_z_m"] == -0.01
     assert [w["name"] for w in wall_facets(load_scene(SMOKE, {"construction.method": "rain"}))] \
         == ["base"]

@@ -23,7 +23,7 @@ from geometry.pile import check_fits, initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
 from scene.derived import diameter_range_m
 from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash, validate
-from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, rest_checks
+from scene.protocol import LOST_BELOW_Z_M, step_schedule
 
 DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
 
@@ -80,6 +80,7 @@ def scene_variables(scene, seed):
     g, con, end, num = scene["geometry"], scene["construction"], scene["end"], scene["numerics"]
     d_min, d_max = diameter_range_m(scene)
     skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    sched = step_schedule(scene)
     v = {
         # setup
         "dt_s": number(num["dt_s"]),
@@ -107,17 +108,19 @@ def scene_variables(scene, seed):
         "funnel_wall_angle_deg": number(g["funnel_wall_angle_deg"]),
         "mesh_half_depth_m": number(STL_DEPTH_MARGIN * g["slab_thickness_m"]),
         # protocol (scene/protocol.py)
-        "settle_time_s": number(con["settle_time_s"]),
         "funnel_rise_speed_m_s": number(con["funnel_rise_speed_m_s"]),
         "lost_below_z_m": number(LOST_BELOW_Z_M),
         "ke_per_particle_limit_J": number(end["kinetic_energy_per_particle_J"]),
-        "min_time_s": number(end["min_time_s"]),
-        "max_time_s": number(end["max_time_s"]),
-        "check_interval_s": number(end["check_interval_s"]),
-        "rest_checks": number(rest_checks(scene)),
-        "clog_window_steps": str(clog_window_steps(scene) or 0),     # 0: no clog test
+        # every step number from scene.protocol.step_schedule, as in the other engines
+        "schedule_dt_s": number(sched.dt_s),      # the deck refuses a dt_s override that differs
+        "settle_steps": str(sched.gate_open_step),
+        "min_steps": str(sched.first_check_step),
+        "check_steps": str(sched.check_every_steps),
+        "max_steps": str(sched.max_steps),
+        "output_steps": str(sched.output_every_steps),
+        "rest_checks": str(sched.rest_checks),
+        "clog_window_steps": str(sched.clog_window_steps or 0),     # 0: no clog test
         # output
-        "output_interval_s": number(num["output_interval_s"]),
         "snapshots": "1" if num.get("snapshots", False) else "0",   # 1/0: LIGGGHTS if compares numbers only
         # files
         "data_file": "particles.data",

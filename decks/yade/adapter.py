@@ -28,7 +28,7 @@ from geometry.stl import STL_DEPTH_MARGIN
 from rundir.contract import EngineFailure, staging_dir, write_run
 from scene.derived import INERTIA_FACTOR, sphere_mass_kg
 from scene.load import SceneError
-from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, gate_open_time_s, in_funnel_mask
+from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask, step_schedule
 
 YADE_SCRIPT = Path(__file__).with_name("pile.py")
 YADE_COMMAND = "yade"
@@ -154,6 +154,7 @@ def run_input(scene):
     """Everything pile.py needs, as plain JSON data (SI units)."""
     materials, angles = yade_materials(scene)
     c = scene["construction"]
+    sched = step_schedule(scene)
     return {
         "scene_name": scene["name"],
         "seed": scene["seed"],
@@ -167,12 +168,16 @@ def run_input(scene):
         "walls": wall_facets(scene),
         "protocol": {
             "method": c["method"],
-            "gate_open_time_s": gate_open_time_s(scene),
+            "gate_open_time_s": sched.gate_open_step * sched.dt_s,   # the step the gate goes
             "funnel_rise_speed_m_s": c.get("funnel_rise_speed_m_s", 0.0),
             "outlet_gap_m": scene["geometry"]["outlet_gap_m"],
             "lost_below_z_m": LOST_BELOW_Z_M,
-            "clog_window_steps": clog_window_steps(scene),       # None: no clog test
+            "clog_window_steps": sched.clog_window_steps,       # None: no clog test
         },
+        # every step number of the protocol (scene.protocol.step_schedule, as in the others)
+        "schedule": {"gate_open_step": sched.gate_open_step, "max_steps": sched.max_steps,
+                     "check_steps": sched.check_steps(), "output_steps": sched.output_steps(),
+                     "rest_checks": sched.rest_checks},
         "end": dict(scene["end"]),
     }
 
@@ -277,13 +282,7 @@ def run(scene, out_dir, quiet=False):
         res = o["result"]
         info = dict(base_info, steps=res["steps"], simulated_time_s=res["simulated_time_s"],
                     n_lost=res["n_lost"], engine_loop_wall_time_s=res["loop_wall_time_s"])
-        if res["ending"] == "clogged":
-            stuck = in_funnel_mask(scene, res["simulated_time_s"], o["particles"]["z_m"].to_numpy())
-            raise EngineFailure(
-                f"clogged: {int(stuck.sum())} particles in the funnel, their count unchanged "
-                f"since t = {res['funnel_count_unchanged_since_s']:.6g} s",
-                {"particle_ids": [int(i) for i in o["particles"]["id"][stuck]]}, info)
-        if res["ending"] != "settled":
+        if res["ending"] not in ("settled", "clogged"):
             raise EngineFailure(
                 f"did not settle by end.max_time_s = {scene['end']['max_time_s']} s",
                 {"kinetic_energy_per_particle_J": res["kinetic_energy_per_particle_J"],
@@ -291,11 +290,15 @@ def run(scene, out_dir, quiet=False):
                  "log_tail": log_tail(work / LOG_NAME, 5)}, info)
         if res["n_remaining"] == 0:
             raise EngineFailure("every particle was lost", {"n_lost": res["n_lost"]}, info)
-        clogged = in_funnel_mask(scene, res["simulated_time_s"], o["particles"]["z_m"].to_numpy())
-        if clogged.any():
+        # clogged: the clog window ran out, or the heap came to rest with particles in the funnel
+        stuck = in_funnel_mask(scene, res["simulated_time_s"], o["particles"]["z_m"].to_numpy())
+        if res["ending"] == "clogged" or stuck.any():
+            since = res.get("funnel_count_unchanged_since_s")
             raise EngineFailure(
-                f"clogged: {int(clogged.sum())} particles still in the funnel at the end",
-                {"particle_ids": [int(i) for i in o["particles"]["id"][clogged]]}, info)
+                f"clogged: {int(stuck.sum())} particles in the funnel"
+                + (f", their count unchanged since t = {since:.6g} s"
+                   if res["ending"] == "clogged" else " at rest"),
+                {"particle_ids": [int(i) for i in o["particles"]["id"][stuck]]}, info)
         write_run(out_dir, dict(info, status="ok", reason=None), scene, o["particles"],
                   o["base_contacts"], timeseries=o["timeseries"],
                   snapshots=o["snapshots"] if scene["numerics"].get("snapshots") else None,

@@ -24,7 +24,6 @@ pair values found on the interactions).
 """
 import csv
 import json
-import math
 import os
 import sys
 import time
@@ -33,12 +32,6 @@ from yade import utils  # noqa: F401  (O and the YADE classes come with the yade
 
 # Full double precision in every CSV number.
 FLOAT_FORMAT = "%.17g"
-# Slack when turning event times into step numbers, so t = k dt exactly lands on step k.
-STEP_TIME_TOLERANCE = 1e-9
-
-
-def first_step_at_or_after(t_s, dt_s):
-    return int(math.ceil(t_s / dt_s - STEP_TIME_TOLERANCE))
 
 
 # ---------------------------------------------------------------- building the scene
@@ -333,27 +326,13 @@ TIMESERIES_COLUMNS = ["t_s", "kinetic_energy_J", "n_in_funnel", "n_lost"]
 
 # ---------------------------------------------------------------- the run
 
-def event_steps(inp, dt):
-    """Steps at which the script acts: gate opening, outputs, end checks, the time limit."""
-    end = inp["end"]
-    k_max = first_step_at_or_after(end["max_time_s"], dt)
-    k_open = first_step_at_or_after(inp["protocol"]["gate_open_time_s"], dt)
-    outputs, checks = set(), set()
-    j = 0
-    while True:
-        k = first_step_at_or_after(j * inp["output_interval_s"], dt)
-        if k > k_max:
-            break
-        outputs.add(k)
-        j += 1
-    j = 0
-    while True:
-        k = first_step_at_or_after(end["min_time_s"] + j * end["check_interval_s"], dt)
-        if k > k_max:
-            break
-        checks.add(k)
-        j += 1
-    return k_open, outputs, checks, k_max
+def event_steps(inp):
+    """Steps at which the script acts: gate opening, outputs, end checks, the time limit, as
+    the adapter rendered them (scene.protocol.step_schedule: the same steps in every engine)."""
+    sched = inp["schedule"]
+    k_max = sched["max_steps"]
+    return (sched["gate_open_step"], set(sched["output_steps"]), set(sched["check_steps"]),
+            k_max)
 
 
 def main(input_path, out_dir):
@@ -371,13 +350,13 @@ def main(input_path, out_dir):
                 inp.get("verlet_distance_m"))
     O.dt = dt          # the scene's timestep, not a P-wave estimate
 
-    k_open, outputs, checks, k_max = event_steps(inp, dt)
+    k_open, outputs, checks, k_max = event_steps(inp)
     events = sorted(outputs | checks | {k_open, k_max})
     n_lost = 0
     series, snapshots = [], []
     ending, ke_last = "max_time", None
     n_heap_last = n_airborne_last = None
-    calm_needed, calm = int(end.get("rest_checks", 1)), 0    # consecutive checks at rest
+    calm_needed, calm = inp["schedule"]["rest_checks"], 0    # consecutive checks at rest
     # clog test (scene.protocol.funnel_clogged): (count, step) at the check where the number
     # of particles in the funnel last changed
     clog_steps, funnel_since = protocol.get("clog_window_steps"), None
@@ -425,8 +404,12 @@ def main(input_path, out_dir):
     loop_wall_s = time.perf_counter() - t_start
     t = O.iter * dt
     if not series or series[-1]["t_s"] != t:
+        # the final state is recorded as ours records it: a time-series row and a snapshot
         series.append({"t_s": t, "kinetic_energy_J": kinetic_energy_J(yade_to_pid, inertia_by_pid),
                        "n_in_funnel": n_in_funnel(yade_to_pid, protocol, t), "n_lost": n_lost})
+        snap = os.path.join(out_dir, "snapshots", "%05d.csv" % len(snapshots))
+        write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
+        snapshots.append({"snapshot": len(snapshots), "t_s": t})
 
     write_csv(os.path.join(out_dir, "particles.csv"), PARTICLE_COLUMNS, particle_rows(yade_to_pid))
     write_csv(os.path.join(out_dir, "base_contacts.csv"), BASE_COLUMNS,
