@@ -28,12 +28,12 @@ import time
 import numpy as np
 import pandas as pd
 
-from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,
-                           DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
+from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
-from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
+from scene.derived import INERTIA_FACTOR, diameter_range_m, neighbor_skin_m, sphere_mass_kg
 from scene.load import SceneError, validate
+from scene.schema import setting
 from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
                             in_funnel_mask, step_schedule)
 
@@ -51,9 +51,8 @@ def engine_version():
 def check(scene):
     """Raise SceneError for what this engine cannot run (after the scene's own validation)."""
     validate(scene)
-    num = scene["numerics"]
-    d_min, d_max = diameter_range_m(scene)
-    skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    _, d_max = diameter_range_m(scene)
+    skin = neighbor_skin_m(scene)
     if skin > 2 * d_max:
         raise SceneError(f"scene field numerics.neighbor_skin_m ({skin} m) is above two largest "
                          f"diameters ({2 * d_max} m): the neighbour list would be needlessly long")
@@ -92,8 +91,8 @@ def build_system(scene):
         walls, schedule, ContactLaw.from_scene(scene["contact"]["particle_particle"]),
         ContactLaw.from_scene(scene["contact"]["particle_wall"]),
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
-        skin_m=num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max),
-        max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION))
+        skin_m=neighbor_skin_m(scene),
+        max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"))
 
 
 # -- tables of the contract -----------------------------------------------------------------------
@@ -194,7 +193,7 @@ def run(scene, out_dir, quiet=False):
     n_out, n_check = sched.output_every_steps, sched.check_every_steps
     n_min, n_max = sched.first_check_step, sched.max_steps
     ke_limit = end["kinetic_energy_per_particle_J"]
-    snapshots_on = bool(num.get("snapshots", False))
+    snapshots_on = bool(setting(scene, "numerics.snapshots"))
     n_total = scene["particles"]["count"]
 
     s = build_system(scene)

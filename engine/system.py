@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine import kernels as K
+from scene.derived import DEFAULT_SKIN_DIAMETERS
+from scene.schema import field_schema
 
 
 class SimulationFailure(RuntimeError):
@@ -27,10 +29,9 @@ class SimulationFailure(RuntimeError):
         self.run_info = run_info or {}
 
 
-# Contacts deeper than this fraction of the smaller radius stop the run (a blow-up).
-DEFAULT_MAX_OVERLAP_FRACTION = 0.3
-# Default Verlet skin, in largest particle diameters.
-DEFAULT_SKIN_DIAMETERS = 0.2
+# Contacts deeper than this fraction of the smaller radius stop the run (a blow-up); the
+# default is the scene schema's (numerics.max_overlap_fraction).
+DEFAULT_MAX_OVERLAP_FRACTION = field_schema("numerics.max_overlap_fraction")["default"]
 # Kinetic energy may not exceed this factor times the energy put in (initial kinetic and spring
 # energy, work of gravity and of moving walls); the leapfrog's own energy wobble is far smaller.
 ENERGY_GROWTH_FACTOR = 2.0

@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from scene.derived import diameter_range_m
+from scene.schema import setting
 
 # Initial lattice spacing, in largest diameters: loose enough that no two particles overlap.
 INITIAL_SPACING_DIAMETERS = 1.05
@@ -99,7 +100,7 @@ def rain_lattice_sites(scene):
     """Rows of release sites over the rain width, from the rain height upward."""
     c = scene["construction"]
     _, d_max = diameter_range_m(scene)
-    s = c.get("rain_spacing_diameters", 3.0) * d_max
+    s = setting(scene, "construction.rain_spacing_diameters") * d_max
     n = scene["particles"]["count"]
     per_row = max(1, int(c["rain_width_m"] // s))
     xs = (np.arange(per_row) - (per_row - 1) / 2) * s

@@ -15,6 +15,9 @@ which is 2/w for an undamped spring and tends to 2 m_eff / c for a strong dashpo
 import math
 
 INERTIA_FACTOR = {"sphere": 0.4, "disc": 0.5}
+# Verlet skin when numerics.neighbor_skin_m is left out, in largest diameters (our engine's flat
+# optimum is 0.1-0.3, engine/README.md); the same for ours and LIGGGHTS, so their speeds compare.
+DEFAULT_SKIN_DIAMETERS = 0.2
 
 
 def sphere_mass_kg(diameter_m, density_kg_m3):
@@ -26,6 +29,13 @@ def diameter_range_m(scene):
     if d["distribution"] == "mono":
         return d["value_m"], d["value_m"]
     return d["min_m"], d["max_m"]
+
+
+def neighbor_skin_m(scene):
+    """The Verlet skin of a scene: numerics.neighbor_skin_m, else DEFAULT_SKIN_DIAMETERS largest
+    diameters."""
+    skin = scene["numerics"].get("neighbor_skin_m")
+    return skin if skin is not None else DEFAULT_SKIN_DIAMETERS * diameter_range_m(scene)[1]
 
 
 def mean_diameter_m(scene):

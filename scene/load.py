@@ -15,7 +15,7 @@ import jsonschema
 import yaml
 
 from scene.derived import diameter_range_m, stability_bounds_s, summary
-from scene.schema import SCENE_SCHEMA
+from scene.schema import SCENE_SCHEMA, unit_of
 
 
 class SceneError(ValueError):
@@ -139,16 +139,39 @@ def scene_hash(scene):
     return hashlib.sha256(blob).hexdigest()
 
 
+def explain_rows(scene, schema=None, prefix=""):
+    """(field, value, unit, meaning) of every field of the schema, the scene's value or
+    '(default) value' or '-' when left out without a default; in schema order."""
+    schema = SCENE_SCHEMA if schema is None else schema
+    rows = []
+    for name, sub in schema.get("properties", {}).items():
+        field = prefix + name
+        value = scene.get(name) if isinstance(scene, dict) else None
+        if "properties" in sub and "description" not in sub:       # a section
+            rows += explain_rows(value or {}, sub, field + ".")
+            continue
+        if value is None:
+            value = f"(default) {sub['default']}" if "default" in sub else "-"
+        rows.append((field, value, unit_of(name), sub.get("description", "")))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    ap.add_argument("--explain", action="store_true",
+                    help="every field with its value (or default), unit and meaning")
     args = ap.parse_args(argv)
     try:
         scene = load_scene(args.scene, dict(parse_override(s) for s in args.set))
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    if args.explain:
+        for field, value, unit, meaning in explain_rows(scene):
+            print(f"{field:45s} {str(value):28s} {unit:7s} {meaning}")
+        return 0
     print(yaml.safe_dump(scene, sort_keys=False))
     print(yaml.safe_dump({"derived": summary(scene), "sha256": scene_hash(scene)}, sort_keys=False))
     return 0

@@ -27,6 +27,7 @@ Both:    a particle whose centre falls below LOST_BELOW_Z_M has left the base an
 from dataclasses import dataclass
 
 from scene.derived import diameter_range_m
+from scene.schema import setting
 
 LOST_BELOW_Z_M = -0.01
 # A pile's apex under the outlet holds the flow back only until the funnel has risen about a
@@ -120,7 +121,7 @@ def funnel_clogged(n_in_funnel, step, since, window_steps):
 
 def rest_checks(scene):
     """How many consecutive checks must find the heap at rest (end.rest_checks, default 1)."""
-    return int(scene["end"].get("rest_checks", 1))
+    return int(setting(scene, "end.rest_checks"))
 
 
 def heap_cluster(pair_i, pair_j, x_m, z_m):

@@ -8,16 +8,30 @@ for a spring stiffness in newton per metre, ``_kg_s`` for a dashpot coefficient 
 POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 NONNEGATIVE = {"type": "number", "minimum": 0}
 
+# Units by name suffix (longest suffix first), shown by `python -m scene.load SCENE --explain`.
+UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"), ("_N_m", "N/m"),
+                 ("_kg_s", "N s/m"), ("_deg", "degree"), ("_J", "J"), ("_m", "m"), ("_s", "s"))
+
+
+def described(schema, description, default=None):
+    """A field's schema with its meaning (and default, when the field may be left out): the
+    one place both are written; scene.schema.setting reads the default."""
+    out = dict(schema, description=description)
+    if default is not None:
+        out["default"] = default
+    return out
+
 CONTACT = {
     "type": "object",
     "additionalProperties": False,
     "required": ["kn_N_m", "kt_N_m", "cn_kg_s", "ct_kg_s", "friction"],
     "properties": {
-        "kn_N_m": POSITIVE,          # normal spring
-        "kt_N_m": NONNEGATIVE,       # tangential spring on the integrated tangential displacement
-        "cn_kg_s": NONNEGATIVE,      # normal dashpot (force = cn * normal relative speed)
-        "ct_kg_s": NONNEGATIVE,      # tangential dashpot (while sticking)
-        "friction": NONNEGATIVE,     # Coulomb coefficient mu
+        "kn_N_m": described(POSITIVE, "normal spring stiffness"),
+        "kt_N_m": described(NONNEGATIVE, "tangential spring stiffness on the integrated "
+                                         "tangential displacement (history)"),
+        "cn_kg_s": described(NONNEGATIVE, "normal dashpot: force = cn x normal relative speed"),
+        "ct_kg_s": described(NONNEGATIVE, "tangential dashpot, while the contact sticks"),
+        "friction": described(NONNEGATIVE, "Coulomb friction coefficient mu (dimensionless)"),
     },
 }
 
@@ -50,20 +64,22 @@ SCENE_SCHEMA = {
     "required": ["name", "gravity_m_s2", "particles", "contact", "geometry", "construction",
                  "end", "numerics", "seed"],
     "properties": {
-        "name": {"type": "string", "pattern": "^[A-Za-z0-9_.-]+$"},
-        "description": {"type": "string"},
-        "gravity_m_s2": POSITIVE,
+        "name": described({"type": "string", "pattern": "^[A-Za-z0-9_.-]+$"}, "scene name"),
+        "description": described({"type": "string"}, "what the scene is"),
+        "gravity_m_s2": described(POSITIVE, "gravitational acceleration, along -z"),
         "particles": {
             "type": "object",
             "additionalProperties": False,
             "required": ["count", "diameter", "density_kg_m3", "inertia"],
             "properties": {
-                "count": {"type": "integer", "minimum": 1},
-                "diameter": DIAMETER,
-                "density_kg_m3": POSITIVE,
+                "count": described({"type": "integer", "minimum": 1}, "number of particles"),
+                "diameter": described(DIAMETER, "particle diameters: mono value_m, or uniform "
+                                                "between min_m and max_m"),
+                "density_kg_m3": described(POSITIVE, "particle density (mass = sphere mass)"),
                 # Mass is always that of a sphere of the given diameter; ``inertia`` picks the
                 # moment of inertia: sphere I = 2/5 m r^2 (what LIGGGHTS/YADE give), disc 1/2 m r^2.
-                "inertia": {"enum": ["sphere", "disc"]},
+                "inertia": described({"enum": ["sphere", "disc"]},
+                                     "moment of inertia: sphere 2/5 m r^2 or disc 1/2 m r^2"),
             },
         },
         "contact": {
@@ -74,7 +90,9 @@ SCENE_SCHEMA = {
                 "particle_particle": CONTACT,
                 "particle_wall": CONTACT,
                 # True: the normal force is max(0, spring + dashpot), no pull while separating.
-                "clip_attractive_normal": {"type": "boolean"},
+                "clip_attractive_normal": described(
+                    {"type": "boolean"}, "true: normal force max(0, spring + dashpot), no pull "
+                                         "while a contact separates"),
             },
         },
         "geometry": {
@@ -83,14 +101,17 @@ SCENE_SCHEMA = {
             "required": ["funnel_outlet_width_m", "funnel_wall_angle_deg", "funnel_height_m",
                          "outlet_gap_m", "base_length_m", "slab_thickness_m"],
             "properties": {
-                "funnel_outlet_width_m": POSITIVE,
-                # angle of each funnel plate from the vertical
-                "funnel_wall_angle_deg": {"type": "number", "minimum": 0, "exclusiveMaximum": 80},
-                "funnel_height_m": POSITIVE,
-                "outlet_gap_m": POSITIVE,        # outlet (and gate) height above the base
-                "base_length_m": POSITIVE,
-                # depth of the quasi-2D slab for 3D engines (particle centres stay at y = 0)
-                "slab_thickness_m": POSITIVE,
+                "funnel_outlet_width_m": described(POSITIVE, "width of the funnel's outlet"),
+                "funnel_wall_angle_deg": described(
+                    {"type": "number", "minimum": 0, "exclusiveMaximum": 80},
+                    "angle of each funnel plate from the vertical"),
+                "funnel_height_m": described(POSITIVE, "height of the funnel plates"),
+                "outlet_gap_m": described(POSITIVE, "outlet (and gate) height above the base "
+                                                    "at the start"),
+                "base_length_m": described(POSITIVE, "length of the flat base; particles that "
+                                                     "fall off its ends are lost"),
+                "slab_thickness_m": described(POSITIVE, "depth of the quasi-2D slab for 3D "
+                                                        "engines (centres stay at y = 0)"),
             },
         },
         "construction": {
@@ -100,12 +121,19 @@ SCENE_SCHEMA = {
             "properties": {
                 # funnel: fill the funnel behind the gate, remove the gate, raise the funnel.
                 # rain: a wide homogeneous rain of particles released from rest (no funnel).
-                "method": {"enum": ["funnel", "rain"]},
-                "settle_time_s": NONNEGATIVE,          # funnel: settling behind the closed gate
-                "funnel_rise_speed_m_s": NONNEGATIVE,
-                "rain_width_m": POSITIVE,
-                "rain_height_m": POSITIVE,             # lowest release height above the base
-                "rain_spacing_diameters": {"type": "number", "minimum": 1.05},
+                "method": described({"enum": ["funnel", "rain"]},
+                                    "funnel: a rising localized source; rain: a homogeneous "
+                                    "rain released from rest"),
+                "settle_time_s": described(NONNEGATIVE, "funnel: settling behind the closed "
+                                                        "gate before it is removed"),
+                "funnel_rise_speed_m_s": described(NONNEGATIVE, "funnel: rising speed of the "
+                                                                "plates after the gate opens"),
+                "rain_width_m": described(POSITIVE, "rain: width of the band of release sites"),
+                "rain_height_m": described(POSITIVE, "rain: lowest release height above the "
+                                                     "base"),
+                "rain_spacing_diameters": described(
+                    {"type": "number", "minimum": 1.05},
+                    "rain: spacing of the release lattice, in largest diameters", default=3.0),
             },
         },
         "end": {
@@ -114,14 +142,17 @@ SCENE_SCHEMA = {
             "required": ["kinetic_energy_per_particle_J", "min_time_s", "max_time_s",
                          "check_interval_s"],
             "properties": {
-                # the run ends when mean kinetic energy per particle falls below this, after min_time_s
-                "kinetic_energy_per_particle_J": POSITIVE,
-                "min_time_s": NONNEGATIVE,
-                "max_time_s": POSITIVE,
-                "check_interval_s": POSITIVE,
-                # the heap must be at rest at this many consecutive checks (default 1): one
-                # check can catch a heap that rocks through a moment of low kinetic energy
-                "rest_checks": {"type": "integer", "minimum": 1},
+                "kinetic_energy_per_particle_J": described(
+                    POSITIVE, "the heap is at rest when its kinetic energy per heap particle "
+                              "(scene.protocol.heap_at_rest) is below this"),
+                "min_time_s": described(NONNEGATIVE, "first end check"),
+                "max_time_s": described(POSITIVE, "last end check: a run not at rest by then "
+                                                  "failed, 'did not settle'"),
+                "check_interval_s": described(POSITIVE, "time between end checks"),
+                # one check can catch a heap that rocks through a moment of low kinetic energy
+                "rest_checks": described({"type": "integer", "minimum": 1},
+                                         "consecutive checks that must find the heap at rest",
+                                         default=1),
             },
         },
         "numerics": {
@@ -129,16 +160,58 @@ SCENE_SCHEMA = {
             "additionalProperties": False,
             "required": ["dt_s", "output_interval_s"],
             "properties": {
-                "dt_s": POSITIVE,
-                "output_interval_s": POSITIVE,   # time series and snapshot cadence
-                "snapshots": {"type": "boolean"},
-                "neighbor_skin_m": POSITIVE,
-                # a contact deeper than this fraction of the smaller radius is a blow-up
-                # (engines that check it stop the run; ours defaults to 0.3)
-                "max_overlap_fraction": {"type": "number", "exclusiveMinimum": 0,
-                                         "maximum": 1},
+                "dt_s": described(POSITIVE, "timestep (refused above the stability bounds "
+                                            "of scene.derived)"),
+                "output_interval_s": described(POSITIVE, "time series and snapshot cadence"),
+                "snapshots": described({"type": "boolean"}, "write particle snapshots every "
+                                                            "output interval", default=False),
+                "neighbor_skin_m": described(
+                    POSITIVE, "Verlet skin of the neighbour list; left out: "
+                              "scene.derived.DEFAULT_SKIN_DIAMETERS (0.2) largest diameters, in "
+                              "every engine but YADE (its own verletDist)"),
+                "max_overlap_fraction": described(
+                    {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
+                    "a contact deeper than this fraction of the smaller radius is a blow-up "
+                    "(ours stops the run)", default=0.3),
             },
         },
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": described({"type": "integer", "minimum": 0},
+                          "seed of the initial particles (positions, diameters)"),
     },
 }
+
+
+def field_schema(dotted):
+    """The schema of a dotted scene field, e.g. 'end.rest_checks'; KeyError if unknown."""
+    node = SCENE_SCHEMA
+    for part in dotted.split("."):
+        props = node.get("properties")
+        if props is None and "oneOf" in node:      # contact sections and diameters
+            props = {k: v for alt in node["oneOf"] for k, v in alt.get("properties", {}).items()}
+        if props is None or part not in props:
+            raise KeyError(f"no scene field {dotted}")
+        node = props[part]
+    return node
+
+
+def setting(scene, dotted):
+    """A scene field's value, or its schema default when the scene leaves it out: consumers read
+    optional fields through this, so a default is written once, in the schema."""
+    node = scene
+    parts = dotted.split(".")
+    for part in parts[:-1]:
+        node = node[part]
+    if parts[-1] in node:
+        return node[parts[-1]]
+    default = field_schema(dotted).get("default")
+    if default is None:
+        raise KeyError(f"scene field {dotted} is not set and has no default")
+    return default
+
+
+def unit_of(name):
+    """The SI unit of a field, read off its name's suffix ('' when dimensionless)."""
+    for suffix, unit in UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            return unit
+    return ""

@@ -190,3 +190,34 @@ def test_funnel_clogged_needs_an_unchanged_nonempty_count_for_the_window():
     assert seen == [(False, (50, 100)), (False, (40, 110)), (False, (40, 110)),
                     (False, (40, 110)), (True, (40, 110)), (False, (0, 200)), (False, (0, 200))]
     assert funnel_clogged(40, 10 ** 9, (40, 0), None) == (False, (40, 0))   # no rising funnel
+
+
+def test_every_scene_field_has_a_meaning_and_explain_shows_it():
+    from scene.load import explain_rows
+    rows = explain_rows(smoke())
+    assert rows and all(meaning for _, _, _, meaning in rows)
+    by_field = {f: (v, u) for f, v, u, _ in rows}
+    assert by_field["contact.particle_particle.kn_N_m"] == (1471.47, "N/m")
+    assert by_field["numerics.max_overlap_fraction"] == ("(default) 0.3", "")
+    assert by_field["numerics.neighbor_skin_m"][0] == "-"
+
+
+def test_optional_fields_read_their_default_from_the_schema():
+    from scene.derived import DEFAULT_SKIN_DIAMETERS, neighbor_skin_m
+    from scene.schema import setting
+    s = smoke()
+    s["end"].pop("rest_checks")
+    assert setting(s, "end.rest_checks") == 1
+    assert setting(s, "numerics.max_overlap_fraction") == 0.3
+    assert neighbor_skin_m(s) == DEFAULT_SKIN_DIAMETERS * 1.4e-3
+    s["numerics"]["neighbor_skin_m"] = 5e-4
+    assert neighbor_skin_m(s) == 5e-4
+    with pytest.raises(KeyError, match="no default"):
+        setting({"numerics": {}}, "numerics.dt_s")
+
+
+def test_ours_and_liggghts_use_the_same_default_skin():
+    from decks.liggghts.render import scene_variables
+    from scene.derived import neighbor_skin_m
+    s = smoke()
+    assert float(scene_variables(s, 1)["neighbor_skin_m"]) == neighbor_skin_m(s) == 0.2 * 1.4e-3

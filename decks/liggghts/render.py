@@ -21,9 +21,10 @@ from pathlib import Path
 
 from geometry.pile import check_fits, initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
-from scene.derived import diameter_range_m
+from scene.derived import diameter_range_m, neighbor_skin_m
 from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash, validate
 from scene.protocol import LOST_BELOW_Z_M, step_schedule
+from scene.schema import setting
 
 DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
 
@@ -35,7 +36,6 @@ WALL_TYPE = 2
 
 # Verlet skin when the scene does not set numerics.neighbor_skin_m: a quarter of the largest
 # diameter keeps neighbour rebuilds rare at pouring speeds without fattening the lists.
-DEFAULT_SKIN_DIAMETERS = 0.25
 
 # Order of the funnel meshes in the deck's single mesh wall (LIGGGHTS allows one mesh wall fix);
 # index 0, the base, is how the deck and the adapter tell base contacts apart.
@@ -79,7 +79,7 @@ def scene_variables(scene, seed):
     pp, pw = c["particle_particle"], c["particle_wall"]
     g, con, end, num = scene["geometry"], scene["construction"], scene["end"], scene["numerics"]
     d_min, d_max = diameter_range_m(scene)
-    skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    skin = neighbor_skin_m(scene)
     sched = step_schedule(scene)
     v = {
         # setup
@@ -121,7 +121,7 @@ def scene_variables(scene, seed):
         "rest_checks": str(sched.rest_checks),
         "clog_window_steps": str(sched.clog_window_steps or 0),     # 0: no clog test
         # output
-        "snapshots": "1" if num.get("snapshots", False) else "0",   # 1/0: LIGGGHTS if compares numbers only
+        "snapshots": "1" if setting(scene, "numerics.snapshots") else "0",   # 1/0: LIGGGHTS if compares numbers only
         # files
         "data_file": "particles.data",
         "mesh_dir": "meshes",

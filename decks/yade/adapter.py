@@ -29,6 +29,7 @@ from rundir.contract import EngineFailure, staging_dir, write_run
 from scene.derived import INERTIA_FACTOR, sphere_mass_kg
 from scene.load import SceneError
 from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask, step_schedule
+from scene.schema import setting
 
 YADE_SCRIPT = Path(__file__).with_name("pile.py")
 YADE_COMMAND = "yade"
@@ -301,7 +302,7 @@ def run(scene, out_dir, quiet=False):
                 {"particle_ids": [int(i) for i in o["particles"]["id"][stuck]]}, info)
         write_run(out_dir, dict(info, status="ok", reason=None), scene, o["particles"],
                   o["base_contacts"], timeseries=o["timeseries"],
-                  snapshots=o["snapshots"] if scene["numerics"].get("snapshots") else None,
+                  snapshots=o["snapshots"] if setting(scene, "numerics.snapshots") else None,
                   pair_contacts=o["pair_contacts"],
                   extra_files={LOG_NAME: work / LOG_NAME,
                                "yade_result.json": work / "out" / "result.json",
