@@ -9,16 +9,41 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 
+CI_TRUE_VALUES = ("1", "true", "yes", "on")
+
+
+def in_ci(environ=None):
+    """True when CI is set to one of the usual true values (1, true, yes, on; any case): CI=0,
+    CI=false or an empty CI is not CI."""
+    value = (os.environ if environ is None else environ).get("CI", "")
+    return value.strip().lower() in CI_TRUE_VALUES
+
+
+def missing_engine(msg):
+    """An engine a test needs is missing: under CI the test fails, elsewhere it skips."""
+    if in_ci():
+        pytest.fail(msg)
+    pytest.skip(msg)
+
+
 def require_binary(name):
-    """An external engine a test needs: under CI (CI set) its absence fails the test, elsewhere
+    """An external engine a test needs: under CI (in_ci) its absence fails the test, elsewhere
     it skips it."""
     path = shutil.which(name)
     if path is None:
-        msg = f"{name} is not installed (the README's setup command installs it)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
+        missing_engine(f"{name} is not installed (the README's setup command installs it)")
     return path
+
+
+def require_runner(name):
+    """The validation runner of an engine (validation.runners), failing or skipping as
+    require_binary does when the engine cannot run here."""
+    from validation.runners import runner
+    mod = runner(name)
+    missing = mod.unavailable()
+    if missing:
+        missing_engine(missing)
+    return mod
 
 
 # A funnel that clogs (scene.protocol.funnel_clogged), for every engine on crosscheck_mono: an

@@ -8,30 +8,18 @@ e = 0.1 (clipped, zeta = 1.2) it costs 5.7 % at t_c/50.  The test checks that th
 is this shift and halves with dt.  A convention an engine lacks (YADE always clips; LIGGGHTS has
 no disc inertia) is refused with its reason, also tested.
 """
-import os
-
 import pytest
 
-from tests.conftest import require_binary
+from tests.conftest import require_runner
 from validation import analytic as A
 from validation import cases as C
 from validation import observables as O
-from validation.runners import runner
 
 TOLERANCE = 0.01
 
 
 def engine_or_skip(name):
-    if name == "ours":
-        mod = runner("ours")
-        missing = mod.unavailable()
-        if missing:
-            if os.environ.get("CI"):
-                pytest.fail(missing)
-            pytest.skip(missing)
-        return mod
-    require_binary(name)
-    return runner(name)
+    return require_runner(name)
 
 
 def scenarios():

@@ -5,12 +5,11 @@ import pandas as pd
 import pytest
 
 from validation import run_suite
-from validation.runners import runner
+from tests.conftest import require_runner
 
 
 def test_suite_writes_tables_figure_and_orders(tmp_path):
-    if runner("ours").unavailable():
-        pytest.skip("engine.api is not importable")
+    require_runner("ours")
     rc = run_suite.main(["--out", str(tmp_path), "--quick", "--engines", "ours",
                          "--cases", "1,5,7"])
     assert rc == 0
