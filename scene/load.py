@@ -17,6 +17,12 @@ import yaml
 from scene.derived import diameter_range_m, stability_bounds_s, summary
 from scene.schema import SCENE_SCHEMA
 
+# A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
+# 0.70 of the per-contact bound (0.6994 for blocks of 72 to 400 particles of the paper's law,
+# validation/hard_cases, tests/test_hard_cases.py); both engines rattle silently above it and
+# the speed-error study's dt 0.9 destroyed its piles without a message, so scene.load refuses it.
+DENSE_PACKING_DT_FRACTION = 0.70
+
 
 class SceneError(ValueError):
     """A scene file that cannot be run; the message names the field."""
@@ -117,6 +123,13 @@ def check_physics(scene):
             f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
             f"{bounds[mode]:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
             f"use dt below it")
+    limit = DENSE_PACKING_DT_FRACTION * bounds[mode]
+    if dt > limit:
+        raise SceneError(
+            f"scene field numerics.dt_s = {dt:.4g} s is above the dense-packing limit "
+            f"{limit:.4g} s ({DENSE_PACKING_DT_FRACTION} of the per-contact stability bound "
+            f"{bounds[mode]:.4g} s of the {mode} contact): a packed heap's collective modes "
+            f"rattle silently above it (validation/hard_cases); use dt below it")
     if scene["numerics"]["output_interval_s"] < dt:
         raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from scene.derived import leapfrog_dt_bound_s, sphere_mass_kg, stability_bounds_s
+from scene.load import DENSE_PACKING_DT_FRACTION
 from validation.hard_cases import cases as C
 from validation.hard_cases.energy import (energy_terms_J, kinetic_energy_J, largest_rise_J,
                                           max_overlap_fraction_of_radius, pair_overlaps_m)
@@ -65,7 +66,10 @@ def test_dense_block_bound_is_well_below_the_per_contact_bound():
     n = len(xz)
     b = C.collective_dt_bound_s(xz, np.full(n, R), np.full(n, M), contact(), walls)
     single = min(stability_bounds_s(C.smoke_scene()).values())
-    assert 0.6 < b / single < 0.75
+    # the stiffest dashpot mode of a hexagonal block on the base: 0.6994-0.7003 of the
+    # per-contact bound for blocks of 4x8 to 20x20 (measured: converged in block size to
+    # 1e-3), the dense-packing limit scene.load enforces
+    assert b / single == pytest.approx(DENSE_PACKING_DT_FRACTION, rel=2e-3)
 
 
 @pytest.mark.parametrize("factor,stable", [(0.95, True), (1.1, False)])
@@ -89,14 +93,20 @@ def test_ours_follows_the_collective_bound_of_a_dense_block(factor, stable):
 
 
 def test_scene_load_and_ours_refuse_dt_at_the_bound():
-    rows = [r for r in C.case_dt_bounds(["ours"], factors=(0.99, 1.0, 1.01), t_end_s=2e-3)]
+    """scene.load accepts dt up to the dense-packing limit (0.70 of the per-contact bound) and
+    refuses it above, naming the limit; ours refuses at and above the per-contact bound."""
+    rows = [r for r in C.case_dt_bounds(["ours"], factors=(0.69, 0.99, 1.0, 1.01),
+                                        t_end_s=2e-3)]
     by = {(r["variant"].split(":")[0], r["engine"], r["dt_over_bound"]): r for r in rows}
     for variant in ("printed dashpots", "undamped springs"):
-        assert by[(variant, "scene.load", 0.99)]["outcome"] == "accepted"
+        assert by[(variant, "scene.load", 0.69)]["outcome"] == "accepted"
+        assert by[(variant, "scene.load", 0.99)]["outcome"] == "refused"
+        assert "dense-packing limit" in by[(variant, "scene.load", 0.99)]["message"]
         for f in (1.0, 1.01):
             assert by[(variant, "scene.load", f)]["outcome"] == "refused"
             assert "stability bound" in by[(variant, "scene.load", f)]["message"]
             assert by[(variant, "ours", f)]["outcome"] == "refused"
+        assert all(r["acceptable"] for r in rows if r["engine"] == "scene.load")
     assert by[("printed dashpots", "ours", 0.99)]["outcome"] == "stable"
 
 

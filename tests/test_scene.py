@@ -9,7 +9,7 @@ import yaml
 from conftest import ROOT
 from scene.derived import (damping_for_restitution_kg_s, leapfrog_dt_bound_s,
                            restitution_coefficient, sphere_mass_kg, stability_bounds_s)
-from scene.load import SceneError, load_scene, scene_hash, validate
+from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, load_scene, scene_hash, validate
 from scene.protocol import clog_window_steps, funnel_clogged
 
 SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
@@ -90,6 +90,24 @@ def test_dt_refusal_quotes_the_bound():
     with pytest.raises(SceneError, match=f"{bound:.4g}"):
         validate(s)
     s["numerics"]["dt_s"] = bound * 0.999
+    with pytest.raises(SceneError, match="dense-packing limit"):
+        validate(s)
+
+
+def test_dt_above_the_dense_packing_limit_is_refused_with_limit_and_bound():
+    """Below the per-contact bound but above 0.70 of it (a packed heap's collective bound,
+    validation/hard_cases): refused, the message giving the limit and the per-contact bound."""
+    s = smoke()
+    bound = min(stability_bounds_s(s).values())
+    limit = DENSE_PACKING_DT_FRACTION * bound
+    s["numerics"]["dt_s"] = 0.9 * bound             # the speed-error study's dt_0.90
+    with pytest.raises(SceneError, match=f"dense-packing limit {limit:.4g} s .*"
+                                         f"per-contact stability bound {bound:.4g} s"):
+        validate(s)
+    s["numerics"]["dt_s"] = limit * 1.0001
+    with pytest.raises(SceneError, match="numerics.dt_s"):
+        validate(s)
+    s["numerics"]["dt_s"] = limit
     validate(s)
 
 

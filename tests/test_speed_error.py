@@ -12,7 +12,7 @@ from scipy import stats
 from postprocess.synthetic import synthetic_pile_run
 from scene.derived import (damping_ratio, mean_diameter_m, restitution_coefficient,
                            sphere_mass_kg, stability_bounds_s)
-from scene.load import load_scene
+from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, load_scene
 from validation.speed_error import compare, settings
 from validation.speed_error.__main__ import main as se_main, preset_scene
 from validation.speed_error.study import (STUDY_FILE, analyse, cheapest_below_noise, knobs_of,
@@ -83,9 +83,14 @@ def test_bad_knobs_are_refused(knobs):
 def test_every_setting_of_the_study_loads():
     study = load_study()
     for name in study["settings"]:
+        assert runs_of(study, name)
+        if settings.full_knobs(knobs_of(study, name))["dt_fraction"] > DENSE_PACKING_DT_FRACTION:
+            # recorded as refused runs (the test below)
+            with pytest.raises(SceneError, match="dense-packing limit"):
+                resolved_scene(study, name, 11)
+            continue
         scene = resolved_scene(study, name, 11)
         assert scene["numerics"]["dt_s"] < min(stability_bounds_s(scene).values())
-        assert runs_of(study, name)
     ref = runs_of(study, study["reference"])
     others = {s for n in study["settings"] if n != study["reference"]
               for _, s in runs_of(study, n)}
@@ -162,6 +167,22 @@ def test_one_real_pile_of_a_tiny_study(tmp_path):
     assert res["status"] == "ok" and res["wall_time_s"] > 0
     info = yaml.safe_load((tmp_path / "r1" / "run.json").read_text())
     assert info["dt_s"] == pytest.approx(0.6 * 1.44381e-5, rel=1e-4)
+
+
+def test_the_study_dt_0_90_setting_is_a_refused_run_not_a_destroyed_pile(tmp_path):
+    """dt 0.9 of the per-contact bound destroyed the smoke piles without a message (height
+    -30 %, angle -50 %); it is above scene.load's dense-packing limit (0.70 of that bound), so the
+    study's run records a refusal before any step, and the analysis counts it as failed."""
+    study = load_study()
+    assert study["settings"]["dt_0.90"]["knobs"]["dt_fraction"] == 0.9
+    res = run_one(study, "dt_0.90", "ours", 11, tmp_path / "r")
+    assert res["status"] == "failed" and res["reason"].startswith("refused: ")
+    assert "dense-packing limit" in res["reason"]
+    info = yaml.safe_load((tmp_path / "r" / "run.json").read_text())
+    bound = min(stability_bounds_s(load_scene(SMOKE)).values())
+    assert info["status"] == "failed" and info["steps"] == 0
+    assert info["dt_s"] == pytest.approx(0.9 * bound, rel=1e-4)
+    assert not (tmp_path / "r" / "particles.csv").exists()
 
 
 def test_preset_follows_the_knobs_on_the_paper_scene():

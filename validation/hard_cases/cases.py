@@ -21,7 +21,7 @@ from geometry.pile import Segment
 from rundir.contract import EngineFailure, read_run
 from scene.derived import (INERTIA_FACTOR, leapfrog_dt_bound_s, sphere_mass_kg,
                            stability_bounds_s)
-from scene.load import SceneError, apply_overrides, load_scene
+from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, apply_overrides, load_scene
 from validation.analytic import lagged_dashpot_mass_kg, overdamped_unclipped_overlap_m
 from validation.hard_cases.energy import (energy_series, largest_rise_J,
                                           max_overlap_fraction_of_radius)
@@ -169,8 +169,9 @@ def case_dt_bounds(engines, factors=(0.5, 0.7, 0.99, 1.0, 1.01, 1.1), t_end_s=0.
                 outcome, msg = "refused", str(exc)
             rows.append(row("dt at the bound", tag, "scene.load", dt_s=dt, dt_over_bound=f,
                             outcome=outcome, message=msg,
-                            acceptable=(outcome == "refused") == (f >= 1.0),
-                            expected="refused at and above the bound"))
+                            acceptable=(outcome == "refused") == (f > DENSE_PACKING_DT_FRACTION),
+                            expected=f"refused above the dense-packing limit "
+                                     f"({DENSE_PACKING_DT_FRACTION} of the bound)"))
             for engine in engines:
                 traj, outcome, msg, wall = run_engine(
                     engine, p, [base_wall()], scene["contact"], scene["particles"]["inertia"],
@@ -500,8 +501,10 @@ def case_stiff(engines, scale=100.0):
         variant = f"springs x{scale:g}, {what}"
         rows.append(row("stiff contacts", variant, "scene.load", dt_s=paper_dt,
                         dt_over_bound=paper_dt / bound, outcome=outcome, message=msg,
-                        acceptable=(outcome == "refused") == (paper_dt >= bound),
-                        expected="refused exactly when the paper's dt is above the bound"))
+                        acceptable=(outcome == "refused") ==
+                        (paper_dt > DENSE_PACKING_DT_FRACTION * bound),
+                        expected="refused exactly when the paper's dt is above the "
+                                 "dense-packing limit"))
         for engine in engines:
             fields, _ = let_go_on_base(engine, base, contact, paper_dt)
             rows.append(row("stiff contacts", variant, engine, dt_over_bound=paper_dt / bound,

@@ -13,9 +13,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from rundir.contract import EngineFailure, read_run_info
+from rundir.contract import EngineFailure, read_run_info, write_failed_run
 from rundir.launch import adapter, launch
-from scene.load import load_scene
+from scene.load import SceneError, apply_overrides, load_scene
 from validation.speed_error.compare import QUANTITIES, Ensemble, errors
 from validation.speed_error.settings import full_knobs, setting_overrides
 
@@ -79,11 +79,29 @@ def cpu_seconds():
     return t.user + t.system + t.children_user + t.children_system
 
 
+def record_refusal(study, name, engine, seed, out_dir, exc):
+    """A setting scene.load refuses (e.g. dt above the dense-packing limit) is a result: a failed
+    run directory whose reason is the refusal, written before any step."""
+    base = load_scene(scene_path(study))
+    over = setting_overrides(base, knobs_of(study, name))
+    scene = apply_overrides(base, dict(over, seed=seed))
+    reason = f"refused: {exc}"
+    write_failed_run(out_dir, {"engine": {"name": engine, "version": None}, "seed": seed,
+                               "dt_s": scene["numerics"]["dt_s"], "steps": 0,
+                               "simulated_time_s": 0.0, "wall_time_s": 0.0}, scene, reason)
+    return {"setting": name, "engine": engine, "seed": seed, "status": "failed",
+            "reason": reason, "wall_time_s": 0.0, "process_s": 0.0, "cpu_time_s": 0.0}
+
+
 def run_one(study, name, engine, seed, out_dir, quiet=True):
     """Run one pile of the study; returns {status, reason, wall_time_s, cpu_time_s}.  An engine
-    failure is recorded in out_dir (rundir.launch) and returned, not raised."""
-    scene = resolved_scene(study, name, seed)
-    adapter(engine).check(scene)
+    failure is recorded in out_dir (rundir.launch) and returned, not raised; so is a scene the
+    setting makes that scene.load or the engine's adapter refuses (record_refusal)."""
+    try:
+        scene = resolved_scene(study, name, seed)
+        adapter(engine).check(scene)
+    except SceneError as exc:
+        return record_refusal(study, name, engine, seed, out_dir, exc)
     cpu0, t0 = cpu_seconds(), time.perf_counter()
     try:
         launch(engine, scene, out_dir, quiet=quiet)
