@@ -133,24 +133,36 @@ def box_walls(half_width_m, height_m):
             Segment("right", half_width_m, 0.0, half_width_m, height_m, (-1.0, 0.0), False)]
 
 
+# A box at rest: the walls' vertical forces add up to the weight to rounding.  The momentum
+# rate of the settling decays with the slowest damped mode (restitution 0.2: zeta = 0.46); by
+# 0.4 s it is below 1e-15 of the weight (measured at every 0.1 s record: 1e-1, 1e-7, 5e-14, then
+# 2e-16 from 0.4 s on), so at 0.6 s what is left is the rounding of a sum of ~60 wall forces
+# (~60 eps = 1.3e-14).  Tolerance 1e-12.
+BOX_BALANCE_TOLERANCE = 1e-12
+
+
 @pytest.mark.parametrize("mu_pw", [0.0, 0.5])
 def test_settled_box_carries_its_weight(mu_pw):
     """30 particles dropped into a box settle; frictionless walls: the base carries the whole
-    weight; frictional walls: base plus side-wall friction carry it (Janssen)."""
+    weight; frictional walls: base plus side-wall friction carry it, each wall's friction within
+    Coulomb's cap (|fz| <= mu |fx|) and their share positive (measured 2.7 % here)."""
     p = block(6, 5, 1.5e-3, 1.0e-3)
     dt = contact_time_s(KN_N_M, MASS_KG / 2) / 50
     walls = box_walls(4.6e-3, 0.02)
     out = run_particles(p, walls, settling_contact(mu_pw), "sphere", G, dt, 0.6, 0.1)
     ke = 0.5 * MASS_KG * (out["vx_m_s"][-1] ** 2 + out["vz_m_s"][-1] ** 2)
-    assert ke.mean() < 1e-12
+    assert ke.mean() < 1e-20                 # measured 1e-32 (frictionless), 2e-22 (friction)
     weight = MASS_KG * G * len(p["x_m"])
-    fz = out["wall_force_N"][-1, :, 1]       # force on each wall, z
-    assert -fz.sum() == pytest.approx(weight, rel=5e-3)
+    fx, fz = out["wall_force_N"][-1, :, 0], out["wall_force_N"][-1, :, 1]   # on each wall
+    assert -fz.sum() == pytest.approx(weight, rel=BOX_BALANCE_TOLERANCE)
     if mu_pw == 0.0:
-        assert -fz[0] == pytest.approx(weight, rel=5e-3)
+        assert -fz[0] == pytest.approx(weight, rel=BOX_BALANCE_TOLERANCE)
+        assert np.abs(fz[1:]).max() < BOX_BALANCE_TOLERANCE * weight  # no friction, no grip
         assert out["wall_fn_N"][-1].sum() > weight      # side walls push sideways too
     else:
-        assert -fz[0] < weight
+        assert (np.abs(fz[1:]) <= mu_pw * np.abs(fx[1:]) * (1 + 1e-12)).all()
+        side_share = -fz[1:].sum() / weight
+        assert 1e-3 < side_share <= mu_pw * np.abs(fx[1:]).sum() / weight
 
 
 def test_runs_are_bit_identical():
@@ -205,6 +217,37 @@ def test_blow_up_stops_the_run_with_diagnostics():
     d = info.value.diagnostics
     assert d["kind"] == "overlap" and d["particle_ids"] == [7]
     assert d["step"] > 0 and d["t_s"] == pytest.approx(d["step"] * dt)
+
+
+def test_energy_from_nowhere_stops_the_run_with_diagnostics():
+    """The energy detector (engine.system: kinetic energy above ENERGY_GROWTH_FACTOR times the
+    energy put in) on a case with a known energy budget: a particle released at rest 10 mm above
+    the base falls freely for 200 steps (velocity Verlet's free fall is exact: kinetic energy =
+    gravity's work, the energy put in, checked to 1e-9); its speed is then scaled, as an instability would, so that its
+    kinetic energy is 1.9x (runs on) or 2.1x (stopped at the next check) the energy put in."""
+    from engine.api import gravity_vector
+    from engine.system import ENERGY_GROWTH_FACTOR, System, WallSchedule
+    from engine import kernels as K
+    pp = pw = ContactLaw.from_scene(law())
+    dt = 1e-5
+
+    def falling(boost):
+        s = System([0.0], [0.01], [0.0], [0.0], [0.0], [RADIUS_M], [MASS_KG], [5], 0.4,
+                   [BASE], WallSchedule.static(1), pp, pw, True, gravity_vector(G), dt)
+        s.advance(200)
+        energy_in = s.gravity_work()
+        assert s.kinetic_energy() == pytest.approx(energy_in, rel=1e-9)
+        s.P[:, K.VZ] *= math.sqrt(boost)
+        s.advance(1)
+        return s
+
+    assert ENERGY_GROWTH_FACTOR == 2.0
+    falling(1.9)
+    with pytest.raises(EngineFailure, match="kinetic energy .* exceeds the energy put in") as info:
+        falling(2.1)
+    d = info.value.diagnostics
+    assert d["kind"] == "energy" and d["particle_ids"] == [5] and d["step"] == 201
+    assert d["kinetic_energy_J"] > ENERGY_GROWTH_FACTOR * d["energy_in_J"] > 0
 
 
 def test_bad_input_is_refused():

@@ -118,11 +118,22 @@ def test_oblique_and_spin_conventions_match_closed_forms(engine_runs):
         assert meas["omega_out_rad_s"] * ref["omega_out_rad_s"][0] > 0
 
 
+COLUMN_TOLERANCE = 1e-7
+
+
 def test_settled_column_presses_with_its_weight(engine_runs):
+    """At rest the base force is the weight exactly; what is left is the ringing of the last
+    landing.  The slowest mode of the 3-particle chain (linearised springs and dashpots of the
+    moderate law on the base) decays at 886 /s; the last particle lands within ~3 ms with a
+    force transient of ~16 column weights (m v sqrt(k m), v = sqrt(2 g 0.02 d)), so over the
+    averaged window (27-30 ms) the ringing is at most 16 exp(-886 x 0.024) = 1e-8 of the weight
+    (less once averaged over its 4 periods).  Tolerance 1e-7; measured 1.9e-9 (ours),
+    2.3e-9 (LIGGGHTS), 2.2e-9 (YADE)."""
     name, runs = engine_runs
     s, r, _ = runs["column"]
     err, ref, meas = errors(s, r)
-    assert err["base_force_N"] < 1e-4, f"{name}: {meas['base_force_N']} vs {ref['base_force_N']}"
+    assert err["base_force_N"] < COLUMN_TOLERANCE, \
+        f"{name}: {meas['base_force_N']} vs {ref['base_force_N']}"
 
 
 def test_yade_builds_the_scenarios_contact_values(engine_runs):
