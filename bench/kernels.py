@@ -15,9 +15,10 @@ is called --reps times inside one compiled loop (no Python call overhead in the 
 
 The history is restored before every timed pass (its copy is timed alone and subtracted), so
 each pass sees the same sticking and sliding contacts.  --c-reference also compiles
-bench/c_reference/pair_forces.c (gcc -O3 -march=native; gcc must be installed), checks that it
-gives the numba kernel's forces and history on the same state, and times it the same way: the
-cost of the algorithm on this CPU against that of numba's code.
+bench/c_reference/pair_forces.c (gcc -O3 -march=native; gcc must be installed), checks whether it
+gives the numba kernel's forces and history on the same state bit for bit (the note says; more
+than 1e-12 apart stops the bench), and times it the same way: the cost of the algorithm on this
+CPU against that of numba's code.
 
 Prints a table and writes results/bench/kernels.csv (--out).  A measurement, not a test.
 """
@@ -161,6 +162,9 @@ def c_reference_ns(dll, s, reps):
     F_n, h_n = np.zeros_like(s.F), h0.copy()
     K.pair_forces(n_pairs, s.pair_i, s.pair_j, h_n, s.P, F_n, *s.pp.args(), s.clip, s.dt,
                   s.max_overlap_fraction, np.zeros(4, np.int64), s.touch_k, s.touch_inv)
+    # the same loop in the same order: the same bits (checked exactly; a compiler that fuses
+    # multiply-adds differently would show here as a difference in the last bits, reported)
+    identical = np.array_equal(F_c[:, :3], F_n[:, :3]) and np.array_equal(h_c, h_n)
     diff = max(np.abs(F_c[:, :3] - F_n[:, :3]).max() / np.abs(F_n[:, :3]).max(),
                np.abs(h_c - h_n).max() / max(np.abs(h_n).max(), 1e-300))
     if not diff < 1e-12:
@@ -169,7 +173,7 @@ def c_reference_ns(dll, s, reps):
     dll.time_pair_forces(*c_args(s, F_c, h, tk, tinv, reps=3, h0=h0))
     t0 = time.perf_counter()
     dll.time_pair_forces(*c_args(s, F_c, h, tk, tinv, reps=reps, h0=h0))
-    return (time.perf_counter() - t0) / reps * 1e9, diff
+    return (time.perf_counter() - t0) / reps * 1e9, identical, diff
 
 
 # -- the table ----------------------------------------------------------------------------------
@@ -208,10 +212,11 @@ def state_rows(name, t, s, reps, steps, dll):
         row("whole step", step_ns, 1.0, f"K.advance, {steps} steps, N = {n}"),
     ]
     if dll is not None:
-        c_ns, diff = c_reference_ns(dll, s, reps)
+        c_ns, identical, diff = c_reference_ns(dll, s, reps)
+        agree = "bit-identical" if identical else f"not bit-identical: differ by {diff:.1e}"
         rows.append(row("pair pass, C (gcc)", c_ns, s.n_pairs / n,
                         f"list pass + pair forces in C; numba {pair_ns / n:.1f} ns/particle; "
-                        f"forces and history agree to {diff:.0e}"))
+                        f"forces and history {agree}"))
     return rows
 
 
