@@ -9,13 +9,20 @@
 Prints a table and writes results/bench/speed.csv (--out).  A measurement, not a test: run it on
 an otherwise idle machine; nothing here asserts a speed.
 
-Piles: the scene runs through rundir.launch for the first --*-time seconds of simulated time
-(end.max_time_s set to that; the run then "did not settle", which is expected here), snapshots
-off.  ns/particle-step = wall_time_s of run.json (time-stepping only for ours, JIT compile
-excluded; the liggghts process for LIGGGHTS) / (steps x particles of the scene).  With
---liggghts both engines run the scene with sphere inertia (the LIGGGHTS deck has no disc
-inertia), one after the other, so the ratio compares like with like on the same machine.
-The smoke pile, run to its end (--smoke-time 0), takes ~15 s of ours.
+Piles: the scene runs as `python -m rundir.launch` (a process of its own, for either engine)
+for the first --*-time seconds of simulated time (end.max_time_s set to that; the run then "did
+not settle", which is expected here), snapshots off, at the same Verlet skin for both engines
+(--skin-diameters, x the largest diameter; several values measure the skin's effect).  Each
+run is timed two ways, the same for both engines, and both are reported:
+  stepping    the time-stepping loop: run.json wall_time_s for ours (JIT excluded), the sum of
+              LIGGGHTS' "Loop time" lines (its run commands) for LIGGGHTS
+  process     the whole launch process, start to exit: Python start-up and imports, the JIT
+              cache load, deck rendering or system set-up, the LIGGGHTS process, output
+ns/particle-step = time / (steps x particles of the scene).  A run that fails for any other
+reason than the expected end of its window (a blow-up, a clog, a refusal) stops the bench:
+it is never timed.  With --liggghts both engines run the scene with sphere inertia (the
+LIGGGHTS deck has no disc inertia), alternating, so the ratios compare like with like on the
+same machine.  The smoke pile, run to its end (--smoke-time 0), takes ~15 s of ours.
 
 N-scaling: a wide block of N particles (1.4 mm, the smoke scene's contact law) settling under
 gravity between a base and two side walls, through engine.api.run_particles; the first
@@ -23,12 +30,15 @@ gravity between a base and two side walls, through engine.api.run_particles; the
 """
 import argparse
 import math
+import re
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
@@ -38,19 +48,22 @@ from bench import write_table                               # noqa: E402
 from engine import adapter                                  # noqa: E402
 from engine.api import run_particles                        # noqa: E402
 from geometry.pile import Segment                           # noqa: E402
-from rundir.contract import EngineFailure, read_run_info    # noqa: E402
-from rundir.launch import launch                            # noqa: E402
-from scene.derived import sphere_mass_kg                    # noqa: E402
+from rundir.contract import read_run_info                   # noqa: E402
+from scene.derived import diameter_range_m, sphere_mass_kg  # noqa: E402
 from scene.load import load_scene                           # noqa: E402
 
 SCENES = {"smoke_mono": ROOT / "config/scenes/smoke_mono.yaml",
           "paper_mono": ROOT / "config/scenes/paper_mono.yaml"}
-COLUMNS = ["case", "engine", "n_particles", "simulated_time_s", "steps", "wall_time_s",
-           "cpu_time_s", "ns_per_particle_step", "ratio_liggghts_over_ours", "note"]
+COLUMNS = ["case", "engine", "n_particles", "skin_m", "simulated_time_s", "steps",
+           "wall_time_s", "process_time_s", "cpu_time_s", "ns_per_particle_step",
+           "process_ns_per_particle_step", "ratio_liggghts_over_ours",
+           "process_ratio_liggghts_over_ours", "note"]
+DEFAULT_SKIN_DIAMETERS = 0.2          # ours' default skin (engine.system); LIGGGHTS' is 0.25
+WINDOW_END = "did not settle"         # the expected end of a run cut to a window
 
 
-def pile_overrides(sim_time_s, sphere):
-    over = {"numerics.snapshots": False}
+def pile_overrides(sim_time_s, sphere, skin_m):
+    over = {"numerics.snapshots": False, "numerics.neighbor_skin_m": skin_m}
     if sim_time_s > 0:
         over.update({"end.max_time_s": sim_time_s, "end.min_time_s": 0.999 * sim_time_s})
     if sphere:
@@ -58,48 +71,94 @@ def pile_overrides(sim_time_s, sphere):
     return over
 
 
+LOOP_TIME = re.compile(r"^Loop time of ([0-9.eE+-]+) on ")
+
+
+def liggghts_loop_time_s(log_text):
+    """Sum of LIGGGHTS' 'Loop time of T on N procs ...' lines: the time of its run commands."""
+    return sum(float(m.group(1)) for m in map(LOOP_TIME.match, log_text.splitlines()) if m)
+
+
+def stepping_time_s(engine, info, run_dir):
+    if engine == "ours":
+        return info["wall_time_s"]
+    log = Path(run_dir) / "log.liggghts"
+    if not log.is_file():     # a failed run keeps its log in the work directory
+        log = Path((info.get("diagnostics") or {}).get("liggghts_work_dir", "")) / "log.liggghts"
+    if not log.is_file():
+        raise RuntimeError(f"liggghts run in {run_dir}: no log.liggghts to read the loop time")
+    return liggghts_loop_time_s(log.read_text(errors="replace"))
+
+
+def check_timeable(engine, scene, info):
+    """A run is timed only if it ran its whole window: ok, or 'did not settle' at max_time."""
+    planned = round(scene["end"]["max_time_s"] / scene["numerics"]["dt_s"])
+    if info["status"] == "ok":
+        return "settled"
+    if info.get("reason") == WINDOW_END and abs(info.get("steps", 0) - planned) <= 1:
+        return WINDOW_END
+    raise RuntimeError(f"{engine} run of {scene['name']} failed ({info.get('reason')}) at step "
+                       f"{info.get('steps')} of {planned}: a failed run is not timed")
+
+
 def time_pile(engine, scene, work):
-    """Run a scene with one engine; (run.json, cpu seconds of this process)."""
-    c0 = time.process_time()
-    try:
-        launch(engine, scene, work, quiet=True)
-    except EngineFailure:
-        pass                      # a window shorter than the pile: 'did not settle' is expected
+    """Run a scene with one engine as its own process; (run.json, stepping s, process s, note).
+    Raises RuntimeError for a run that failed other than by the end of its window."""
+    work = Path(work)
+    work.parent.mkdir(parents=True, exist_ok=True)
+    scene_file = work.parent / f"{work.name}.scene.yaml"
+    scene_file.write_text(yaml.safe_dump(scene, sort_keys=False))
+    cmd = [sys.executable, "-m", "rundir.launch", "--engine", engine, "--scene", str(scene_file),
+           "--out", str(work), "--quiet"]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    process_s = time.perf_counter() - t0
+    if not (work / "run.json").is_file():
+        raise RuntimeError(f"{engine} run of {scene['name']} wrote no run.json "
+                           f"(exit {proc.returncode}): {proc.stderr[-500:]}")
     info = read_run_info(work)
-    if not info.get("steps") or info.get("wall_time_s") is None:
-        raise RuntimeError(f"{engine} run of {scene['name']} recorded no timing: "
-                           f"{info.get('reason')}")
-    return info, time.process_time() - c0
+    note = check_timeable(engine, scene, info)
+    return info, stepping_time_s(engine, info, work), process_s, note
 
 
-def pile_rows(name, sim_time_s, with_liggghts, work_dir, repeat=1):
+def pile_rows(name, sim_time_s, with_liggghts, work_dir, repeat=1,
+              skin_diameters=DEFAULT_SKIN_DIAMETERS):
     """One row per engine: the median over `repeat` runs (engines alternate, so a drift of the
-    machine's speed hits both); with LIGGGHTS the ratio is the median of the per-round ratios."""
-    scene = load_scene(SCENES[name], pile_overrides(sim_time_s, with_liggghts))
+    machine's speed hits both); with LIGGGHTS the ratios are the medians of the per-round
+    ratios (stepping and whole process)."""
+    base = load_scene(SCENES[name])
+    skin_m = skin_diameters * max(diameter_range_m(base))
+    scene = load_scene(SCENES[name], pile_overrides(sim_time_s, with_liggghts, skin_m))
     n = scene["particles"]["count"]
     engines = ["ours", "liggghts"] if with_liggghts else ["ours"]
     runs = {e: [] for e in engines}
     for r in range(repeat):
         for engine in engines:
-            runs[engine].append(time_pile(engine, scene, Path(work_dir) / f"{name}-{engine}-{r}"))
+            runs[engine].append(time_pile(engine, scene,
+                                          Path(work_dir) / f"{name}-{skin_diameters}-{engine}-{r}"))
     rows = []
     for engine in engines:
-        ns = [info["wall_time_s"] * 1e9 / (info["steps"] * n) for info, _ in runs[engine]]
+        ns = [step_s * 1e9 / (info["steps"] * n) for info, step_s, _, _ in runs[engine]]
         k = int(np.argsort(ns)[len(ns) // 2])          # the median run (upper median if even)
-        info, cpu = runs[engine][k]
-        note = info.get("reason") or "settled"
+        info, step_s, process_s, note = runs[engine][k]
+        proc_ns = [p_s * 1e9 / (i["steps"] * n) for i, _, p_s, _ in runs[engine]]
         if repeat > 1:
-            note += f"; median of {repeat} runs ({min(ns):.1f}..{max(ns):.1f} ns)"
-        rows.append({"case": name, "engine": engine, "n_particles": n,
+            note += (f"; median of {repeat} runs (stepping {min(ns):.1f}..{max(ns):.1f} ns, "
+                     f"process {min(proc_ns):.1f}..{max(proc_ns):.1f} ns)")
+        rows.append({"case": name, "engine": engine, "n_particles": n, "skin_m": skin_m,
                      "simulated_time_s": info["simulated_time_s"], "steps": info["steps"],
-                     "wall_time_s": info["wall_time_s"],
-                     "cpu_time_s": cpu if engine == "ours" else None,
-                     "ns_per_particle_step": ns[k], "ratio_liggghts_over_ours": None,
+                     "wall_time_s": step_s, "process_time_s": float(np.median(
+                         [p for _, _, p, _ in runs[engine]])),
+                     "cpu_time_s": None, "ns_per_particle_step": ns[k],
+                     "process_ns_per_particle_step": float(np.median(proc_ns)),
+                     "ratio_liggghts_over_ours": None, "process_ratio_liggghts_over_ours": None,
                      "note": note})
     if with_liggghts:
-        ratios = [lg[0]["wall_time_s"] / ours[0]["wall_time_s"]
-                  for ours, lg in zip(runs["ours"], runs["liggghts"])]
-        rows[1]["ratio_liggghts_over_ours"] = float(np.median(ratios))
+        pairs = list(zip(runs["ours"], runs["liggghts"]))
+        rows[1]["ratio_liggghts_over_ours"] = float(np.median([lg[1] / ours[1]
+                                                               for ours, lg in pairs]))
+        rows[1]["process_ratio_liggghts_over_ours"] = float(np.median([lg[2] / ours[2]
+                                                                       for ours, lg in pairs]))
     return rows
 
 
@@ -139,24 +198,28 @@ def scaling_row(n, warmup_steps, steps, scene):
     c0 = time.process_time()
     out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip)
     cpu = time.process_time() - c0
-    return {"case": f"block N={n}", "engine": "ours", "n_particles": n,
+    return {"case": f"block N={n}", "engine": "ours", "n_particles": n, "skin_m": None,
             "simulated_time_s": steps * dt, "steps": out["steps"],
-            "wall_time_s": out["wall_time_s"], "cpu_time_s": cpu,
+            "wall_time_s": out["wall_time_s"], "process_time_s": None, "cpu_time_s": cpu,
             "ns_per_particle_step": out["wall_time_s"] * 1e9 / (out["steps"] * n),
-            "ratio_liggghts_over_ours": None,
+            "process_ns_per_particle_step": None, "ratio_liggghts_over_ours": None,
+            "process_ratio_liggghts_over_ours": None,
             "note": f"after {warmup_steps} untimed steps; cpu_time_s includes setup"}
 
 
 def print_table(rows):
-    head = f"{'case':<16}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'wall [s]':>10}" \
-           f"{'ns/p-step':>11}{'ratio':>8}  note"
+    head = f"{'case':<16}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'step [s]':>10}" \
+           f"{'ns/p-step':>11}{'ratio':>7}{'proc [s]':>10}{'ns/p-step':>11}{'ratio':>7}  note"
     print(head)
     print("-" * len(head))
+    f = lambda v, fmt: format(v, fmt) if v is not None else ""   # noqa: E731
     for r in rows:
-        ratio = f"{r['ratio_liggghts_over_ours']:.1f}" if r["ratio_liggghts_over_ours"] else ""
         print(f"{r['case']:<16}{r['engine']:<10}{r['n_particles']:>8}"
               f"{r['simulated_time_s']:>11.4g}{r['steps']:>10}{r['wall_time_s']:>10.2f}"
-              f"{r['ns_per_particle_step']:>11.1f}{ratio:>8}  {r['note']}")
+              f"{r['ns_per_particle_step']:>11.1f}{f(r['ratio_liggghts_over_ours'], '.1f'):>7}"
+              f"{f(r['process_time_s'], '.2f'):>10}"
+              f"{f(r['process_ns_per_particle_step'], '.1f'):>11}"
+              f"{f(r['process_ratio_liggghts_over_ours'], '.1f'):>7}  {r['note']}")
 
 
 def main(argv=None):
@@ -174,6 +237,8 @@ def main(argv=None):
     ap.add_argument("--warmup-steps", type=int, default=2000)
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs per engine and pile, alternating; the median is reported")
+    ap.add_argument("--skin-diameters", type=float, nargs="+", default=[DEFAULT_SKIN_DIAMETERS],
+                    help="Verlet skin(s) of both engines, x the largest diameter")
     ap.add_argument("--out", default=str(ROOT / "results/bench/speed.csv"))
     args = ap.parse_args(argv)
 
@@ -182,8 +247,9 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="stressdip-bench-") as work:
         if args.only in (None, "piles"):
             for name, t in (("smoke_mono", args.smoke_time), ("paper_mono", args.paper_time)):
-                rows += pile_rows(name, t, args.liggghts, work, args.repeat)
-                print_table(rows[-2:] if args.liggghts else rows[-1:])
+                for skin in args.skin_diameters:
+                    rows += pile_rows(name, t, args.liggghts, work, args.repeat, skin)
+                    print_table(rows[-2:] if args.liggghts else rows[-1:])
         if args.only in (None, "scaling"):
             scene = load_scene(SCENES["smoke_mono"])
             for k, n in enumerate(args.sizes):

@@ -271,12 +271,10 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     limit = scene["end"]["kinetic_energy_per_particle_J"]
     assert float(fields["ke_per_particle_J"]) < limit < float(fields["ke_per_particle_all_J"])
     assert 1 < int(fields["n_heap"]) < 40 and int(fields["n_airborne"]) == 0
-    # the deck's heap (cluster/atom) is scene.protocol.heap_cluster of its own final contacts
-    p0 = run["particles"].reset_index(drop=True)
-    index = {pid: k for k, pid in enumerate(p0["id"])}
-    pc = run["pair_contacts"]
-    heap = heap_cluster(pc["id_i"].map(index), pc["id_j"].map(index), p0["x_m"], p0["z_m"])
-    assert int(heap.sum()) == int(fields["n_heap"])
+    # the deck's heap (cluster/atom) is scene.protocol.heap_cluster of its own final contacts,
+    # member for member (mono sizes: linked centres closer than d = touching)
+    ours, deck = heap_members(run)
+    assert ours == deck and len(deck) == int(fields["n_heap"])
     # the settled state has no airborne particle: each one is in a pair contact or on the base
     p = run["particles"].set_index("id")
     pairs = run["pair_contacts"]
@@ -285,6 +283,36 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     assert in_pair | on_base == set(p.index)
     free = sorted(set(p.index) - in_pair)
     assert free and (p.loc[free, "z_m"] < p.loc[free, "radius_m"]).all()
+
+
+def heap_members(run):
+    """(ids of scene.protocol.heap_cluster on the run's final contacts, ids of the deck's own
+    end-test heap from heap_final.txt)."""
+    p0 = run["particles"].reset_index(drop=True)
+    index = {pid: k for k, pid in enumerate(p0["id"])}
+    pc = run["pair_contacts"]
+    heap = heap_cluster(pc["id_i"].map(index), pc["id_j"].map(index), p0["x_m"], p0["z_m"])
+    dump = adapter.read_dump(run["dir"] / "heap_final.txt")
+    return (set(p0["id"][heap].astype(int)),
+            set(dump["id"][dump["v_in_heap"] > 0.5].astype(int)))
+
+
+def test_multi_sized_pile_runs_and_its_heap_contains_the_contact_cluster(tmp_path):
+    """Sizes 1.35-1.65 mm: the deck runs (cluster/atom's cutoff is the largest drawn diameter;
+    with the scene's 1.65 mm LIGGGHTS refused every uniform-size scene: 'cutoff is longer than
+    pairwise cutoff').  cluster/atom links centres closer than that diameter, so two smaller
+    neighbours a little apart are linked too: the deck's heap holds heap_cluster's and may be
+    larger (measured here: 10 against 3 at the end)."""
+    require_binary("liggghts")
+    scene = load_scene(SMOKE, dict(HEAP_RULE, **{
+        "particles.diameter": {"distribution": "uniform", "min_m": 1.35e-3, "max_m": 1.65e-3},
+        "geometry.slab_thickness_m": 1.65e-3}))
+    out = tmp_path / "liggghts"
+    launch("liggghts", scene, out, quiet=True)
+    run = read_run(out)
+    assert run["info"]["status"] == "ok"
+    ours, deck = heap_members(run)
+    assert ours and ours <= deck
 
 
 def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):

@@ -289,6 +289,7 @@ def run(scene, out_dir, quiet=False, mpi_ranks=None):
     info.update(status="ok", reason=None, n_lost=scene["particles"]["count"] - len(particles))
     shutil.copyfile(DECK_PATH, work / "pile.liggghts")
     extra = {name: work / name for name in ("log.liggghts", "vars.liggghts", "pile.liggghts")}
+    extra["heap_final.txt"] = post / "heap_final.txt"     # the end test's heap, per particle id
     write_run(out_dir, info, scene, particles, base, timeseries=ts, snapshots=snaps,
               pair_contacts=pairs, extra_files=extra)
     shutil.rmtree(work)

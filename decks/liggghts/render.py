@@ -66,6 +66,10 @@ def scene_variables(scene, seed):
         "gravity_m_s2": number(scene["gravity_m_s2"]),
         "n_particles": number(scene["particles"]["count"]),
         "d_max_m": number(d_max),
+        # the end test's heap links centres closer than this: the largest drawn diameter
+        # (LIGGGHTS' cluster/atom refuses a cutoff above the pair cutoff, 2 x the largest radius
+        # present, which a uniform size draw never quite reaches)
+        "heap_link_m": number(float(max(initial_particles(scene, seed)["diameter_m"]))),
         "neighbor_skin_m": number(skin),
         # materials: 1 = particle, 2 = wall
         "kn_pp_N_m": number(pp["kn_N_m"]),
