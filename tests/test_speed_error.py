@@ -193,7 +193,8 @@ def test_preset_follows_the_knobs_on_the_paper_scene():
     scene, knobs, _ = preset_scene(study, name, "config/scenes/paper_mono.yaml", "fast_mono")
     bound = min(stability_bounds_s(scene).values())
     assert scene["numerics"]["dt_s"] == pytest.approx(0.6 * bound, rel=1e-5)
-    # 1e-9 is 10x the smoke scene's threshold: the paper scene's own is multiplied by 10
+    # 1e-9 is 1000x the smoke scene's threshold (1e-12 J): the paper scene's own is multiplied by
+    # the same factor
     smoke_limit = load_scene(SMOKE)["end"]["kinetic_energy_per_particle_J"]
     paper_limit = load_scene("config/scenes/paper_mono.yaml")["end"][
         "kinetic_energy_per_particle_J"]

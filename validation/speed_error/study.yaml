@@ -16,15 +16,15 @@ seeds:
   liggghts: [11, 12]
 settings:
   # the paper's dt (5.32462e-7 s = 0.36879 of the wall-dashpot bound 1.44381e-6 s), the paper's
-  # springs and dashpots, the engine's skin, the scene's end criterion (1e-10 J per particle;
-  # 1e-11 J is not reached in 8 s: seed 1 at dt 3.61e-7 s "did not settle")
+  # springs and dashpots, the engine's skin, the smoke scene's end criterion (1e-12 J per heap
+  # particle, config/scenes/smoke_mono.yaml)
   reference:
     group: reference
     knobs: {dt_fraction: 0.36879}
   dt_0.50: {group: dt, knobs: {dt_fraction: 0.50}}
   dt_0.60: {group: dt, knobs: {dt_fraction: 0.60}}
   dt_0.69: {group: dt, knobs: {dt_fraction: 0.69}}
-  dt_0.90: {group: dt, knobs: {dt_fraction: 0.90}}
+  dt_0.90: {group: dt, knobs: {dt_fraction: 0.90}}     # above the dense-packing limit: refused
   # softer springs, damping ratios kept (cn ~ sqrt(kn)): the bound grows as 1/sqrt(scale), dt
   # stays at the reference's fraction of it.  (Softer springs with the printed cn gain nothing:
   # for zeta >> 1 the bound is 2 m_eff / cn, independent of kn.)
@@ -37,9 +37,10 @@ settings:
   skin_0.5d: {group: skin, knobs: {neighbor_skin_diameters: 0.5}, seeds: [11, 12]}
   end_1e-9: {group: end, knobs: {ke_threshold_J: 1.0e-9}}
   end_1e-8: {group: end, knobs: {ke_threshold_J: 1.0e-8}, liggghts: true}
-  # joint: the cheap knobs together.  dt_fraction is of the per-contact bound scene.load checks;
-  # a particle on the base under a dense packing has a smaller one, 0.70 of it for this law
-  # (validation/hard_cases, "dense packing"), so 0.9 is past it and 0.6 is below it.
+  # joint: the cheap knobs together.  dt_fraction is of the per-contact bound; a particle on the
+  # base under a dense packing has a smaller one, 0.70 of it for this law (validation/hard_cases,
+  # "dense packing"), so 0.9 is past it (scene.load refuses it: recorded as refused runs) and
+  # 0.6 is below it.
   joint_k0.01_dt0.9: {group: joint, knobs: {stiffness_scale: 0.01, dt_fraction: 0.9},
                       liggghts: true}
   joint_k0.1_dt0.9: {group: joint, knobs: {stiffness_scale: 0.1, dt_fraction: 0.9}}
