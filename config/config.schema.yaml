@@ -16,11 +16,16 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [scene, set]
+      # either a scene and its overrides, or runs_as: another variant whose scene, set and run
+      # directories it shares (its own seeds and tables)
+      anyOf: [{required: [scene, set]}, {required: [runs_as]}]
       properties:
         scene: {type: string}
         set: {type: object}
+        runs_as: {type: string}
         seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+        # seeds tried and replaced: rerun into runs/failed/ and listed in seeds.csv with why
+        failed_seeds: {type: array, items: {type: integer, minimum: 0}}
   figures:
     type: object
     additionalProperties:

@@ -19,12 +19,11 @@ variants:
   # every variant ends by the presets' rule (scene/protocol.py: the heap -- the contact cluster
   # under the outlet -- at rest at 3 checks in a row; debris rolling on the base counts only
   # with its vertical motion)
-  # mono_h13 seed 3 and mono_h20 seed 2 are replaced by seed 6: their funnels clog (an arch rides
-  # up with the rising funnel at its speed, 0.01 m/s: mono_h13 s3 from ~0.5 s on, ~16 particles
-  # seen at 2.5 s; both 'did not settle' by 8 s), a failed pile by the protocol
-  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
+  # mono_h13 seed 3 and mono_h20 seed 2 are replaced by seed 6 (failed_seeds: rerun, and why they
+  # failed written to results/tables/<engine>/<variant>/seeds.csv)
+  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5, 6], failed_seeds: [3], set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
   mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
-  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5, 6], set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
+  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5, 6], failed_seeds: [2], set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
   mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
   multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
   multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}

@@ -48,9 +48,23 @@ POSTPROCESS_CODE = fingerprint("postprocess", *POSTPROCESS_SOURCES)
 
 
 def variant(name):
+    """A variant's settings; one with `runs_as: OTHER` (e.g. a 20-seed ensemble laid over the
+    main study) takes OTHER's scene and set and shares its run directories, with its own seeds,
+    failed seeds and tables (results/tables/<engine>/<name>/), which the main study never
+    rewrites."""
     if name not in config["variants"]:
         raise ValueError(f"config: unknown variant '{name}' (known: {', '.join(config['variants'])})")
-    return config["variants"][name]
+    v = config["variants"][name]
+    if "runs_as" in v:
+        base = variant(v["runs_as"])
+        return {"scene": base["scene"], "set": base["set"], "runs_as": base.get("runs_as", v["runs_as"]),
+                **{k: x for k, x in v.items() if k != "runs_as"}}
+    return v
+
+
+def runs_name(name):
+    """The variant whose run directories a variant uses (itself unless runs_as)."""
+    return variant(name).get("runs_as", name)
 
 
 def scene_overrides(wildcards):
@@ -61,7 +75,7 @@ def scene_overrides(wildcards):
 
 
 def run_dir(engine, name, seed):
-    return f"runs/{engine}/{name}/seed{seed}"
+    return f"runs/{engine}/{runs_name(name)}/seed{seed}"
 
 
 def seed_runs(engine, name):
@@ -69,8 +83,18 @@ def seed_runs(engine, name):
     return [run_dir(engine, name, s) for s in variant(name).get("seeds", config["seeds"])]
 
 
+def failed_seed_runs(engine, name):
+    """Records of the seeds a variant tried and replaced (`failed_seeds`): each rerun into
+    runs/failed/<engine>/<variant>/seed<N>, where its run.json says how it failed."""
+    return [f"runs/failed/{engine}/{runs_name(name)}/seed{s}"
+            for s in variant(name).get("failed_seeds", [])]
+
+
 def figure_targets():
     targets = expand("results/figures/{engine}/{fig}.png", engine=ENGINE, fig=list(config["figures"]))
+    # every variant with replaced seeds: the table of its seeds (seed, status, reason)
+    targets += [f"results/tables/{ENGINE}/{v}/seeds.csv" for v, spec in config["variants"].items()
+                if spec.get("failed_seeds")]
     if "fig8_apex_vs_height" in config["figures"]:
         targets.append(f"results/{ENGINE}/paper_comparison.md")
     if config.get("compare_engines"):

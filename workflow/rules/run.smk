@@ -22,3 +22,25 @@ rule run_pile:
     shell:
         "STRESSDIP_MPI_RANKS={resources.tasks} python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "
         "--seed {wildcards.seed} --out {output} --quiet {params.overrides} > {log} 2>&1"
+
+
+rule record_failed_seed:
+    """A seed a variant tried and replaced (`failed_seeds`), rerun to record why: the run
+    directory holds the failed run.json, and this job succeeds when one was written."""
+    input:
+        scene=lambda w: ancient(variant(w.variant)["scene"]),
+        code=lambda w: pile_code(w.engine, variant(w.variant)["scene"]),
+    output:
+        directory("runs/failed/{engine}/{variant}/seed{seed}"),
+    params:
+        overrides=scene_overrides,
+    log:
+        "logs/run/failed/{engine}/{variant}/seed{seed}.log",
+    wildcard_constraints:
+        engine="ours|liggghts|yade",
+        variant=r"[^/]+",
+        seed=r"\d+",
+    shell:
+        "(STRESSDIP_MPI_RANKS=1 python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "
+        "--seed {wildcards.seed} --out {output} --quiet {params.overrides} || test -f {output}/run.json) "
+        "> {log} 2>&1"

@@ -1,0 +1,59 @@
+"""Study tables that survive other studies, and failed seeds in a table (seed, status, reason).
+
+The 20-seed dip ensemble (config/dip_ensemble.yaml) has variants of its own that run_as the main
+study's (same scene, set and run directories), so its tables are results/tables/<engine>/
+<name>_s20/ and `./run all` (5 seeds) does not rewrite them; seeds a variant tried and replaced
+(failed_seeds) are rerun into runs/failed/ and listed with why in seeds.csv."""
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from conftest import ROOT
+from postprocess.synthetic import synthetic_pile_run
+from rundir.contract import write_failed_run
+from scene.load import load_scene
+
+spec = importlib.util.spec_from_file_location("seed_table", ROOT / "workflow/scripts/seed_table.py")
+ST = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(ST)
+
+
+def dry_run(*args):
+    """The jobs of a dry run with every output counted as missing (whatever is in the tree)."""
+    exe = Path(sys.executable).with_name("snakemake")
+    r = subprocess.run([str(exe), "-n", "--forceall", "--cores", "1", *args], cwd=ROOT, capture_output=True,
+                       text=True, env={"PATH": f"{exe.parent}:/usr/bin:/bin"})
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    return r.stdout + r.stderr
+
+
+def test_seed_table_lists_used_and_replaced_seeds_with_their_reasons(tmp_path):
+    used = [synthetic_pile_run(tmp_path / f"seed{s}", n_rows=6, seed=s)[0] for s in (1, 4)]
+    scene = load_scene("config/scenes/smoke_mono.yaml")
+    failed = write_failed_run(tmp_path / "failed3", {"engine": {"name": "ours", "version": "x"},
+                                                     "seed": 3, "dt_s": 1e-6, "steps": 1200},
+                              scene, "clogged: 16 particles in the funnel")
+    out = tmp_path / "seeds.csv"
+    assert ST.main(["--out", str(out), "--used", *map(str, used), "--replaced", str(failed)]) == 0
+    df = pd.read_csv(out)
+    assert list(df.columns) == ST.COLUMNS
+    assert df[["seed", "status", "in_ensemble"]].values.tolist() == [
+        [1, "ok", True], [3, "failed", False], [4, "ok", True]]
+    assert df.set_index("seed").loc[3, "reason"] == "clogged: 16 particles in the funnel"
+
+
+def test_the_20_seed_ensemble_has_its_own_tables_and_shares_the_main_runs():
+    out = dry_run("--configfile", "config/config.yaml", "config/dip_ensemble.yaml", "--",
+                  "results/figures/ours/dip_ensemble.png", "results/tables/ours/mono_h27_s20/seeds.csv")
+    for name in ("mono_h27_s20", "multi_h29_s20", "multi_h29_rain_s20"):
+        assert f"results/tables/ours/{name}/profile.csv" in out
+    assert "runs/ours/mono_h27/seed21" in out and "runs/ours/multi_h29_rain/seed20" in out
+    assert "runs/ours/mono_h27_s20" not in out                  # no run directories of its own
+    for seed in (11, 12, 14, 15, 24):
+        assert f"runs/failed/ours/mono_h27/seed{seed}" in out
+    main = dry_run("--configfile", "config/config.yaml")
+    assert "_s20" not in main                                   # ./run all leaves them alone
+    assert "runs/failed/ours/mono_h13/seed3" in main and "results/tables/ours/mono_h13/seeds.csv" in main
