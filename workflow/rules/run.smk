@@ -37,7 +37,7 @@ rule record_failed_seed:
     log:
         "logs/run/failed/{engine}/{variant}/seed{seed}.log",
     wildcard_constraints:
-        engine="ours|liggghts|yade",
+        engine="|".join(ENGINES),
         variant=r"[^/]+",
         seed=r"\d+",
     shell:
