@@ -28,6 +28,7 @@ import time
 import numpy as np
 import pandas as pd
 
+from engine import kernels as K
 from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,
                            DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
 from geometry.pile import initial_particles, wall_segments
@@ -133,6 +134,16 @@ def heap_rest(s, ke_limit_J):
     return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2,
                         heap_cluster(i, j, s.x, s.z), n_pair,
                         (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
+
+
+def contact_force_balance(s):
+    """The last step's contact forces summed over the particles (pair forces cancel: what is
+    left is the walls' push), and how many particles touch a wall other than the base: with
+    none, the base load of base_contacts.csv must equal the z sum, whatever the motion."""
+    base = next(i for i, w in enumerate(s.walls) if w.name == "base")
+    others = [i for i in range(len(s.walls)) if i != base]
+    return {"particle_contact_force_sum_N": [float(s.F[:, K.FX].sum()), float(s.F[:, K.FZ].sum())],
+            "n_contacts_with_other_walls": int(np.count_nonzero(s.wall_f[:, others, 2]))}
 
 
 def pair_contacts_frame(s):
@@ -272,7 +283,8 @@ def run(scene, out_dir, quiet=False):
              particle_ids=[int(i) for i in s.pid[stuck][:50]])
 
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
-                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]))
+                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]),
+                **contact_force_balance(s))
     assert s.n + s.n_removed == n_total
     return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
                      timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,

@@ -78,9 +78,16 @@ def test_tiny_pile_base_carries_its_weight(tiny_run):
                           scene["particles"]["density_kg_m3"])
     assert p["mass_kg"].to_numpy() == pytest.approx(mass)
     weight = len(p) * mass * scene["gravity_m_s2"]
-    # a heap this small never stops creeping with this law (no rolling resistance, overdamped
-    # contacts): from 0.5 s to 2 s its base force wanders by 1-2 % of its weight (measured at
-    # every check, heap energy ~3e-14 J per particle between avalanches)
+    # Exact: with no other wall touched, the base load is the particles' net contact force of
+    # the last step (pair forces cancel), whatever the motion: to rounding of ~60 terms.
+    info = run["info"]
+    assert info["n_contacts_with_other_walls"] == 0
+    assert base["fn_N"].sum() == pytest.approx(info["particle_contact_force_sum_N"][1], rel=1e-12)
+    # The weight balance of one instant: base load - weight = the momentum rate, which a heap of
+    # this law never brings to zero (no rolling resistance; the overdamped wall dashpot turns a
+    # vertical creep of 1e-5 m/s of one base particle into c v = 5e-5 N, more than its weight
+    # of 3.5e-5 N).  Measured at the end of this pile: -1.0 %, -2.9 %, +1.6 % of the weight on
+    # seeds 1-3 (this test runs seed 1); tolerance 3 %, the largest of those.
     assert base["fn_N"].sum() == pytest.approx(weight, rel=0.03)
     assert base["particle_id"].isin(p["id"]).all()
     # the heap spreads to both sides of the outlet
