@@ -39,6 +39,9 @@ def test_tiny_study_runs_end_to_end():
     h40 = pd.read_csv(ROOT / "results/tables/ours/tiny_n40/summary.csv")["height_m_mean"].iloc[0]
     assert summary["height_m_mean"].iloc[0] > h40
     runs = pd.read_csv(ROOT / "results/tables/ours/tiny_n80/runs.csv")
+    # one instant of a creeping 40-80 particle heap (overdamped dashpots, no rolling
+    # resistance): measured 0.960-1.000 of the weight on these piles (tiny_n40 seed 2 the
+    # farthest); the exact balance (base load = net contact force) is test_engine_adapter's
     assert ((runs["weight_balance"] - 1).abs() < 0.05).all()
     fits = pd.read_csv(figs / "tiny_apex_vs_height_fits.csv")
     assert set(fits["model"]) >= {"proportional", "linear", "power"}
