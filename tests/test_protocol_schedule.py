@@ -9,11 +9,12 @@ from scene.load import load_scene
 from scene.protocol import step_schedule
 
 SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
-# times that are not whole numbers of steps, so that rounding and ceiling would disagree:
-# 0.05 / 1.2e-6 = 41666.67, 0.3 / 1.2e-6 = 250000 (exact), 0.0101 / 1.2e-6 = 8416.67,
-# 0.5 / 1.2e-6 = 416666.67, 0.0199 / 1.2e-6 = 16583.33
-ODD = {"numerics.dt_s": 1.2e-6, "construction.settle_time_s": 0.05, "end.min_time_s": 0.3,
-       "end.check_interval_s": 0.0101, "end.max_time_s": 0.5, "numerics.output_interval_s": 0.0199}
+# times that are not whole numbers of steps, so that rounding and ceiling would disagree (dt
+# 0.665 of the smoke law's per-contact bound, below scene.load's dense-packing limit of 0.70):
+# 0.05 / 0.96e-6 = 52083.33, 0.3 / 0.96e-6 = 312500 (exact), 0.0103 / 0.96e-6 = 10729.17,
+# 0.5 / 0.96e-6 = 520833.33, 0.0199 / 0.96e-6 = 20729.17
+ODD = {"numerics.dt_s": 0.96e-6, "construction.settle_time_s": 0.05, "end.min_time_s": 0.3,
+       "end.check_interval_s": 0.0103, "end.max_time_s": 0.5, "numerics.output_interval_s": 0.0199}
 
 
 @pytest.fixture
@@ -23,16 +24,16 @@ def scene():
 
 def test_every_step_number_is_the_nearest_step_of_its_time(scene):
     s = step_schedule(scene)
-    assert s.gate_open_step == 41667            # round(41666.67), not ceil
-    assert s.first_check_step == 250000
-    assert s.check_every_steps == 8417          # round(8416.67)
-    assert s.max_steps == 416667
-    assert s.output_every_steps == 16583        # round(16583.33)
+    assert s.gate_open_step == 52083            # round(52083.33), not ceil
+    assert s.first_check_step == 312500
+    assert s.check_every_steps == 10729         # round(10729.17)
+    assert s.max_steps == 520833
+    assert s.output_every_steps == 20729        # round(20729.17)
     checks = s.check_steps()
-    assert checks[:3] == [250000, 258417, 266834]
-    assert len(checks) == 21 and checks[-2] == 250000 + 19 * 8417 and checks[-1] == 416667
+    assert checks[:3] == [312500, 323229, 333958]
+    assert len(checks) == 21 and checks[-2] == 312500 + 19 * 10729 and checks[-1] == 520833
     outputs = s.output_steps()
-    assert outputs[:3] == [0, 16583, 33166] and outputs[-1] == 25 * 16583
+    assert outputs[:3] == [0, 20729, 41458] and outputs[-1] == 25 * 20729
 
 
 def test_liggghts_is_given_the_schedule_steps(scene):
@@ -49,7 +50,7 @@ def test_yade_is_given_the_same_checks_and_outputs():
     # the clipped cross-check law: YADE cannot take the paper's wall dashpot
     scene = load_scene(ROOT / "config/scenes/crosscheck_mono.yaml", ODD)
     s, inp = step_schedule(scene), run_input(scene)
-    assert s.check_every_steps == 8417 and s.gate_open_step == 41667
+    assert s.check_every_steps == 10729 and s.gate_open_step == 52083
     assert inp["schedule"]["check_steps"] == s.check_steps()
     assert inp["schedule"]["output_steps"] == s.output_steps()
     assert inp["schedule"]["gate_open_step"] == s.gate_open_step
