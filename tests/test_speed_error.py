@@ -183,6 +183,22 @@ def test_the_study_dt_0_90_setting_is_a_refused_run_not_a_destroyed_pile(tmp_pat
     assert not (tmp_path / "r" / "particles.csv").exists()
 
 
+def test_a_refused_setting_is_counted_failed_and_never_chosen(tmp_path):
+    path, runs = synthetic_tree(tmp_path)
+    study = yaml.safe_load(path.read_text())
+    study["settings"]["dt_0.90"] = {"group": "dt", "knobs": {"dt_fraction": 0.9}}
+    path.write_text(yaml.safe_dump(study))
+    study = load_study(path)
+    for seed in range(11, 16):
+        res = run_one(study, "dt_0.90", "ours", seed, runs / "dt_0.90" / "ours" / f"seed{seed}")
+        assert res["reason"].startswith("refused: ")
+    table, recs = analyse(study, runs)
+    row = table[table["setting"] == "dt_0.90"].iloc[0]
+    assert row["n_runs"] == 5 and row["n_ok"] == 0 and row["n_failed"] == 5
+    assert "dense-packing limit" in row["failures"]
+    assert "dt_0.90" not in cheapest_below_noise(table)
+
+
 def test_preset_follows_the_knobs_on_the_paper_scene():
     study = load_study()
     name = study["reference"]
