@@ -5,13 +5,15 @@ additionalProperties: false
 required: [engine, seeds, bin_width_m, variants, figures]
 properties:
   # engine names: rundir/engines.py (checked in workflow/rules/common.smk)
-  engine: {type: string}
+  engine: {type: string, description: "the engine every pile of the study runs on (rundir/engines.py)"}
   seeds:
+    description: "seeds of every variant that has no seeds of its own"
     type: array
     minItems: 1
     items: {type: integer, minimum: 0}
-  bin_width_m: {type: number, exclusiveMinimum: 0}
+  bin_width_m: {type: number, exclusiveMinimum: 0, description: "width of the base-profile bins [m]"}
   variants:
+    description: "named piles: a scene file with dotted overrides (set), optional own seeds"
     type: object
     minProperties: 1
     additionalProperties:
@@ -21,13 +23,15 @@ properties:
       # directories it shares (its own seeds and tables)
       anyOf: [{required: [scene, set]}, {required: [runs_as]}]
       properties:
-        scene: {type: string}
-        set: {type: object}
-        runs_as: {type: string}
-        seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+        scene: {type: string, description: "scene file (config/scenes/*.yaml)"}
+        set: {type: object, description: "dotted scene overrides, e.g. particles.count: 244"}
+        runs_as: {type: string, description: "the variant whose scene, set and runs it shares"}
+        seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0},
+                description: "this variant's seeds (default: the study's)"}
         # seeds tried and replaced: rerun into runs/failed/ and listed in seeds.csv with why
         failed_seeds: {type: array, items: {type: integer, minimum: 0}}
   figures:
+    description: "figures to build, each of a kind (served by workflow/rules/figures.smk), with its caption in the report"
     type: object
     additionalProperties:
       type: object
@@ -40,7 +44,9 @@ properties:
         run: {type: array}
         engines: {type: array, items: {type: string}}
         caption: {type: string}
-  liggghts_mpi_ranks: {type: integer, minimum: 1}
+  liggghts_mpi_ranks: {type: integer, minimum: 1, default: 1,
+                       description: "MPI ranks of each LIGGGHTS pile"}
   # dotted scene overrides applied to every variant, after its own set
-  set_all: {type: object}
-  compare_engines: {type: array, items: {type: string}}
+  set_all: {type: object, description: "dotted scene overrides of every variant, after its own set"}
+  compare_engines: {type: array, items: {type: string},
+                    description: "engines whose piles of every variant are drawn side by side"}
