@@ -14,17 +14,16 @@ bin_width_m: 5.0e-3
 # the paper's dt.  What this choice costs in accuracy is measured by the speed_error target.
 # Variants: a scene preset plus dotted overrides (see `python -m scene.load --help`).
 # Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
-# (NOTES.md); the measured heights are in results/tables.
+# (docs/paper.md); the measured heights are in results/tables.
 variants:
   # every variant ends by the presets' rule (scene/protocol.py: the heap -- the contact cluster
   # under the outlet -- at rest at 3 checks in a row; debris rolling on the base counts only
   # with its vertical motion)
-  # mono_h13 seed 3 and mono_h20 seed 2 are replaced by seed 6: their funnels clog (an arch rides
-  # up with the rising funnel at its speed, 0.01 m/s: mono_h13 s3 from ~0.5 s on, ~16 particles
-  # seen at 2.5 s; both 'did not settle' by 8 s), a failed pile by the protocol
-  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
+  # mono_h13 seed 3 and mono_h20 seed 2 are replaced by seed 6 (failed_seeds: rerun, and why they
+  # failed written to results/tables/<engine>/<variant>/seeds.csv)
+  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5, 6], failed_seeds: [3], set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
   mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
-  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5, 6], set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
+  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5, 6], failed_seeds: [2], set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
   mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
   multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
   multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}
@@ -32,7 +31,7 @@ variants:
   multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
   # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
   multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, numerics.dt_s: 0.9e-6}}
-  # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
+  # damping sensitivity (docs/paper.md: the printed damping is strongly overdamped)
   multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
                         contact.particle_wall.cn_kg_s: 0.0313272,

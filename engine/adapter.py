@@ -24,20 +24,20 @@ contacts report the force of the last step (positions at the end, half-step velo
 import math
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_DASHPOT_SWEEPS,
-                           DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
+from engine import kernels as K
+from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
-from scene.derived import INERTIA_FACTOR, dashpot_scheme, diameter_range_m, sphere_mass_kg
+from scene.derived import (INERTIA_FACTOR, dashpot_scheme, diameter_range_m, neighbor_skin_m,
+                           sphere_mass_kg)
 from scene.load import SceneError, validate
-from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
-                            gate_open_time_s, heap_at_rest, heap_cluster, in_funnel_mask,
-                            outlet_height_m, rest_checks)
+from scene.schema import setting
+from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
+                            in_funnel_mask, step_schedule)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -53,9 +53,8 @@ def engine_version():
 def check(scene):
     """Raise SceneError for what this engine cannot run (after the scene's own validation)."""
     validate(scene)
-    num = scene["numerics"]
-    d_min, d_max = diameter_range_m(scene)
-    skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    _, d_max = diameter_range_m(scene)
+    skin = neighbor_skin_m(scene)
     if skin > 2 * d_max:
         raise SceneError(f"scene field numerics.neighbor_skin_m ({skin} m) is above two largest "
                          f"diameters ({2 * d_max} m): the neighbour list would be needlessly long")
@@ -67,8 +66,6 @@ def check(scene):
 
 # -- building the system ------------------------------------------------------------------------
 
-def step_count(time_s, dt_s):
-    return int(round(time_s / dt_s))
 
 
 def build_system(scene):
@@ -81,7 +78,7 @@ def build_system(scene):
     walls = wall_segments(scene)
     funnel = scene["construction"]["method"] == "funnel"
     # the gate goes, and the funnel starts rising, at the step that reaches the gate-open time
-    t_open = step_count(gate_open_time_s(scene), dt) * dt if funnel else math.inf
+    t_open = step_schedule(scene).gate_open_step * dt if funnel else math.inf
     # a wall acts while t < off: the gate still acts in the force evaluation at t_open
     off = np.array([t_open + 0.5 * dt if s.name == "gate" else math.inf for s in walls])
     schedule = WallSchedule(
@@ -96,10 +93,10 @@ def build_system(scene):
         walls, schedule, ContactLaw.from_scene(scene["contact"]["particle_particle"]),
         ContactLaw.from_scene(scene["contact"]["particle_wall"]),
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
-        skin_m=num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max),
-        max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION),
+        skin_m=neighbor_skin_m(scene),
+        max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"),
         dashpot=dashpot_scheme(scene),
-        dashpot_sweeps=num.get("dashpot_sweeps", DEFAULT_DASHPOT_SWEEPS))
+        dashpot_sweeps=setting(scene, "numerics.dashpot_sweeps"))
 
 
 # -- tables of the contract -----------------------------------------------------------------------
@@ -139,6 +136,16 @@ def heap_rest(s, ke_limit_J):
     return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2,
                         heap_cluster(i, j, s.x, s.z), n_pair,
                         (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
+
+
+def contact_force_balance(s):
+    """The last step's contact forces summed over the particles (pair forces cancel: what is
+    left is the walls' push), and how many particles touch a wall other than the base: with
+    none, the base load of base_contacts.csv must equal the z sum, whatever the motion."""
+    base = next(i for i, w in enumerate(s.walls) if w.name == "base")
+    others = [i for i in range(len(s.walls)) if i != base]
+    return {"particle_contact_force_sum_N": [float(s.F[:, K.FX].sum()), float(s.F[:, K.FZ].sum())],
+            "n_contacts_with_other_walls": int(np.count_nonzero(s.wall_f[:, others, 2]))}
 
 
 def pair_contacts_frame(s):
@@ -196,12 +203,11 @@ def run(scene, out_dir, quiet=False):
     warm_up()
     num, end = scene["numerics"], scene["end"]
     dt = num["dt_s"]
-    n_out = max(1, step_count(num["output_interval_s"], dt))
-    n_check = max(1, step_count(end["check_interval_s"], dt))
-    n_min = step_count(end["min_time_s"], dt)
-    n_max = step_count(end["max_time_s"], dt)
+    sched = step_schedule(scene)          # every step number of the protocol, as in the decks
+    n_out, n_check = sched.output_every_steps, sched.check_every_steps
+    n_min, n_max = sched.first_check_step, sched.max_steps
     ke_limit = end["kinetic_energy_per_particle_J"]
-    snapshots_on = bool(num.get("snapshots", False))
+    snapshots_on = bool(setting(scene, "numerics.snapshots"))
     n_total = scene["particles"]["count"]
 
     s = build_system(scene)
@@ -229,9 +235,9 @@ def run(scene, out_dir, quiet=False):
 
     record()
     next_check = n_min
-    calm_needed, calm = rest_checks(scene), 0      # consecutive checks with the heap at rest
+    calm_needed, calm = sched.rest_checks, 0       # consecutive checks with the heap at rest
     rest = None                                    # the last check's heap_rest
-    clog_steps, funnel_since = clog_window_steps(scene), None
+    clog_steps, funnel_since = sched.clog_window_steps, None
     status = None
     try:
         while status is None:
@@ -258,7 +264,7 @@ def run(scene, out_dir, quiet=False):
                 elif s.step >= n_max:
                     status = "did not settle"
             progress.show(s.t, s.kinetic_energy(), n_in_funnel(), wall)
-    except EngineFailure as exc:
+    except SimulationFailure as exc:
         progress.done()
         info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
         info.update(exc.run_info)
@@ -279,7 +285,8 @@ def run(scene, out_dir, quiet=False):
              particle_ids=[int(i) for i in s.pid[stuck][:50]])
 
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
-                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]))
+                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]),
+                **contact_force_balance(s))
     assert s.n + s.n_removed == n_total
     return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
                      timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,

@@ -32,15 +32,16 @@ Velocities are full-step (velocity Verlet) values.  Particles keep their input o
 
 Refusals: a contact field it does not know; a dt at or above the stability bound of the
 lightest particle under the dashpot scheme (scene.derived.contact_mode_bounds_s, every contact
-mode present) raises InputError naming the bound; a blow-up during the run raises rundir.contract.EngineFailure with diagnostics.
+mode present) raises InputError naming the bound; a blow-up during the run raises
+engine.api.SimulationFailure with diagnostics.
 """
 import math
 import time
 
 import numpy as np
 
-from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_DASHPOT_SWEEPS,
-                           DEFAULT_MAX_OVERLAP_FRACTION)
+from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,  # noqa: F401
+                           DEFAULT_DASHPOT_SWEEPS, DEFAULT_MAX_OVERLAP_FRACTION)
 from scene.derived import DASHPOTS, INERTIA_FACTOR, contact_mode_bounds_s
 
 PARTICLE_FIELDS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "radius_m", "mass_kg")

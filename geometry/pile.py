@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from scene.derived import diameter_range_m
+from scene.schema import setting
 
 # Initial lattice spacing, in largest diameters: loose enough that no two particles overlap.
 INITIAL_SPACING_DIAMETERS = 1.05
@@ -99,7 +100,7 @@ def rain_lattice_sites(scene):
     """Rows of release sites over the rain width, from the rain height upward."""
     c = scene["construction"]
     _, d_max = diameter_range_m(scene)
-    s = c.get("rain_spacing_diameters", 3.0) * d_max
+    s = setting(scene, "construction.rain_spacing_diameters") * d_max
     n = scene["particles"]["count"]
     per_row = max(1, int(c["rain_width_m"] // s))
     xs = (np.arange(per_row) - (per_row - 1) / 2) * s
@@ -110,6 +111,23 @@ def rain_lattice_sites(scene):
 
 def funnel_capacity(scene):
     return len(funnel_lattice_sites(scene))
+
+
+def check_fits(scene):
+    """SceneError (one line, the field named) when the scene's particles do not fit the
+    geometry it builds: a funnel scene whose count exceeds the funnel's lattice sites.  Called
+    by the launcher before any work (geometry sits above scene/, so scene.load cannot)."""
+    from scene.load import SceneError
+    if scene["construction"]["method"] != "funnel":
+        return
+    cap = funnel_capacity(scene)
+    n = scene["particles"]["count"]
+    if cap < n:
+        _, d_max = diameter_range_m(scene)
+        raise SceneError(
+            f"scene field particles.count: the funnel holds at most {cap} particles of "
+            f"diameter {d_max:.3g} m (geometry.funnel_height_m = "
+            f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
 
 
 def initial_particles(scene, seed):

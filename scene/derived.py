@@ -24,6 +24,9 @@ tangential dashpot stays explicit.
 import math
 
 INERTIA_FACTOR = {"sphere": 0.4, "disc": 0.5}
+# Verlet skin when numerics.neighbor_skin_m is left out, in largest diameters (our engine's flat
+# optimum is 0.1-0.3, engine/README.md); the same for ours and LIGGGHTS, so their speeds compare.
+DEFAULT_SKIN_DIAMETERS = 0.2
 
 
 def sphere_mass_kg(diameter_m, density_kg_m3):
@@ -35,6 +38,13 @@ def diameter_range_m(scene):
     if d["distribution"] == "mono":
         return d["value_m"], d["value_m"]
     return d["min_m"], d["max_m"]
+
+
+def neighbor_skin_m(scene):
+    """The Verlet skin of a scene: numerics.neighbor_skin_m, else DEFAULT_SKIN_DIAMETERS largest
+    diameters."""
+    skin = scene["numerics"].get("neighbor_skin_m")
+    return skin if skin is not None else DEFAULT_SKIN_DIAMETERS * diameter_range_m(scene)[1]
 
 
 def mean_diameter_m(scene):
@@ -105,8 +115,9 @@ def normal_dt_bound_s(k_N_m, c_kg_s, m_eff_kg, dashpot="explicit"):
 
 
 def dashpot_scheme(scene):
-    """numerics.dashpot of a scene (default explicit)."""
-    return scene["numerics"].get("dashpot", "explicit")
+    """numerics.dashpot of a scene (its default: scene.schema)."""
+    from scene.schema import setting
+    return setting(scene, "numerics.dashpot")
 
 
 def rolling_friction(law):

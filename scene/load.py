@@ -14,8 +14,21 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from scene.derived import diameter_range_m, stability_bounds_s, summary
-from scene.schema import SCENE_SCHEMA
+from scene.derived import dashpot_scheme, diameter_range_m, stability_bounds_s, summary
+from scene.schema import SCENE_SCHEMA, unit_of
+
+# A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
+# 0.70 of the per-contact bound (0.6994 for blocks of 72 to 400 particles of the paper's law,
+# validation/hard_cases, tests/test_hard_cases.py); both engines rattle silently above it and
+# the speed-error study's dt 0.9 destroyed its piles without a message, so scene.load refuses it.
+DENSE_PACKING_DT_FRACTION = 0.70
+# The same with the implicit normal dashpot (numerics.dashpot: implicit), of its own bound: a
+# dense block, a 3000-particle heap and the smoke and paper funnels full of particles ran at
+# 0.55 and blew up at 0.65 (validation/hard_cases, case implicit_dashpot).
+IMPLICIT_DENSE_PACKING_DT_FRACTION = 0.55
+# dt is printed with 6 significant digits (validation/speed_error): a dt at the limit may exceed
+# it by that rounding
+DT_ROUNDING = 1e-6
 
 
 class SceneError(ValueError):
@@ -87,14 +100,6 @@ def check_physics(scene):
         if "funnel_rise_speed_m_s" not in c:
             raise SceneError("scene field construction.funnel_rise_speed_m_s is missing "
                              "(needed by method funnel)")
-        from geometry.pile import funnel_capacity
-        cap = funnel_capacity(scene)
-        n = scene["particles"]["count"]
-        if cap < n:
-            raise SceneError(
-                f"scene field particles.count: the funnel holds at most {cap} particles of "
-                f"diameter {hi:.3g} m (geometry.funnel_height_m = "
-                f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
     else:
         for k in ("rain_width_m", "rain_height_m"):
             if k not in c:
@@ -117,6 +122,16 @@ def check_physics(scene):
             f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
             f"{bounds[mode]:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
             f"use dt below it")
+    fraction = (IMPLICIT_DENSE_PACKING_DT_FRACTION if dashpot_scheme(scene) == "implicit"
+                else DENSE_PACKING_DT_FRACTION)
+    limit = fraction * bounds[mode]
+    if dt > limit * (1.0 + DT_ROUNDING):
+        raise SceneError(
+            f"scene field numerics.dt_s = {dt:.4g} s is above the dense-packing limit "
+            f"{limit:.4g} s ({fraction} of the per-contact stability bound "
+            f"{bounds[mode]:.4g} s of the {mode} contact, {dashpot_scheme(scene)} dashpot): a "
+            f"packed heap's collective modes rattle or blow up above it (validation/hard_cases);"
+            f" use dt below it")
     if scene["numerics"]["output_interval_s"] < dt:
         raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
 
@@ -147,16 +162,39 @@ def scene_hash(scene):
     return hashlib.sha256(blob).hexdigest()
 
 
+def explain_rows(scene, schema=None, prefix=""):
+    """(field, value, unit, meaning) of every field of the schema, the scene's value or
+    '(default) value' or '-' when left out without a default; in schema order."""
+    schema = SCENE_SCHEMA if schema is None else schema
+    rows = []
+    for name, sub in schema.get("properties", {}).items():
+        field = prefix + name
+        value = scene.get(name) if isinstance(scene, dict) else None
+        if "properties" in sub and "description" not in sub:       # a section
+            rows += explain_rows(value or {}, sub, field + ".")
+            continue
+        if value is None:
+            value = f"(default) {sub['default']}" if "default" in sub else "-"
+        rows.append((field, value, unit_of(name), sub.get("description", "")))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    ap.add_argument("--explain", action="store_true",
+                    help="every field with its value (or default), unit and meaning")
     args = ap.parse_args(argv)
     try:
         scene = load_scene(args.scene, dict(parse_override(s) for s in args.set))
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    if args.explain:
+        for field, value, unit, meaning in explain_rows(scene):
+            print(f"{field:45s} {str(value):28s} {unit:7s} {meaning}")
+        return 0
     print(yaml.safe_dump(scene, sort_keys=False))
     print(yaml.safe_dump({"derived": summary(scene), "sha256": scene_hash(scene)}, sort_keys=False))
     return 0

@@ -9,16 +9,41 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 
+CI_TRUE_VALUES = ("1", "true", "yes", "on")
+
+
+def in_ci(environ=None):
+    """True when CI is set to one of the usual true values (1, true, yes, on; any case): CI=0,
+    CI=false or an empty CI is not CI."""
+    value = (os.environ if environ is None else environ).get("CI", "")
+    return value.strip().lower() in CI_TRUE_VALUES
+
+
+def missing_engine(msg):
+    """An engine a test needs is missing: under CI the test fails, elsewhere it skips."""
+    if in_ci():
+        pytest.fail(msg)
+    pytest.skip(msg)
+
+
 def require_binary(name):
-    """An external engine a test needs: under CI (CI set) its absence fails the test, elsewhere
+    """An external engine a test needs: under CI (in_ci) its absence fails the test, elsewhere
     it skips it."""
     path = shutil.which(name)
     if path is None:
-        msg = f"{name} is not installed (the README's setup command installs it)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
+        missing_engine(f"{name} is not installed (the README's setup command installs it)")
     return path
+
+
+def require_runner(name):
+    """The validation runner of an engine (validation.runners), failing or skipping as
+    require_binary does when the engine cannot run here."""
+    from validation.runners import runner
+    mod = runner(name)
+    missing = mod.unavailable()
+    if missing:
+        missing_engine(missing)
+    return mod
 
 
 # A funnel that clogs (scene.protocol.funnel_clogged), for every engine on crosscheck_mono: an
@@ -29,16 +54,14 @@ CLOGGING_FUNNEL = {"particles.count": 30, "geometry.funnel_outlet_width_m": 1.0e
                    "end.min_time_s": 0.1, "end.max_time_s": 1.0}
 
 
-def clog_step(scene, check_steps=None):
+def clog_step(scene):
     """The step at which a run of CLOGGING_FUNNEL must end "clogged": the first check at least
     clog_window_steps (5 diameters of rise: 0.14 s) after the first check at min_time.  Checks
-    at round(min_time/dt) + k round(check_interval/dt) (ours, LIGGGHTS), or at the steps
-    check_steps(k) gives (YADE: the first step at or after min_time + k check_interval)."""
+    at round(min_time/dt) + k round(check_interval/dt) in every engine (scene.protocol)."""
     from scene.protocol import clog_window_steps
     dt, end = scene["numerics"]["dt_s"], scene["end"]
-    if check_steps is None:
-        n_min, n_check = round(end["min_time_s"] / dt), round(end["check_interval_s"] / dt)
-        check_steps = lambda k: n_min + k * n_check                      # noqa: E731
+    n_min, n_check = round(end["min_time_s"] / dt), round(end["check_interval_s"] / dt)
+    check_steps = lambda k: n_min + k * n_check                          # noqa: E731
     window = clog_window_steps(scene)
     assert window == round(5 * 1.4e-3 / 0.05 / dt)
     k = 0

@@ -1,9 +1,7 @@
 """Speed against error: knobs -> scenes, errors and noise floors, the analysis on synthetic runs,
 one real pile of a tiny study, the fast presets."""
 import math
-import shutil
 
-import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -12,11 +10,11 @@ from scipy import stats
 from postprocess.synthetic import synthetic_pile_run
 from scene.derived import (damping_ratio, mean_diameter_m, restitution_coefficient,
                            sphere_mass_kg, stability_bounds_s)
-from scene.load import load_scene
+from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, load_scene
 from validation.speed_error import compare, settings
 from validation.speed_error.__main__ import main as se_main, preset_scene
-from validation.speed_error.study import (STUDY_FILE, analyse, cheapest_below_noise, knobs_of,
-                                          load_study, resolved_scene, run_one, runs_of)
+from validation.speed_error.study import (analyse, cheapest_below_noise, knobs_of, load_study,
+                                          resolved_scene, run_one, runs_of)
 
 SMOKE = "config/scenes/smoke_mono.yaml"
 
@@ -83,9 +81,14 @@ def test_bad_knobs_are_refused(knobs):
 def test_every_setting_of_the_study_loads():
     study = load_study()
     for name in study["settings"]:
+        assert runs_of(study, name)
+        if settings.full_knobs(knobs_of(study, name))["dt_fraction"] > DENSE_PACKING_DT_FRACTION:
+            # recorded as refused runs (the test below)
+            with pytest.raises(SceneError, match="dense-packing limit"):
+                resolved_scene(study, name, 11)
+            continue
         scene = resolved_scene(study, name, 11)
         assert scene["numerics"]["dt_s"] < min(stability_bounds_s(scene).values())
-        assert runs_of(study, name)
     ref = runs_of(study, study["reference"])
     others = {s for n in study["settings"] if n != study["reference"]
               for _, s in runs_of(study, n)}
@@ -164,6 +167,38 @@ def test_one_real_pile_of_a_tiny_study(tmp_path):
     assert info["dt_s"] == pytest.approx(0.6 * 1.44381e-5, rel=1e-4)
 
 
+def test_the_study_dt_0_90_setting_is_a_refused_run_not_a_destroyed_pile(tmp_path):
+    """dt 0.9 of the per-contact bound destroyed the smoke piles without a message (height
+    -30 %, angle -50 %); it is above scene.load's dense-packing limit (0.70 of that bound), so the
+    study's run records a refusal before any step, and the analysis counts it as failed."""
+    study = load_study()
+    assert study["settings"]["dt_0.90"]["knobs"]["dt_fraction"] == 0.9
+    res = run_one(study, "dt_0.90", "ours", 11, tmp_path / "r")
+    assert res["status"] == "failed" and res["reason"].startswith("refused: ")
+    assert "dense-packing limit" in res["reason"]
+    info = yaml.safe_load((tmp_path / "r" / "run.json").read_text())
+    bound = min(stability_bounds_s(load_scene(SMOKE)).values())
+    assert info["status"] == "failed" and info["steps"] == 0
+    assert info["dt_s"] == pytest.approx(0.9 * bound, rel=1e-4)
+    assert not (tmp_path / "r" / "particles.csv").exists()
+
+
+def test_a_refused_setting_is_counted_failed_and_never_chosen(tmp_path):
+    path, runs = synthetic_tree(tmp_path)
+    study = yaml.safe_load(path.read_text())
+    study["settings"]["dt_0.90"] = {"group": "dt", "knobs": {"dt_fraction": 0.9}}
+    path.write_text(yaml.safe_dump(study))
+    study = load_study(path)
+    for seed in range(11, 16):
+        res = run_one(study, "dt_0.90", "ours", seed, runs / "dt_0.90" / "ours" / f"seed{seed}")
+        assert res["reason"].startswith("refused: ")
+    table, recs = analyse(study, runs)
+    row = table[table["setting"] == "dt_0.90"].iloc[0]
+    assert row["n_runs"] == 5 and row["n_ok"] == 0 and row["n_failed"] == 5
+    assert "dense-packing limit" in row["failures"]
+    assert "dt_0.90" not in cheapest_below_noise(table)
+
+
 def test_preset_follows_the_knobs_on_the_paper_scene():
     study = load_study()
     name = study["reference"]
@@ -172,7 +207,8 @@ def test_preset_follows_the_knobs_on_the_paper_scene():
     scene, knobs, _ = preset_scene(study, name, "config/scenes/paper_mono.yaml", "fast_mono")
     bound = min(stability_bounds_s(scene).values())
     assert scene["numerics"]["dt_s"] == pytest.approx(0.6 * bound, rel=1e-5)
-    # 1e-9 is 10x the smoke scene's threshold: the paper scene's own is multiplied by 10
+    # 1e-9 is 1000x the smoke scene's threshold (1e-12 J): the paper scene's own is multiplied by
+    # the same factor
     smoke_limit = load_scene(SMOKE)["end"]["kinetic_energy_per_particle_J"]
     paper_limit = load_scene("config/scenes/paper_mono.yaml")["end"][
         "kinetic_energy_per_particle_J"]

@@ -16,13 +16,12 @@ import time
 
 import numpy as np
 
-from engine.api import InputError, run_particles as ours_run
+from engine.api import InputError, SimulationFailure, run_particles as ours_run
 from geometry.pile import Segment
 from rundir.contract import EngineFailure, read_run
 from scene.derived import (INERTIA_FACTOR, contact_mode_bounds_s, sphere_mass_kg,
                            stability_bounds_s)
-from scene.load import SceneError, apply_overrides, load_scene
-from validation.analytic import lagged_dashpot_mass_kg, overdamped_unclipped_overlap_m
+from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, apply_overrides, load_scene
 from validation.hard_cases.energy import (energy_series, largest_rise_J,
                                           max_overlap_fraction_of_radius)
 from validation.speed_error.settings import setting_overrides
@@ -94,7 +93,7 @@ def run_engine(engine, particles, walls, contact, inertia, g, dt, t_end, rec, cl
                                           clip_attractive_normal=clip)
     except InputError as exc:
         return None, "refused", str(exc), time.perf_counter() - t0
-    except EngineFailure as exc:
+    except (EngineFailure, SimulationFailure) as exc:
         return None, "detected", exc.reason, time.perf_counter() - t0
     except RuntimeError as exc:
         return None, "detected", " ".join(str(exc).split())[:300], time.perf_counter() - t0
@@ -170,8 +169,9 @@ def case_dt_bounds(engines, factors=(0.5, 0.7, 0.99, 1.0, 1.01, 1.1), t_end_s=0.
                 outcome, msg = "refused", str(exc)
             rows.append(row("dt at the bound", tag, "scene.load", dt_s=dt, dt_over_bound=f,
                             outcome=outcome, message=msg,
-                            acceptable=(outcome == "refused") == (f >= 1.0),
-                            expected="refused at and above the bound"))
+                            acceptable=(outcome == "refused") == (f > DENSE_PACKING_DT_FRACTION),
+                            expected=f"refused above the dense-packing limit "
+                                     f"({DENSE_PACKING_DT_FRACTION} of the bound)"))
             for engine in engines:
                 traj, outcome, msg, wall = run_engine(
                     engine, p, [base_wall()], scene["contact"], scene["particles"]["inertia"],
@@ -502,8 +502,10 @@ def case_stiff(engines, scale=100.0):
         variant = f"springs x{scale:g}, {what}"
         rows.append(row("stiff contacts", variant, "scene.load", dt_s=paper_dt,
                         dt_over_bound=paper_dt / bound, outcome=outcome, message=msg,
-                        acceptable=(outcome == "refused") == (paper_dt >= bound),
-                        expected="refused exactly when the paper's dt is above the bound"))
+                        acceptable=(outcome == "refused") ==
+                        (paper_dt > DENSE_PACKING_DT_FRACTION * bound),
+                        expected="refused exactly when the paper's dt is above the "
+                                 "dense-packing limit"))
         for engine in engines:
             fields, _ = let_go_on_base(engine, base, contact, paper_dt)
             rows.append(row("stiff contacts", variant, engine, dt_over_bound=paper_dt / bound,
