@@ -220,7 +220,9 @@ def test_preset_follows_the_knobs_on_the_paper_scene():
 @pytest.mark.parametrize("preset,base", [("config/scenes/fast_mono.yaml",
                                           "config/scenes/paper_mono.yaml"),
                                          ("config/scenes/fast_multi.yaml",
-                                          "config/scenes/paper_multi.yaml")])
+                                          "config/scenes/paper_multi.yaml"),
+                                         ("config/scenes/fast_smoke.yaml",
+                                          "config/scenes/smoke_mono.yaml")])
 def test_fast_presets_load_and_keep_the_paper_physics(preset, base):
     fast, paper = load_scene(preset), load_scene(base)
     assert fast["contact"] == paper["contact"]

@@ -1,37 +1,26 @@
 # Fast preset: paper_multi.yaml with the knobs of the speed-against-error
-# setting 'joint_end1e-8_dt0.6' (validation/speed_error/study.yaml):
-#   dt_fraction = 0.6, stiffness_scale = 1.0, damping = printed_ratio, ke_threshold_J = 1e-09
-# Re-measured 2026-12-13 under the present end test (the heap = the contact cluster under the
-#   outlet; debris rolling on the base no longer holds the reference runs open): the same setting
-#   gives 2.62x fewer particle-steps than the reference (7.73 s per pile), every error below
-#   noise (results/speed_error/speed_error.md); the numbers below are session 1's, under the
-#   former end test.  The threshold here stays at 1e-9 J per heap particle: regenerating the
-#   preset would carry the smoke factor (now 1e-8 / 1e-12) over as 1e-7 J, not measured on
-#   1050-particle piles.
+# setting 'implicit_dt0.1' (validation/speed_error/study.yaml):
+#   dt_fraction = 0.1, stiffness_scale = 1.0, damping = printed_ratio, dashpot = implicit
 # Measured on smoke_mono.yaml (python -m validation.speed_error study --out results/speed_error),
-#   5 seeds against a reference of 8 seeds (dt 5.325e-07 s, 33.4 s per pile on ours):
-#   13.7x fewer particle-steps per settled pile (wall time 4.14 s, 8.06x, on a
-#   shared machine); deepest overlap 0.039 % of d
-#   mean base profile (RMS / peak): error 32 % (noise floor 70 %, below noise)
-#   apex force (apex bin): error 30 % (noise floor 1.5e+02 %, below noise)
-#   apex force (5 bins): error 10 % (noise floor 33 %, below noise)
-#   dip ratio (smoothed): error 16 % (noise floor 39 %, below noise)
-#   pile height: error 9.1 % (noise floor 19 %, below noise)
-#   angle of repose: error 11 % (noise floor 29 %, below noise)
-# Why these knobs and not softer springs: springs x0.1 / x0.01 (damping ratio kept) change the
-#   smoke pile above noise (height +12 % / +30 %, angle +58 % / +53 %), and x0.01 gives overlaps
-#   of 2.8 % of d there and 4.8 % of d in a 37 mm heap of 3000 (validation/hard_cases, tall pile);
-#   a restitution-0.5 dashpot flattens the pile (angle -74 %).
-# dt: 0.6 of the per-contact bound that scene.load checks is 0.86 of the collective bound of a
-#   dense packing on the base (0.70 of the per-contact one: validation/hard_cases, dense packing);
-#   at 0.9 the pile is destroyed (dip -81 %, height -30 %), with no error from either engine.
-# End: 1e-8 J ends the smoke pile at 0.33 s, when it is built; the reference's other 2.5 s only
-#   wait for spheres rolling off the 300 mm base.  Carried over as the same factor (x100) on
-#   paper_multi's own threshold: NOT measured on 1050-particle piles (minutes each);
-#   check a few seeds against paper_multi before relying on it.
+#   20 seeds against a reference of 8 seeds (dt 5.325e-07 s, 15 s per pile on ours):
+#   9.87x fewer particle-steps per settled pile (wall time 3.82 s, 3.91x, on a
+#   shared machine); deepest overlap 0.023 % of d
+#   mean base profile (RMS / peak): error 17 % (noise floor 35 %, below noise)
+#   apex force (apex bin): error 66 % (noise floor 87 %, below noise)
+#   apex force (5 bins): error 3.8 % (noise floor 19 %, below noise)
+#   dip ratio (smoothed): error 6.7 % (noise floor 16 %, below noise)
+#   pile height: error 1.6 % (noise floor 6.7 %, below noise)
+#   angle of repose: error 1.2 % (noise floor 16 %, below noise)
+# Implicit normal dashpot (numerics.dashpot: implicit, engine/README.md): dt = 0.1 of its bound (the
+#   pair tangential spring's 2/w), the largest fraction with every smoke-pile error below noise at 20 seeds;
+#   from 0.2 on the heap is taller (+8 to +12 %) and steeper (+13 to +34 %), above noise. Real stability
+#   limit 0.55 of the bound (validation/hard_cases, implicit_dashpot). Ours only: LIGGGHTS and YADE refuse it.
+# Carried over to the paper's pile at the same fraction of its own bound (disc inertia: 5.70e-5 s):
+#   NOT compared with an explicit paper-pile ensemble (one seed, seed 2 with sphere inertia, settled at
+#   1.91 s with 8 lost in 20.1 s of CPU, README.md).
 name: fast_multi
 description: paper multi-sized pile, uniform 1.35-1.65 mm, damping as printed, rising funnel -- fast preset
-  (joint_end1e-8_dt0.6)
+  (implicit_dt0.1)
 gravity_m_s2: 9.8
 particles:
   count: 1055
@@ -46,6 +35,7 @@ geometry: {funnel_outlet_width_m: 0.01, funnel_wall_angle_deg: 30.0, funnel_heig
   base_length_m: 0.3, slab_thickness_m: 0.00165}
 construction: {method: funnel, settle_time_s: 0.05, funnel_rise_speed_m_s: 0.01, rain_width_m: 0.12, rain_height_m: 0.04,
   rain_spacing_diameters: 1.5}
-end: {kinetic_energy_per_particle_J: 1.0e-09, min_time_s: 0.5, max_time_s: 8.0, check_interval_s: 0.01, rest_checks: 3}
-numerics: {dt_s: 7.76763e-07, output_interval_s: 0.02, snapshots: true}
+end: {kinetic_energy_per_particle_J: 1.0e-11, min_time_s: 0.5, max_time_s: 8.0, check_interval_s: 0.01,
+  rest_checks: 3}
+numerics: {dt_s: 5.39942e-06, output_interval_s: 0.02, snapshots: true, dashpot: implicit}
 seed: 1
