@@ -51,8 +51,9 @@ settings:
   # the implicit normal dashpot (numerics.dashpot: implicit, engine/README.md; ours
   # only).  dt_fraction is of its own bound, set by the springs: the pair tangential spring's
   # 2/w = 5.28e-5 s here (the explicit scheme's was the wall dashpot's 1.44e-6 s).  0.02 is
-  # about the smoke preset's dt (the scheme change alone); 0.55 is below the smoke pile's own
-  # stability limit (0.57 ran, 0.76 blew up in the filled funnel: validation/hard_cases).
+  # about the smoke preset's dt (the scheme change alone); 0.55 is the real stability limit of
+  # dense packings and full funnels (0.65 blows up: validation/hard_cases, implicit_dashpot),
+  # which scene.load enforces.  Result (README.md): every error below noise up to 0.1.
   # 20 seeds each (a pile costs 0.3-5 s): narrower noise floors against the 8-seed reference.
   implicit_dt0.02: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.02},
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
