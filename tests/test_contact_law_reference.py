@@ -46,11 +46,11 @@ def test_tiny_pile_is_bit_identical_to_the_law_before_sub_models(tmp_path):
 
 
 def test_quick_verification_of_ours_is_bit_identical_to_the_law_before_sub_models():
-    scenarios = C.suite(quick=True)
+    want = pd.read_csv(DATA / "quick_verification_ours.csv")
+    scenarios = [s for s in C.suite(quick=True) if s.name in set(want.scenario)]
     refs = {s.name: O.reference(s) for s in scenarios}
     rows, _ = run_engine("ours", scenarios, refs, {})
     got = pd.DataFrame(rows)[["scenario", "quantity", "status", "measured"]]
-    want = pd.read_csv(DATA / "quick_verification_ours.csv")
     assert got[["scenario", "quantity", "status"]].equals(want[["scenario", "quantity", "status"]])
     same = (got.measured.to_numpy() == want.measured.to_numpy()) | (
         np.isnan(got.measured.to_numpy()) & np.isnan(want.measured.to_numpy()))

@@ -45,9 +45,9 @@ def read_vars(path):
     """{name: value text} of a rendered vars.liggghts."""
     out = {}
     for line in Path(path).read_text().splitlines():
-        m = re.match(r"variable\s+(\S+)\s+index\s+(\S+)\s*$", line)
+        m = re.match(r'variable\s+(\S+)\s+index\s+("[^"]*"|\S+)\s*$', line)
         if m:
-            out[m.group(1)] = m.group(2)
+            out[m.group(1)] = m.group(2).strip('"')
     return out
 
 
@@ -86,14 +86,24 @@ def test_rendered_vars_are_exactly_the_scene_numbers(tmp_path):
     }
     for name, value in expected.items():
         assert float(v[name]) == value, name
-    assert v["limit_force"] == ("on" if scene["contact"]["clip_attractive_normal"] else "off")
+    flag = "on" if scene["contact"]["clip_attractive_normal"] else "off"
+    assert v["contact_options"].endswith(f"limitForce {flag}")
+    # no rolling friction in the scene: the law without a rolling model (as before it existed)
+    assert v["contact_model"] == "model hooke/stiffness tangential history"
+    assert float(v["rolling_friction_pp"]) == 0.0 == float(v["rolling_friction_pw"])
+    assert (tmp_path / "contact_law.liggghts").exists()
     assert v["snapshots"] == "1"
+    rolling = load_scene(SMOKE, {"contact.particle_wall.rolling_friction": 0.2})
+    render.render(rolling, 1, tmp_path / "rolling")
+    v3 = read_vars(tmp_path / "rolling" / "vars.liggghts")
+    assert v3["contact_model"].endswith("rolling_friction epsd2")
+    assert float(v3["rolling_friction_pw"]) == 0.2 and float(v3["rolling_friction_pp"]) == 0.0
     for clip, flag in ((False, "off"), (True, "on")):
         other = load_scene(SMOKE, {"contact.clip_attractive_normal": clip,
                                    "numerics.snapshots": False})
         render.render(other, 1, tmp_path / flag)
         v2 = read_vars(tmp_path / flag / "vars.liggghts")
-        assert (v2["limit_force"], v2["snapshots"]) == (flag, "0")
+        assert (v2["contact_options"].split()[-1], v2["snapshots"]) == (flag, "0")
 
 
 def test_particles_data_holds_the_initial_particles(tmp_path):

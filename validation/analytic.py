@@ -248,3 +248,43 @@ def weight_overlap_m(load_N, k_N_m):
 
 def kinetic_energy_J(mass_kg, inertia_kg_m2, vx_m_s, vz_m_s, omega_y_rad_s):
     return 0.5 * mass_kg * (vx_m_s ** 2 + vz_m_s ** 2) + 0.5 * inertia_kg_m2 * omega_y_rad_s ** 2
+
+
+# ---------------------------------------------------------------- rolling resistance (case 8)
+# The epsd2 rolling spring (kr = kt r^2 on a wall, torque capped at mu_r r |Fn|) on a particle
+# rolling without slip on a flat wall: while it rolls the torque sits at the cap and opposes
+# the rotation; at rest it is an elastic spring on the rotation.
+
+def rolling_resistance_deceleration_m_s2(rolling_friction, gravity_m_s2, kappa):
+    """m a (1 + kappa) = -M / r with M = mu_r r m g:  a = mu_r g / (1 + kappa)."""
+    return rolling_friction * gravity_m_s2 / (1.0 + kappa)
+
+
+def rolling_stopping_distance_m(v0_m_s, rolling_friction, gravity_m_s2, kappa):
+    """v0^2 / (2 a) = v0^2 (1 + kappa) / (2 mu_r g)."""
+    return v0_m_s ** 2 / (2.0 * rolling_resistance_deceleration_m_s2(rolling_friction,
+                                                                      gravity_m_s2, kappa))
+
+
+def incline_rolling_acceleration_m_s2(angle_rad, rolling_friction, gravity_m_s2, kappa):
+    """Down an incline, Fn = m g cos(theta): a = g (sin - mu_r cos) / (1 + kappa) when
+    tan(theta) > mu_r; 0 (it stays) below."""
+    a = gravity_m_s2 * (math.sin(angle_rad) - rolling_friction * math.cos(angle_rad)) / (
+        1.0 + kappa)
+    return max(a, 0.0)
+
+
+def rolling_spring_mode(kt_N_m, mass_kg, kappa):
+    """The slow mode of a particle on a wall held by the tangential spring kt on its contact
+    point and the rolling spring kt r^2 on its rotation (no cap reached, no dashpot).
+
+    In (x, y = -r theta): M = m diag(1, kappa), K = kt [[1, 1], [1, 2]]; the small eigenvalue
+    lambda = kt ((2 + kappa) - sqrt((2 + kappa)^2 - 4 kappa)) / (2 kappa m), mode
+    (1, lambda m / kt - 1).  Returns (angular frequency [rad/s], r omega / v_x of the mode)."""
+    lam = kt_N_m * ((2.0 + kappa) - math.sqrt((2.0 + kappa) ** 2 - 4.0 * kappa)) / (
+        2.0 * kappa * mass_kg)
+    return math.sqrt(lam), 1.0 - lam * mass_kg / kt_N_m
+
+
+def rolling_spring_period_s(kt_N_m, mass_kg, kappa):
+    return 2.0 * math.pi / rolling_spring_mode(kt_N_m, mass_kg, kappa)[0]

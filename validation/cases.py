@@ -29,6 +29,12 @@ incidence angle, spin, friction of the oblique cases) is set here.
   case 6  a settled column presses on the base with its weight (both laws); grazing impacts
           with the moderate law never gain energy
   case 7  convergence in dt of a damped normal wall impact and a partial-slip oblique impact
+  case 8  rolling resistance (LIGGGHTS epsd2: rolling spring kt r^2, torque capped at
+          mu_r r |Fn|), sphere and disc, moderate law at t_c/50 and t_c/100: rolling on the
+          base decelerates at mu_r g / (1 + kappa) and stops after v0^2 (1 + kappa) / (2 mu_r g);
+          on an incline with tan(theta) = mu_r / 2 it stays, at tan(theta) = 2 mu_r it rolls at
+          g (sin - mu_r cos) / (1 + kappa); below the cap, the rolling spring and the tangential
+          spring oscillate at the slow mode's period (validation.analytic.rolling_spring_mode)
 """
 import math
 from dataclasses import dataclass, field
@@ -75,6 +81,16 @@ CONVERGENCE_DT_FRACTIONS = (1 / 10, 1 / 20, 1 / 50, 1 / 100, 1 / 200, 1 / 400)
 CONVERGENCE_DT_FRACTIONS_QUICK = (1 / 10, 1 / 20, 1 / 50, 1 / 100)
 CONVERGENCE_RESTITUTION = 0.5
 CONVERGENCE_INCIDENCE_DEG = 30.0
+# case 8: rolling resistance
+ROLLING_FRICTION = 0.1
+ROLLING_RESISTANCE_SPEED_M_S = 0.05
+ROLLING_RESISTANCE_DT_FRACTIONS = (1 / 50, 1 / 100)
+INCLINE_TAN_OVER_MU_R = (0.5, 2.0)        # stays, rolls
+INCLINE_TIME_S = 0.02
+INCLINE_FIT_FROM_S = 0.002                # the ringing of the springs at release settles
+OSCILLATION_FRICTION = 0.3                # the cap well above the spring torque reached
+OSCILLATION_SPEED_M_S = 5.0e-5            # spring torque ~0.2 of the cap
+OSCILLATION_PERIODS = 8
 # half length of the base under the cases
 BASE_HALF_LENGTH_M = 0.01
 # restitution of the moderate law (the earlier smoke preset's calibrated alternative)
@@ -408,6 +424,90 @@ def convergence(mat, quick):
     return out
 
 
+# ---------------------------------------------------------------- case 8: rolling resistance
+
+def rolling_law(mat, rolling_friction):
+    law = dict(mat.pw)
+    law["rolling_friction"] = rolling_friction
+    return law
+
+
+def on_wall_start(wall, mat, law, angle_rad):
+    """(x, z) of a particle resting at its weight overlap on the wall's midpoint."""
+    m, r = mat.mass_kg, mat.radius_m
+    d = r - A.weight_overlap_m(m * mat.gravity_m_s2 * math.cos(angle_rad), law["kn_N_m"])
+    x_mid, z_mid = 0.5 * (wall.x0_m + wall.x1_m), 0.5 * (wall.z0_m + wall.z1_m)
+    return x_mid + d * math.sin(angle_rad), z_mid + d * math.cos(angle_rad)
+
+
+def incline_wall(angle_rad):
+    """The base tilted by angle (down towards +x), through the origin."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    L = BASE_HALF_LENGTH_M
+    return Segment("base", -L * c, L * s, L * c, -L * s, (s, c), False)
+
+
+def rolling_resistance(mat, inertia, test, dt_fraction, tan_over_mu_r=None):
+    """One case-8 scenario: test 'decel' (rolling on the base until it stops), 'incline' (at
+    rest on an incline of tan(theta) = tan_over_mu_r mu_r) or 'oscillation' (a small push
+    along the slow spring mode)."""
+    g = mat.gravity_m_s2
+    m, r = mat.mass_kg, mat.radius_m
+    kappa = INERTIA_FACTOR[inertia]
+    mu_r = OSCILLATION_FRICTION if test == "oscillation" else ROLLING_FRICTION
+    law = rolling_law(mat, mu_r)
+    tc = contact_time_s(law["kn_N_m"], m)
+    dt = dt_fraction * tc
+    params = {"law": law, "mass_kg": m, "radius_m": r, "kappa": kappa, "gravity_m_s2": g,
+              "rolling_friction": mu_r, "test": test}
+    if test == "decel":
+        wall = base_wall()
+        v0 = ROLLING_RESISTANCE_SPEED_M_S
+        x0, z0 = on_wall_start(wall, mat, law, 0.0)
+        state = (x0, z0, v0, 0.0, v0 / r)
+        t_stop = v0 / A.rolling_resistance_deceleration_m_s2(mu_r, g, kappa)
+        t_end = 1.1 * t_stop
+        params.update(v0_m_s=v0, t_stop_s=t_stop)
+        name, sweep = f"rolling resistance/{inertia}/decel", ("mu_r", mu_r)
+    elif test == "incline":
+        angle = math.atan(tan_over_mu_r * mu_r)
+        wall = incline_wall(angle)
+        state = (*on_wall_start(wall, mat, law, angle), 0.0, 0.0, 0.0)
+        t_end = INCLINE_TIME_S
+        params.update(angle_rad=angle, t_from_s=INCLINE_FIT_FROM_S)
+        name = f"rolling resistance/{inertia}/incline tan={tan_over_mu_r:g} mu_r"
+        sweep = ("tan_over_mu_r", tan_over_mu_r)
+    elif test == "oscillation":
+        wall = base_wall()
+        w, ratio = A.rolling_spring_mode(law["kt_N_m"], m, kappa)
+        v0 = OSCILLATION_SPEED_M_S
+        x0, z0 = on_wall_start(wall, mat, law, 0.0)
+        state = (x0, z0, v0, 0.0, ratio * v0 / r)
+        t_end = OSCILLATION_PERIODS * 2.0 * math.pi / w
+        name, sweep = f"rolling resistance/{inertia}/oscillation", ("mu_r", mu_r)
+    else:
+        raise ValueError(f"unknown rolling-resistance test {test!r}")
+    # a whole number of record intervals: every engine then records the last step (a runner
+    # that records only every record_steps would otherwise miss it)
+    n = int(round(t_end / dt))
+    rec = record_steps_for(n)
+    t_end = -(-n // rec) * rec * dt
+    return _finish("8", f"{name}/dt=tc/{tc / dt:.4g}", "rolling_resistance",
+                   f"{inertia}, {test}", *sweep, particles([state], mat), [wall],
+                   single_law(law), inertia, g, True, tc, dt, t_end, params)
+
+
+def rolling_resistance_cases(mat):
+    out = []
+    for f in ROLLING_RESISTANCE_DT_FRACTIONS:
+        for inertia in ("sphere", "disc"):
+            out.append(rolling_resistance(mat, inertia, "decel", f))
+            out += [rolling_resistance(mat, inertia, "incline", f, q)
+                    for q in INCLINE_TAN_OVER_MU_R]
+            out.append(rolling_resistance(mat, inertia, "oscillation", f))
+    return out
+
+
 # ---------------------------------------------------------------- the suite
 
 CASE_TITLES = {
@@ -418,6 +518,7 @@ CASE_TITLES = {
     "5": "sliding to rolling",
     "6": "settled column; grazing impacts gain no energy",
     "7": "convergence in dt",
+    "8": "rolling resistance",
 }
 
 
@@ -437,6 +538,7 @@ def suite(quick=False):
     out += [settled_column(mat, w) for w in ("moderate", "pile")]
     out += [grazing_impact(mat, a) for a in grazing]
     out += convergence(mat, quick)
+    out += rolling_resistance_cases(mat)
     names = [s.name for s in out]
     dup = {n for n in names if names.count(n) > 1}
     if dup:

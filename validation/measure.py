@@ -138,3 +138,62 @@ def base_force_N(traj, average_fraction):
     fn = np.asarray(traj["wall_fn_N"]).sum(axis=1)
     sel = t >= t[-1] - average_fraction * (t[-1] - t[0])
     return float(fn[sel].mean())
+
+
+# ---------------------------------------------------------------- rolling resistance (case 8)
+
+def along_wall(traj, wall):
+    """(t, displacement along the wall from the start, speed along it) of particle 0; the
+    wall's direction a -> b."""
+    t = np.asarray(traj["t_s"])
+    ux, uz = wall.x1_m - wall.x0_m, wall.z1_m - wall.z0_m
+    n = np.hypot(ux, uz)
+    ux, uz = ux / n, uz / n
+    x, z = np.asarray(traj["x_m"])[:, 0], np.asarray(traj["z_m"])[:, 0]
+    vx, vz = np.asarray(traj["vx_m_s"])[:, 0], np.asarray(traj["vz_m_s"])[:, 0]
+    return t, (x - x[0]) * ux + (z - z[0]) * uz, vx * ux + vz * uz
+
+
+def rolling_deceleration_m_s2(traj, wall, t_stop_s, window=(0.2, 0.8)):
+    """-slope of the speed along the wall fitted over the middle of the rolling phase."""
+    t, _, v = along_wall(traj, wall)
+    sel = (t >= window[0] * t_stop_s) & (t <= window[1] * t_stop_s)
+    if sel.sum() < 3:
+        raise ValueError("too few records in the rolling phase")
+    return -np.polyfit(t[sel], v[sel], 1)[0]
+
+
+def stopping_distance_m(traj, wall):
+    """Displacement along the wall where the speed first reaches 0 (linear interpolation)."""
+    t, s, v = along_wall(traj, wall)
+    k = np.flatnonzero((v[:-1] > 0) & (v[1:] <= 0))
+    if not len(k):
+        raise ValueError("the particle never stops")
+    k = k[0]
+    f = v[k] / (v[k] - v[k + 1])
+    return s[k] + f * (s[k + 1] - s[k])
+
+
+def incline_acceleration_m_s2(traj, wall, t_from_s):
+    """Slope of the speed along the wall after t_from (least squares over the ringing)."""
+    t, _, v = along_wall(traj, wall)
+    sel = t >= t_from_s
+    if sel.sum() < 3:
+        raise ValueError("too few records after the start")
+    return np.polyfit(t[sel], v[sel], 1)[0]
+
+
+def largest_displacement_m(traj, wall):
+    return float(np.max(np.abs(along_wall(traj, wall)[1])))
+
+
+def oscillation_period_s(traj):
+    """Mean period of v_x(t) of particle 0 from its first to its last upward zero crossing
+    (linear interpolation)."""
+    t = np.asarray(traj["t_s"])
+    v = np.asarray(traj["vx_m_s"])[:, 0]
+    k = np.flatnonzero((v[:-1] < 0) & (v[1:] >= 0))
+    if len(k) < 2:
+        raise ValueError("fewer than two upward zero crossings")
+    tc = t[k] - v[k] * (t[k + 1] - t[k]) / (v[k + 1] - v[k])
+    return (tc[-1] - tc[0]) / (len(tc) - 1)

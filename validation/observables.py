@@ -30,6 +30,11 @@ QUANTITIES = {
     "rolling_speed_m_s": ("m/s", "relative"),
     "sliding_deceleration_m_s2": ("m/s^2", "relative"),
     "base_force_N": ("N", "relative"),
+    "rolling_deceleration_m_s2": ("m/s^2", "relative"),
+    "stopping_distance_m": ("m", "relative"),
+    "incline_acceleration_m_s2": ("m/s^2", "relative"),
+    "incline_displacement_m": ("m", "abs / R"),
+    "rolling_period_s": ("s", "relative"),
 }
 
 OBLIQUE_QUANTITIES = ("vt_out_m_s", "omega_out_rad_s", "tangential_restitution",
@@ -124,6 +129,24 @@ def column_reference(s):
                              "closed form, n m g")}
 
 
+def rolling_resistance_reference(s):
+    p = s.params
+    mu_r, g, kappa = p["rolling_friction"], p["gravity_m_s2"], p["kappa"]
+    if p["test"] == "decel":
+        return {"rolling_deceleration_m_s2": (A.rolling_resistance_deceleration_m_s2(
+                    mu_r, g, kappa), "closed form, mu_r g / (1 + kappa)"),
+                "stopping_distance_m": (A.rolling_stopping_distance_m(p["v0_m_s"], mu_r, g, kappa),
+                                        "closed form, v0^2 (1 + kappa) / (2 mu_r g)")}
+    if p["test"] == "incline":
+        if math.tan(p["angle_rad"]) < mu_r:
+            return {"incline_displacement_m": (0.0, "closed form, tan(theta) < mu_r: stays")}
+        return {"incline_acceleration_m_s2": (A.incline_rolling_acceleration_m_s2(
+            p["angle_rad"], mu_r, g, kappa), "closed form, g (sin - mu_r cos) / (1 + kappa)")}
+    return {"rolling_period_s": (A.rolling_spring_period_s(p["law"]["kt_N_m"], p["mass_kg"],
+                                                           kappa),
+                                 "closed form, slow mode of kt and kt r^2")}
+
+
 def reference(s):
     if s.kind in ("pair_normal", "wall_normal"):
         return normal_reference(s)
@@ -133,6 +156,8 @@ def reference(s):
         return rolling_reference(s)
     if s.kind == "column":
         return column_reference(s)
+    if s.kind == "rolling_resistance":
+        return rolling_resistance_reference(s)
     raise ValueError(f"unknown scenario kind {s.kind!r}")
 
 
@@ -164,6 +189,18 @@ def measured(s, traj):
                 "sliding_deceleration_m_s2": M.sliding_deceleration_m_s2(traj, p["t_roll_s"])}
     if s.kind == "column":
         return {"base_force_N": M.base_force_N(traj, COLUMN_AVERAGE_FRACTION)}
+    if s.kind == "rolling_resistance":
+        p, wall = s.params, s.walls[0]
+        if p["test"] == "decel":
+            return {"rolling_deceleration_m_s2": M.rolling_deceleration_m_s2(traj, wall,
+                                                                             p["t_stop_s"]),
+                    "stopping_distance_m": M.stopping_distance_m(traj, wall)}
+        if p["test"] == "incline":
+            if math.tan(p["angle_rad"]) < p["rolling_friction"]:
+                return {"incline_displacement_m": M.largest_displacement_m(traj, wall)}
+            return {"incline_acceleration_m_s2": M.incline_acceleration_m_s2(traj, wall,
+                                                                             p["t_from_s"])}
+        return {"rolling_period_s": M.oscillation_period_s(traj)}
     raise ValueError(f"unknown scenario kind {s.kind!r}")
 
 
@@ -187,4 +224,6 @@ def error(s, quantity, ref, meas):
         return diff / impact_speed_m_s(s), kind
     if kind == "abs / (V/R)":
         return diff * s.params["radius_m"] / impact_speed_m_s(s), kind
+    if kind == "abs / R":
+        return diff / s.params["radius_m"], kind
     return diff, kind

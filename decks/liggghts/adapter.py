@@ -288,7 +288,8 @@ def run(scene, out_dir, quiet=False, mpi_ranks=None):
     snaps = snapshot_list(post, scene["numerics"]["dt_s"])
     info.update(status="ok", reason=None, n_lost=scene["particles"]["count"] - len(particles))
     shutil.copyfile(DECK_PATH, work / "pile.liggghts")
-    extra = {name: work / name for name in ("log.liggghts", "vars.liggghts", "pile.liggghts")}
+    extra = {name: work / name for name in ("log.liggghts", "vars.liggghts", "pile.liggghts",
+                                            "contact_law.liggghts")}
     write_run(out_dir, info, scene, particles, base, timeseries=ts, snapshots=snaps,
               pair_contacts=pairs, extra_files=extra)
     shutil.rmtree(work)

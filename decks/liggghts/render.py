@@ -6,6 +6,7 @@
 writes
     vars.liggghts    every number the deck uses, as index-style variables (so -var NAME VALUE on
                      the command line wins over the file)
+    contact_law.liggghts  the decks' shared contact law (decks/liggghts/contact.py)
     particles.data   the initial particles of geometry.pile.initial_particles(scene, seed),
                      for read_data (atom style granular: id type diameter density x y z)
     meshes/*.stl     the walls (geometry.stl.write_stl_meshes), extruded over y
@@ -19,6 +20,7 @@ import hashlib
 import sys
 from pathlib import Path
 
+from decks.liggghts.contact import CONTACT_LAW_DECK, contact_variables, copy_contact_law
 from geometry.pile import initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
 from scene.derived import diameter_range_m
@@ -42,10 +44,6 @@ DEFAULT_SKIN_DIAMETERS = 0.25
 MESH_ORDER = ("base", "funnel_left", "funnel_right")
 
 
-def on_off(flag):
-    return "on" if flag else "off"
-
-
 def number(value):
     """A number as LIGGGHTS reads it back exactly (repr round-trips a Python float)."""
     if isinstance(value, bool):
@@ -56,7 +54,6 @@ def number(value):
 def scene_variables(scene, seed):
     """{name: value string} of every variable the deck reads, translated from the scene."""
     c = scene["contact"]
-    pp, pw = c["particle_particle"], c["particle_wall"]
     g, con, end, num = scene["geometry"], scene["construction"], scene["end"], scene["numerics"]
     d_min, d_max = diameter_range_m(scene)
     skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
@@ -67,18 +64,8 @@ def scene_variables(scene, seed):
         "n_particles": number(scene["particles"]["count"]),
         "d_max_m": number(d_max),
         "neighbor_skin_m": number(skin),
-        # materials: 1 = particle, 2 = wall
-        "kn_pp_N_m": number(pp["kn_N_m"]),
-        "kt_pp_N_m": number(pp["kt_N_m"]),
-        "cn_pp_kg_s": number(pp["cn_kg_s"]),
-        "ct_pp_kg_s": number(pp["ct_kg_s"]),
-        "friction_pp": number(pp["friction"]),
-        "kn_pw_N_m": number(pw["kn_N_m"]),
-        "kt_pw_N_m": number(pw["kt_N_m"]),
-        "cn_pw_kg_s": number(pw["cn_kg_s"]),
-        "ct_pw_kg_s": number(pw["ct_kg_s"]),
-        "friction_pw": number(pw["friction"]),
-        "limit_force": on_off(c["clip_attractive_normal"]),
+        # materials (1 = particle, 2 = wall) and the contact law: decks/liggghts/contact.py
+        **contact_variables(c, c["clip_attractive_normal"]),
         # walls
         "base_length_m": number(g["base_length_m"]),
         "outlet_gap_m": number(g["outlet_gap_m"]),
@@ -158,6 +145,7 @@ def render(scene, seed, out_dir):
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "vars.liggghts").write_text(vars_text(scene, seed))
+    copy_contact_law(out)
     (out / "particles.data").write_text(particles_data_text(scene, seed))
     meshes = write_stl_meshes(scene, out / "meshes")
     missing = [m for m in MESH_ORDER if m not in meshes]
@@ -168,9 +156,11 @@ def render(scene, seed, out_dir):
 
 
 def deck_sha256(work_dir):
-    """sha256 of what decides a LIGGGHTS run: the deck text followed by the rendered vars."""
+    """sha256 of what decides a LIGGGHTS run: the deck text, the contact law it includes, then
+    the rendered vars."""
     h = hashlib.sha256()
     h.update(DECK_PATH.read_bytes())
+    h.update(CONTACT_LAW_DECK.read_bytes())
     h.update((Path(work_dir) / "vars.liggghts").read_bytes())
     return h.hexdigest()
 

@@ -26,7 +26,7 @@ import pandas as pd
 from geometry.pile import initial_particles, wall_segments
 from geometry.stl import STL_DEPTH_MARGIN
 from rundir.contract import EngineFailure, staging_dir, write_run
-from scene.derived import INERTIA_FACTOR, sphere_mass_kg
+from scene.derived import INERTIA_FACTOR, rolling_friction, sphere_mass_kg
 from scene.load import SceneError
 from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, gate_open_time_s, in_funnel_mask
 
@@ -127,11 +127,25 @@ def wall_facets(scene):
 
 # ---------------------------------------------------------------- checks and input
 
+# Why the YADE deck refuses rolling friction (read in YADE's source, ViscoelasticPM.cpp and
+# CohesiveFrictional): see decks/yade/README.md.
+YADE_ROLLING_REASON = (
+    "YADE has no elastic-plastic rolling spring on the deck's ViscElMat law: its mR gives "
+    "M = -mR |Fn| (w_i - w_j) (Law2_ScGeom_ViscElPhys_Basic discards relAngVel.normalized(), "
+    "so the torque grows with the spin: viscous, not capped), not epsd2's spring kt r_eff^2 "
+    "capped at mu_r r_eff |Fn|; CohFrictMat's moment law (kr = alphaKr ks R1 R2, cap etaRoll "
+    "min(R1, R2) |Fn|) is a different material family with its own normal and tangential law, "
+    "not the law of this deck")
+
+
 def check(scene):
     """SceneError for a scene this adapter cannot run exactly in YADE."""
     if not scene["contact"]["clip_attractive_normal"]:
         raise SceneError("scene field contact.clip_attractive_normal is false, but YADE's "
                          "Law2_ScGeom_ViscElPhys_Basic always clips the normal force at zero")
+    for kind in ("particle_particle", "particle_wall"):
+        if rolling_friction(scene["contact"][kind]) > 0:
+            raise SceneError(f"scene field contact.{kind}.rolling_friction > 0: {YADE_ROLLING_REASON}")
     yade_materials(scene)        # raises for pair values the series rule cannot reach
     if scene["particles"]["inertia"] not in INERTIA_FACTOR:
         raise SceneError(f"scene field particles.inertia: unknown '{scene['particles']['inertia']}'")

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from decks.liggghts.contact import contact_variables, copy_contact_law
 from geometry.stl import STL_DEPTH_MARGIN, stl_text
 from validation.runners import binary_missing
 
@@ -107,20 +108,16 @@ def render(work, particles, walls, contact, gravity_m_s2, dt_s, t_end_s, record_
     (work / "walls.liggghts").write_text("\n".join(wall_lines) + "\n")
     (work / "particles.liggghts").write_text(particle_lines(particles))
     (xlo, xhi), (ylo, yhi), (zlo, zhi) = box_bounds(particles, walls, t_end_s)
-    pp, pw = contact["particle_particle"], contact["particle_wall"]
     v = {"xlo_m": xlo, "xhi_m": xhi, "ylo_m": ylo, "yhi_m": yhi, "zlo_m": zlo, "zhi_m": zhi,
          "neighbor_skin_m": SKIN_DIAMETERS * d,
-         "kn_pp_N_m": pp["kn_N_m"], "kt_pp_N_m": pp["kt_N_m"], "cn_pp_kg_s": pp["cn_kg_s"],
-         "ct_pp_kg_s": pp["ct_kg_s"], "friction_pp": pp["friction"],
-         "kn_pw_N_m": pw["kn_N_m"], "kt_pw_N_m": pw["kt_N_m"], "cn_pw_kg_s": pw["cn_kg_s"],
-         "ct_pw_kg_s": pw["ct_kg_s"], "friction_pw": pw["friction"],
          "gravity_m_s2": gravity_m_s2, "dt_s": dt_s}
     lines = ["# variables of decks/liggghts/verify/contact.liggghts, written by "
              "validation/runners/liggghts.py (SI units)"]
     lines += [f"variable {k:<18s} index {number(x)}" for k, x in v.items()]
+    lines += [f"variable {k:<18s} index {x}" for k, x in contact_variables(contact, clip).items()]
+    copy_contact_law(work)
     n_steps = int(round(t_end_s / dt_s))
-    lines += [f"variable {'limit_force':<18s} index {'on' if clip else 'off'}",
-              f"variable {'n_steps':<18s} index {n_steps}",
+    lines += [f"variable {'n_steps':<18s} index {n_steps}",
               f"variable {'record_steps':<18s} index {record_steps}",
               f"variable {'n_meshes':<18s} index {len(mesh_ids)}",
               f"variable {'mesh_ids':<18s} index \"{' '.join(mesh_ids) or 'none'}\"",
