@@ -26,6 +26,7 @@ include: "workflow/rules/postprocess.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/speed_error.smk"
+include: "workflow/rules/rolling.smk"
 
 
 rule all:

@@ -38,3 +38,16 @@ properties:
   # dotted scene overrides applied to every variant, after its own set
   set_all: {type: object}
   compare_engines: {type: array, items: {enum: [ours, liggghts, yade]}}
+  # config/rolling.yaml: the groups (variant on an engine) of the rolling-friction study
+  rolling_study:
+    type: object
+    required: [groups]
+    properties:
+      groups:
+        type: array
+        items:
+          type: object
+          required: [variant, engine]
+          properties:
+            variant: {type: string}
+            engine: {enum: [ours, liggghts, yade]}

@@ -22,7 +22,9 @@ from validation.hard_cases import cases as C
 from validation.hard_cases.figures import overdamped_figure, quiescent_figure
 
 CASES = ("dt_bounds", "liggghts_pile", "dense_packing", "overdamped_wall", "fast_particle",
-         "size_ratio", "stiff", "quiescent", "tall_pile")
+         "size_ratio", "stiff", "quiescent", "tall_pile", "dense_packing_rolling")
+# the dense-packing stability limit with and without rolling friction, on a finer dt grid
+ROLLING_DENSE_FRACTIONS = (0.6, 0.66, 0.69, 0.7, 0.72, 0.75, 0.8, 0.9)
 
 
 def markdown(table):
@@ -51,6 +53,10 @@ def run_case(case, engines, piles, out):
         rows += C.case_dense_packing(engines)
         if piles:
             rows += C.pile_collective_bounds(piles)
+    elif case == "dense_packing_rolling":
+        for mu_r in (0.0, 0.3):
+            rows += C.case_dense_packing(engines, fractions=ROLLING_DENSE_FRACTIONS,
+                                         rolling_friction=mu_r)
     elif case == "overdamped_wall":
         r, series = C.case_overdamped_wall(engines)
         rows += r

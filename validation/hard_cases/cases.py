@@ -697,11 +697,19 @@ def collective_dt_bound_s(xz, radius_m, mass_kg, contact, walls=None):
 
 
 def case_dense_packing(engines, fractions=(0.6, 0.69, 0.75, 0.9), rows=6, cols=12, steps=20000,
-                       kick_m_s=1e-4):
+                       kick_m_s=1e-4, rolling_friction=0.0):
     """A hexagonal block on the base under the paper's law at fractions of the per-contact
     bound that scene.load checks, with a small random kick: does the stiffest collective mode
-    (a particle with several overdamped contacts) stay stable?"""
+    (a particle with several overdamped contacts) stay stable?  rolling_friction > 0 adds the
+    epsd2 rolling spring to both contact kinds (variant labels say so)."""
     scene = smoke_scene()
+    tag = ""
+    if rolling_friction > 0:
+        scene = apply_overrides(scene, {"contact.particle_particle.rolling_friction":
+                                        rolling_friction,
+                                        "contact.particle_wall.rolling_friction":
+                                        rolling_friction})
+        tag = f", mu_r = {rolling_friction:g}"
     d = scene["particles"]["diameter"]["value_m"]
     xz = hex_block(rows, cols, d)
     n = len(xz)
@@ -713,7 +721,7 @@ def case_dense_packing(engines, fractions=(0.6, 0.69, 0.75, 0.9), rows=6, cols=1
     half = float(np.max(np.abs(xz[:, 0]))) + d / 2
     walls = box_walls(half, xz[:, 1].max() + d)
     coll = collective_dt_bound_s(xz, p["radius_m"], p["mass_kg"], scene["contact"], walls)
-    rows_out = [row("dense packing", f"{n}-particle hexagonal block in a box", "analysis",
+    rows_out = [row("dense packing", f"{n}-particle hexagonal block in a box{tag}", "analysis",
                     dt_s=coll, dt_over_bound=coll / single, outcome="stable", acceptable=True,
                     message=f"collective bound {coll:.4g} s = {coll / single:.3f} of the "
                             f"per-contact bound {single:.4g} s that scene.load checks (the smoke "
@@ -730,13 +738,14 @@ def case_dense_packing(engines, fractions=(0.6, 0.69, 0.75, 0.9), rows=6, cols=1
                                "above it refused or detected")
             if traj is None:
                 rows_out.append(row("dense packing", f"block, dt = {dt / coll:.3g} x collective "
-                                    f"bound", engine, outcome=outcome, message=msg, **kw))
+                                    f"bound{tag}", engine, outcome=outcome, message=msg, **kw))
                 continue
             speed = np.hypot(traj["vx_m_s"], traj["vz_m_s"]).max(axis=1)
             late = float(np.nanmax(speed[len(speed) // 2:]))
             ke = 0.5 * np.sum(p["mass_kg"] * (traj["vx_m_s"] ** 2 + traj["vz_m_s"] ** 2), axis=1)
             bad = not np.isfinite(late) or late > kick_m_s
-            rows_out.append(row("dense packing", f"block, dt = {dt / coll:.3g} x collective bound",
+            rows_out.append(row("dense packing", f"block, dt = {dt / coll:.3g} x collective bound"
+                                f"{tag}",
                                 engine, outcome="wrong" if bad else "stable",
                                 message=f"{steps} steps: largest speed over the second half "
                                         f"{late:.3g} m/s (kick {kick_m_s:g}); translational KE "
