@@ -4,6 +4,7 @@ state, alternating in one process; CPU time (process_time), so that other proces
 shared machine do not count.
 
     .venv/bin/python -m bench.contact_law_split [--time 0.15] [--steps 1000] [--rounds 21]
+    .venv/bin/python -m bench.contact_law_split --rolling-friction 0.1   # rolling on vs off
 
 Prints ns per particle-step of each and the median over rounds of the per-round ratio, after
 checking that both give bit-identical states.  A measurement, not a test.
@@ -64,13 +65,43 @@ def advance_before(KB, s, n):
                s.max_overlap_fraction, s.fail, s.stats)
 
 
+def rolling_cost(args):
+    """ns per particle-step of K.advance with mu_r = 0 and with args.rolling_friction, same
+    state, alternating (the state's contacts are those of the law without rolling)."""
+    (_, s0), = pile_states(load_scene(args.scene), [args.time])
+    laws = {"mu_r = 0": (s0.law_pp.copy(), s0.law_pw.copy())}
+    on_pp, on_pw = s0.law_pp.copy(), s0.law_pw.copy()
+    on_pp[K.LAW_MU_R] = on_pw[K.LAW_MU_R] = args.rolling_friction
+    laws[f"mu_r = {args.rolling_friction:g}"] = (on_pp, on_pw)
+    ns = {name: [] for name in laws}
+    for r in range(args.rounds):
+        for name in (list(laws) if r % 2 == 0 else list(laws)[::-1]):
+            s = copy.deepcopy(s0)
+            s.law_pp, s.law_pw = laws[name]
+            t0 = time.process_time()
+            advance_now(s, args.steps)
+            ns[name].append((time.process_time() - t0) / (args.steps * s.n) * 1e9)
+    names = list(laws)
+    ratio = np.array(ns[names[1]]) / np.array(ns[names[0]])
+    for name, v in ns.items():
+        print(f"{name:<11} ns/particle-step: median {np.median(v):.2f}, min {min(v):.2f}")
+    print(f"N = {s0.n}, t = {args.time} s, {args.steps} steps x {args.rounds} rounds; "
+          f"rolling on / off: median of per-round ratios {np.median(ratio):.4f}")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", default=str(ROOT / "config/scenes/paper_mono.yaml"))
     ap.add_argument("--time", type=float, default=0.15, help="simulated s of the state")
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--rounds", type=int, default=21)
+    ap.add_argument("--rolling-friction", type=float, default=None,
+                    help="instead: today's kernels with this mu_r on both contact kinds "
+                         "against mu_r = 0 (the cost of the rolling term)")
     args = ap.parse_args(argv)
+    if args.rolling_friction is not None:
+        return rolling_cost(args)
     with tempfile.TemporaryDirectory(prefix="stressdip-split-") as work:
         KB = kernels_before(work)
         (_, s0), = pile_states(load_scene(args.scene), [args.time])
