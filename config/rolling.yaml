@@ -13,13 +13,13 @@
 # 0.05: 4 of 4 seeds clogged, README), and a clogged funnel builds no pile.  Every mu_r, 0
 # included, uses the same funnel, so the angles compare like with like.
 variants:
-  roll_h13_mu0: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020}}
-  roll_h13_mu005: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
-  roll_h13_mu01: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
-  roll_h13_mu02: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
-  roll_h13_mu03: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  roll_h13_mu0: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020}}
+  roll_h13_mu005: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
+  roll_h13_mu01: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
+  roll_h13_mu02: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
+  roll_h13_mu03: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
   # the engine comparison: sphere inertia (LIGGGHTS' only one), mu_r = 0.1
-  roll_h13_mu01_sphere: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5, 6], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, particles.inertia: sphere, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
+  roll_h13_mu01_sphere: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 3, 4, 5], set: {particles.count: 244, numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, particles.inertia: sphere, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
 
 rolling_study:
   groups:

@@ -91,7 +91,7 @@ def repose_figure(table, out_stem):
     for (engine, inertia), g in table.groupby(["engine", "inertia"]):
         fmt, color, label = styles.get((engine, inertia), ("^", "k", f"{engine}, {inertia}"))
         g = g.sort_values("mu_r")
-        dx = 0.004 * (engine == "liggghts")
+        dx = {"liggghts": 0.004, "ours": -0.004 if inertia == "sphere" else 0.0}.get(engine, 0.0)
         axes[0].errorbar(g.mu_r + dx, g.angle_of_repose_deg_mean, yerr=g.angle_of_repose_deg_ci95,
                          fmt=fmt, color=color, capsize=3, label=label)
         axes[1].errorbar(g.mu_r + dx, 1e3 * g.height_m_mean, yerr=1e3 * g.height_m_ci95,
