@@ -8,7 +8,9 @@ carry particle-particle (1-1) and particle-wall (1-2, 2-1) coefficients.  The la
 history` with tangential damping, limitForce = the scene's clip_attractive_normal, and
 `rolling_friction epsd2` with coefficientRollingFriction = the scene's rolling_friction when
 either contact kind has mu_r > 0 (left out otherwise: the deck is then the one before rolling
-friction, line for line in its effect).
+friction, line for line in its effect).  Measured: with `rolling_friction epsd2` forced on at
+mu_r = 0 the quick LIGGGHTS verification (cases 1-7, 112 readings, every trajectory) is
+bit-identical too, so leaving it out is caution, not a need.
 """
 import shutil
 from pathlib import Path
