@@ -29,7 +29,7 @@ class Engine:
 ENGINES = {e.name: e for e in (
     Engine("ours", "engine.adapter", ("engine",)),
     Engine("liggghts", "decks.liggghts.adapter", ("decks/liggghts",),
-           ("decks/liggghts/pile.liggghts",), mpi=True),
+           ("decks/liggghts/pile.liggghts", "decks/liggghts/contact_law.liggghts"), mpi=True),
     Engine("yade", "decks.yade.adapter", ("decks/yade",)),
 )}
 
