@@ -50,3 +50,17 @@ properties:
   set_all: {type: object, description: "dotted scene overrides of every variant, after its own set"}
   compare_engines: {type: array, items: {type: string},
                     description: "engines whose piles of every variant are drawn side by side"}
+  # config/rolling.yaml: the groups (variant on an engine) of the rolling-friction study
+  rolling_study:
+    type: object
+    description: "groups (a variant on an engine) of the rolling-friction study, postprocess.rolling_study"
+    required: [groups]
+    properties:
+      groups:
+        type: array
+        items:
+          type: object
+          required: [variant, engine]
+          properties:
+            variant: {type: string}
+            engine: {enum: [ours, liggghts, yade]}
