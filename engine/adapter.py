@@ -41,8 +41,10 @@ from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
-# progress line at most this often [s of wall time]
+# progress at most this often [s of wall time]: a rewritten line on a terminal, else (a log
+# file: Snakemake's) one line each
 PROGRESS_EVERY_S = 1.0
+PROGRESS_LOG_EVERY_S = 10.0
 
 
 def engine_version():
@@ -150,25 +152,30 @@ def pair_contacts_frame(s):
 # -- the run --------------------------------------------------------------------------------------
 
 class Progress:
-    """One rewritten stderr line (only on a TTY and when not quiet)."""
+    """Progress on stderr unless quiet: simulated time, kinetic energy, particles in the funnel
+    and an upper bound of the time left (the run to end.max_time_s at the rate so far).  On a
+    terminal one rewritten line; elsewhere (a log file) one line every PROGRESS_LOG_EVERY_S."""
 
     def __init__(self, quiet, t_end_s):
-        self.on = not quiet and sys.stderr.isatty()
+        self.on = not quiet
+        self.tty = sys.stderr.isatty()
+        self.every = PROGRESS_EVERY_S if self.tty else PROGRESS_LOG_EVERY_S
         self.t_end = t_end_s
-        self.last = -math.inf
+        self.last = time.perf_counter()
 
     def show(self, t_s, ke_J, n_funnel, wall_s, force=False):
         now = time.perf_counter()
-        if not self.on or (now - self.last < PROGRESS_EVERY_S and not force):
+        if not self.on or (now - self.last < self.every and not force):
             return
         self.last = now
         eta = wall_s / t_s * (self.t_end - t_s) if t_s > 0 else math.nan
-        sys.stderr.write(f"\r[ours] t = {t_s:.4f} s  KE = {ke_J:.3e} J  in funnel = {n_funnel}"
-                         f"  ETA <= {eta:.0f} s   ")
+        line = (f"[ours] t = {t_s:.4f} s  KE = {ke_J:.3e} J  in funnel = {n_funnel}"
+                f"  ETA <= {eta:.0f} s")
+        sys.stderr.write(f"\r{line}   " if self.tty else f"{line}\n")
         sys.stderr.flush()
 
     def done(self):
-        if self.on:
+        if self.on and self.tty:
             sys.stderr.write("\n")
 
 

@@ -20,7 +20,9 @@ particle exerts on the base: fn_N > 0 pushes the base down, ft_N is the x compon
 
 A run is written into a sibling temporary directory and renamed into place when complete, so a
 reader never sees half a run.  A failed run still gets a run directory whose run.json has
-status "failed" and the reason (and any diagnostics); readers refuse it.
+status "failed" and the reason (and any diagnostics); readers refuse it.  A failure never
+replaces a finished run (write_failed_run then writes <name>.failed beside it), and the command
+line (rundir.launch) records every failure in <out>.failed, out of Snakemake's reach.
 """
 import json
 import os
@@ -211,8 +213,28 @@ def complete_run_info(run_info, scene, n_particles):
     return info
 
 
+def holds_finished_run(run_dir):
+    """True when run_dir holds a run whose run.json says status ok."""
+    p = Path(run_dir) / "run.json"
+    try:
+        return p.is_file() and json.loads(p.read_text()).get("status") == "ok"
+    except (OSError, ValueError):
+        return False
+
+
+def failed_record_dir(out_dir):
+    """Where a failure of a run meant for out_dir is recorded when out_dir must stay as it is
+    (it holds a finished run, or Snakemake owns it): the sibling <name>.failed."""
+    out_dir = Path(out_dir)
+    return out_dir.parent / f"{out_dir.name}.failed"
+
+
 def write_failed_run(out_dir, run_info, scene, reason, diagnostics=None):
-    """A run directory that records a failure: run.json (status failed) and the scene only."""
+    """A run directory that records a failure: run.json (status failed) and the scene only.
+    A failure never replaces a finished run: when out_dir holds one, the record goes to
+    failed_record_dir(out_dir).  Returns the directory written."""
+    if holds_finished_run(out_dir):
+        out_dir = failed_record_dir(out_dir)
     tmp = staging_dir(out_dir)
     (tmp / "scene.yaml").write_text(yaml.safe_dump(scene, sort_keys=False))
     info = complete_run_info(dict(run_info, status="failed", reason=reason,

@@ -8,13 +8,23 @@ written (exit 2).  An engine failure leaves a run directory whose run.json says 
 and why (exit 1).  Engines are adapters with run(scene, out_dir, quiet), which writes the contract of
 rundir.contract or raises EngineFailure, and check(scene), which raises SceneError for a scene the
 engine cannot run (called before any work) and engine_version().
+
+Before any work the command line also refuses (exit 2, one line): an --out that already holds a
+run, finished or failed, unless --force (a directory that is not a run is never replaced); a
+funnel outlet that certainly clogs (--allow-clogging lifts it) and a run above the memory or
+wall-time limit, with its estimate (--allow-large lifts it): rundir/preflight.py.  A failed run
+is recorded in <out>.failed (out stays as it was: empty, or the finished run --force was to
+replace), and the error names that path in one line.  Ctrl-C, SIGTERM and SIGHUP stop the
+engine's whole process group (rundir/process.py) and leave no half-written run.
 """
 import argparse
 import importlib
 import sys
 from pathlib import Path
 
-from rundir.contract import EngineFailure, write_failed_run
+from rundir.contract import EngineFailure, failed_record_dir, write_failed_run
+from rundir.preflight import preflight
+from rundir.process import interrupt_on_termination
 from scene.load import SceneError, load_scene_with_cli_overrides
 
 ADAPTERS = {
@@ -30,9 +40,10 @@ def adapter(engine):
     return importlib.import_module(ADAPTERS[engine])
 
 
-def launch(engine, scene, out_dir, quiet=False):
+def launch(engine, scene, out_dir, quiet=False, failed_dir=None):
     """Run a validated scene on an engine; returns the run directory or raises EngineFailure
-    after recording the failure in out_dir."""
+    after recording the failure in failed_dir (default out_dir; never over a finished run:
+    rundir.contract.write_failed_run).  The exception's record_dir says where."""
     mod = adapter(engine)
     try:
         return mod.run(scene, out_dir, quiet=quiet)
@@ -40,8 +51,26 @@ def launch(engine, scene, out_dir, quiet=False):
         info = dict(engine={"name": engine, "version": getattr(mod, "engine_version", lambda: None)()},
                     seed=scene["seed"], dt_s=scene["numerics"]["dt_s"])
         info.update(exc.run_info)
-        write_failed_run(out_dir, info, scene, exc.reason, exc.diagnostics)
+        exc.record_dir = write_failed_run(failed_dir or out_dir, info, scene, exc.reason,
+                                          exc.diagnostics)
         raise
+
+
+def check_out_dir(out, force):
+    """SceneError (before any work) for an --out that must not be replaced."""
+    out = Path(out)
+    if not out.exists():
+        return
+    if not out.is_dir():
+        raise SceneError(f"--out {out} exists and is not a directory")
+    if not (out / "run.json").is_file():
+        if any(out.iterdir()):
+            raise SceneError(f"--out {out} is a non-empty directory that holds no run; "
+                             f"choose another --out (it is never replaced)")
+        return
+    if not force:
+        raise SceneError(f"--out {out} already holds a run (see {out}/run.json); pass --force "
+                         f"to replace it, or choose another --out")
 
 
 def main(argv=None):
@@ -52,22 +81,41 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                     help="override a scene field, e.g. particles.count=300")
-    ap.add_argument("--quiet", action="store_true", help="no progress display")
+    ap.add_argument("--quiet", action="store_true", help="no progress output")
+    ap.add_argument("--force", action="store_true",
+                    help="replace a run already in --out (only by a finished run: a failure "
+                         "is recorded in <out>.failed)")
+    ap.add_argument("--allow-large", action="store_true",
+                    help="run even above the memory or wall-time limit (rundir/preflight.py)")
+    ap.add_argument("--allow-clogging", action="store_true",
+                    help="run even a funnel outlet that certainly clogs (rundir/preflight.py)")
     args = ap.parse_args(argv)
     try:
-        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
+        check_out_dir(args.out, args.force)
+        adapter(args.engine)
+        # the size first: a huge scene's physics checks alone take minutes and gigabytes
+        scene = load_scene_with_cli_overrides(
+            args.scene, args.set, args.seed,
+            before_physics=lambda sc: preflight(args.engine, sc, allow_large=args.allow_large,
+                                                allow_clogging=args.allow_clogging))
         adapter(args.engine).check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    interrupt_on_termination()
     try:
-        launch(args.engine, scene, args.out, quiet=args.quiet)
+        launch(args.engine, scene, args.out, quiet=args.quiet,
+               failed_dir=failed_record_dir(args.out))
     except EngineFailure as exc:
-        print(f"error: {args.engine} run failed: {exc.reason} (recorded in {args.out}/run.json)",
-              file=sys.stderr)
-        # the record also goes to the log: Snakemake deletes the outputs of a failed job
-        print((Path(args.out) / "run.json").read_text(), file=sys.stderr)
+        # one line; the record (reason, diagnostics, log tail) stays in <out>.failed, out of
+        # reach of Snakemake, which deletes the outputs of a failed job
+        print(f"error: {args.engine} run failed: {exc.reason} (diagnostics: "
+              f"{exc.record_dir}/run.json)", file=sys.stderr)
         return 1
+    except KeyboardInterrupt as exc:
+        print(f"error: interrupted ({exc or 'SIGINT'}): the {args.engine} run was stopped, "
+              f"nothing written to {args.out}", file=sys.stderr)
+        return 130
     print(f"run written to {args.out}")
     return 0
 

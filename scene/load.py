@@ -54,12 +54,12 @@ def parse_override(text):
     return key.strip(), yaml.safe_load(raw)
 
 
-def load_scene_with_cli_overrides(path, set_args=(), seed=None):
+def load_scene_with_cli_overrides(path, set_args=(), seed=None, before_physics=None):
     """load_scene for command lines: '--set field=value' strings and an optional --seed."""
     overrides = dict(parse_override(text) for text in set_args)
     if seed is not None:
         overrides["seed"] = seed
-    return load_scene(path, overrides)
+    return load_scene(path, overrides, before_physics)
 
 
 def check_schema(scene):
@@ -121,13 +121,17 @@ def check_physics(scene):
         raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
 
 
-def validate(scene):
+def validate(scene, before_physics=None):
+    """The schema, then before_physics(scene) if given (cheap checks that must come before the
+    physics checks, which may be costly for a huge scene: the funnel's capacity), then physics."""
     check_schema(scene)
+    if before_physics is not None:
+        before_physics(scene)
     check_physics(scene)
     return scene
 
 
-def load_scene(path, overrides=None):
+def load_scene(path, overrides=None, before_physics=None):
     """Read a YAML scene, apply dotted overrides, validate; raise SceneError naming the field."""
     path = Path(path)
     if not path.is_file():
@@ -138,7 +142,7 @@ def load_scene(path, overrides=None):
         raise SceneError(f"scene file {path} is not valid YAML: {exc}") from None
     if not isinstance(scene, dict):
         raise SceneError(f"scene file {path} must hold a mapping of sections")
-    return validate(apply_overrides(scene, overrides))
+    return validate(apply_overrides(scene, overrides), before_physics)
 
 
 def scene_hash(scene):

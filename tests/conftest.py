@@ -8,6 +8,47 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+# What a user's studies leave in the tree; tests write only into temporary directories, and
+# the session fails when any of these changed while it ran.
+USER_OUTPUT_DIRS = ("runs", "results", "logs", ".snakemake")
+
+
+def user_outputs_state():
+    """{path: (size, mtime_ns)} of every file under USER_OUTPUT_DIRS (plus the folders)."""
+    state = {}
+    for top in USER_OUTPUT_DIRS:
+        for dirpath, dirnames, filenames in os.walk(ROOT / top):
+            for name in [""] + filenames:
+                p = Path(dirpath) / name
+                try:
+                    st = p.stat()
+                except OSError:
+                    continue
+                state[str(p.relative_to(ROOT))] = (st.st_size if name else -1, st.st_mtime_ns)
+    return state
+
+
+def pytest_sessionstart(session):
+    session.config._user_outputs_before = user_outputs_state()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    before = getattr(session.config, "_user_outputs_before", None)
+    if before is None:
+        return
+    after = user_outputs_state()
+    changed = sorted(p for p in set(before) | set(after) if before.get(p) != after.get(p))
+    if changed:
+        tr = session.config.pluginmanager.get_plugin("terminalreporter")
+        msg = (f"the tests changed {len(changed)} paths under {', '.join(USER_OUTPUT_DIRS)} of "
+               f"the project (tests must write only into temporary directories): "
+               f"{', '.join(changed[:10])}")
+        if tr is not None:
+            tr.write_line(f"FAILED: {msg}", red=True)
+        else:
+            print(msg, file=sys.stderr)
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
 
 def require_binary(name):
     """An external engine a test needs: under CI (CI set) its absence fails the test, elsewhere

@@ -1,4 +1,7 @@
-"""The Snakemake workflow end to end on a tiny study (config/tiny_study.yaml), our engine."""
+"""The Snakemake workflow end to end on a tiny study (config/tiny_study.yaml), our engine.
+
+Every workflow test runs in a copy of the project in a temporary directory (project_copy), so
+that the user's runs/, results/, logs/ and .snakemake/ stay as they were."""
 import os
 import shutil
 import subprocess
@@ -7,45 +10,66 @@ import time
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from conftest import ROOT
 
+# what the workflow reads: its rules, configs and every package a rule runs
+PROJECT_PARTS = ("Snakefile", "config", "workflow", "engine", "scene", "geometry", "rundir",
+                 "postprocess", "decks", "validation", "bench")
 
-def snakemake(*args):
+
+@pytest.fixture
+def project_copy(tmp_path):
+    """The project's code and configs copied into tmp_path/project, with their file times (and
+    numba's cache of the engine's kernels, which is keyed by them): no runs, no results."""
+    dest = tmp_path / "project"
+    dest.mkdir()
+    for part in PROJECT_PARTS:
+        src = ROOT / part
+        if src.is_dir():
+            shutil.copytree(src, dest / part, copy_function=shutil.copy2,
+                            ignore=shutil.ignore_patterns("*.pyc"))
+        else:
+            shutil.copy2(src, dest / part)
+    return dest
+
+
+def snakemake(cwd, *args):
     exe = Path(sys.executable).with_name("snakemake")
-    return subprocess.run([str(exe), *args], cwd=ROOT, capture_output=True, text=True,
+    return subprocess.run([str(exe), *args], cwd=cwd, capture_output=True, text=True,
                           env={"PATH": f"{exe.parent}:/usr/bin:/bin"})
 
 
-def test_config_is_validated_before_any_job():
-    r = snakemake("-n", "--cores", "1", "--configfile", "config/tiny_study.yaml",
+def test_config_is_validated_before_any_job(project_copy):
+    r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/tiny_study.yaml",
                   "--config", "engine=abaqus")
     assert r.returncode != 0
     assert "abaqus" in r.stdout + r.stderr
 
 
-def test_tiny_study_runs_end_to_end():
-    for d in ("runs/ours/tiny_n40", "runs/ours/tiny_n80", "results/tables/ours/tiny_n40",
-              "results/tables/ours/tiny_n80"):
-        shutil.rmtree(ROOT / d, ignore_errors=True)
-    r = snakemake("--cores", "2", "--configfile", "config/tiny_study.yaml", "--forceall")
+def test_tiny_study_runs_end_to_end(project_copy):
+    root = project_copy
+    r = snakemake(root, "--cores", "2", "--configfile", "config/tiny_study.yaml")
     assert r.returncode == 0, r.stderr[-3000:]
-    figs = ROOT / "results/figures/ours"
+    # each pile's log has the engine's progress and the launcher's last word
+    log = (root / "logs/run/ours/tiny_n80/seed1.log").read_text()
+    assert "run written to runs/ours/tiny_n80/seed1" in log
+    figs = root / "results/figures/ours"
     for name in ("tiny_profiles", "tiny_apex_vs_height"):
         assert (figs / f"{name}.png").stat().st_size > 0 and (figs / f"{name}.pdf").is_file()
-    summary = pd.read_csv(ROOT / "results/tables/ours/tiny_n80/summary.csv")
+    summary = pd.read_csv(root / "results/tables/ours/tiny_n80/summary.csv")
     assert summary["n_runs"].iloc[0] == 2
     # the bigger pile is taller, and every pile carries its weight on the base
-    h40 = pd.read_csv(ROOT / "results/tables/ours/tiny_n40/summary.csv")["height_m_mean"].iloc[0]
+    h40 = pd.read_csv(root / "results/tables/ours/tiny_n40/summary.csv")["height_m_mean"].iloc[0]
     assert summary["height_m_mean"].iloc[0] > h40
-    runs = pd.read_csv(ROOT / "results/tables/ours/tiny_n80/runs.csv")
+    runs = pd.read_csv(root / "results/tables/ours/tiny_n80/runs.csv")
     assert ((runs["weight_balance"] - 1).abs() < 0.05).all()
     fits = pd.read_csv(figs / "tiny_apex_vs_height_fits.csv")
     assert set(fits["model"]) >= {"proportional", "linear", "power"}
     # the HTML report holds every figure with the caption the config gives it
-    report = ROOT / "results/tiny_report.html"
-    report.unlink(missing_ok=True)
-    r = snakemake("--configfile", "config/tiny_study.yaml", "--report", str(report))
+    report = root / "results/tiny_report.html"
+    r = snakemake(root, "--configfile", "config/tiny_study.yaml", "--report", str(report))
     assert r.returncode == 0, r.stderr[-3000:]
     html = report.read_text()
     for caption in ("Tiny study: base normal-force profiles of 40 and 80 particle piles",
@@ -56,24 +80,19 @@ def test_tiny_study_runs_end_to_end():
     # a clone or a checkout gives the code and scenes new times, not new contents: the study
     # stays up to date (the rules depend on content fingerprints, rundir/fingerprint.py)
     sources = [p for d in ("engine", "scene", "geometry", "rundir", "postprocess", "config/scenes")
-               for p in (ROOT / d).iterdir() if p.suffix in (".py", ".yaml")]
-    times = {p: p.stat().st_mtime for p in sources}
-    try:
-        now = time.time()
-        for p in sources:
-            os.utime(p, (now, now))
-        r = snakemake("-n", "--cores", "1", "--configfile", "config/tiny_study.yaml")
-        assert r.returncode == 0, r.stderr[-3000:]
-        assert "Nothing to be done" in r.stdout + r.stderr, (r.stdout + r.stderr)[-3000:]
-    finally:
-        for p, t in times.items():
-            os.utime(p, (t, t))
+               for p in (root / d).iterdir() if p.suffix in (".py", ".yaml")]
+    now = time.time()
+    for p in sources:
+        os.utime(p, (now, now))
+    r = snakemake(root, "-n", "--cores", "1", "--configfile", "config/tiny_study.yaml")
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "Nothing to be done" in r.stdout + r.stderr, (r.stdout + r.stderr)[-3000:]
 
 
-def test_a_config_override_alone_keeps_the_default_study():
+def test_a_config_override_alone_keeps_the_default_study(project_copy):
     """`snakemake --config engine=liggghts` is the default study on LIGGGHTS (README), not an
     empty config."""
-    r = snakemake("-n", "--cores", "1", "--config", "engine=liggghts")
+    r = snakemake(project_copy, "-n", "--cores", "1", "--config", "engine=liggghts")
     assert r.returncode == 0, r.stderr[-3000:]
     assert "runs/liggghts/mono_h27/seed1" in r.stdout + r.stderr
     assert "runs/ours/" not in r.stdout + r.stderr

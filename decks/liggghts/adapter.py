@@ -22,6 +22,7 @@ import pandas as pd
 
 from decks.liggghts.render import DECK_PATH, MESH_ORDER, deck_sha256, render
 from rundir.contract import EngineFailure, write_run
+from rundir.process import start_engine_process, stop_process_group
 from scene.load import SceneError, validate
 
 BINARY = "liggghts"
@@ -110,18 +111,23 @@ def run_liggghts(work, mpi_ranks, quiet):
     log_path = work / "log.liggghts"
     t0 = time.perf_counter()
     try:
-        proc = subprocess.Popen(liggghts_command(mpi_ranks), cwd=work, env=env, text=True,
-                                errors="replace",   # a LIGGGHTS crash may print garbage bytes
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, bufsize=1)
+        proc = start_engine_process(liggghts_command(mpi_ranks), cwd=work, env=env, text=True,
+                                    errors="replace",   # a LIGGGHTS crash may print garbage bytes
+                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, bufsize=1)
     except OSError as exc:
         raise EngineFailure(f"could not start liggghts: {exc}") from None
-    with open(log_path, "w") as log:
-        for line in proc.stdout:
-            log.write(line)
-            if not quiet and is_progress_line(line):
-                sys.stdout.write(line)
-                sys.stdout.flush()
-    rc = proc.wait()
+    try:
+        with open(log_path, "w") as log:
+            for line in proc.stdout:
+                log.write(line)
+                log.flush()
+                # thermo lines to the pile's log (Snakemake's) as they come
+                if not quiet and is_progress_line(line):
+                    sys.stdout.write(line)
+                    sys.stdout.flush()
+        rc = proc.wait()
+    finally:
+        stop_process_group(proc)          # Ctrl-C or SIGTERM: LIGGGHTS and its MPI ranks stop
     wall = time.perf_counter() - t0
     return rc, log_path.read_text(errors="replace"), wall
 

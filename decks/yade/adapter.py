@@ -26,6 +26,7 @@ import pandas as pd
 from geometry.pile import initial_particles, wall_segments
 from geometry.stl import STL_DEPTH_MARGIN
 from rundir.contract import EngineFailure, staging_dir, write_run
+from rundir.process import start_engine_process, stop_process_group
 from scene.derived import INERTIA_FACTOR, sphere_mass_kg
 from scene.load import SceneError
 from scene.protocol import LOST_BELOW_Z_M, clog_window_steps, gate_open_time_s, in_funnel_mask
@@ -229,14 +230,17 @@ def run_yade(work, quiet):
     env.pop("DISPLAY", None)
     t0 = time.perf_counter()
     with open(work / LOG_NAME, "w") as log:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                cwd=work, env=env)
-        for line in proc.stdout:
-            log.write(line)
-            if not quiet:
-                sys.stdout.write(line)
-                sys.stdout.flush()
-        rc = proc.wait()
+        proc = start_engine_process(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                    text=True, cwd=work, env=env)
+        try:
+            for line in proc.stdout:
+                log.write(line)
+                if not quiet:
+                    sys.stdout.write(line)
+                    sys.stdout.flush()
+            rc = proc.wait()
+        finally:
+            stop_process_group(proc)      # Ctrl-C or SIGTERM: YADE stops with the launcher
     return rc, time.perf_counter() - t0
 
 

@@ -1,6 +1,8 @@
 rule run_pile:
     """One pile: a variant's scene on one engine with one seed -> a run directory.
-    A failed run exits non-zero (Snakemake discards the output); its reason is in the log."""
+    Its log gets the engine's progress as it runs (ours every 10 s, LIGGGHTS' thermo lines,
+    YADE's checks).  A failed run exits non-zero; its record is runs/.../seed<N>.failed/run.json
+    (the log's last line names it)."""
     input:
         # the scene's contents are in the fingerprint; its file time alone reruns nothing
         scene=lambda w: ancient(variant(w.variant)["scene"]),
@@ -12,6 +14,8 @@ rule run_pile:
     resources:
         # LIGGGHTS may run under MPI (config liggghts_mpi_ranks); the others are serial.
         tasks=lambda w: config.get("liggghts_mpi_ranks", 1) if w.engine == "liggghts" else 1,
+    message:
+        "pile {wildcards.engine} {wildcards.variant} seed {wildcards.seed}: progress in {log}"
     log:
         "logs/run/{engine}/{variant}/seed{seed}.log",
     benchmark:
@@ -21,4 +25,4 @@ rule run_pile:
         seed=r"\d+",
     shell:
         "STRESSDIP_MPI_RANKS={resources.tasks} python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "
-        "--seed {wildcards.seed} --out {output} --quiet {params.overrides} > {log} 2>&1"
+        "--seed {wildcards.seed} --out {output} {params.overrides} > {log} 2>&1"
