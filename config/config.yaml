@@ -44,8 +44,12 @@ figures:
   fig5_size: {kind: profiles, groups: [mono_h27, multi_h29], labels: ["mono 1.4 mm", "multi 1.35-1.65 mm"],
     caption: "Paper Fig. 5. Base normal-force profile of the 27 mm mono-sized pile (1.4 mm) against the 29 mm multi-sized pile (1.35-1.65 mm), both poured from the rising funnel: force per bin against the distance from the pile's apex, mean over the seeds with the 95 % confidence band of the mean. A dip is a minimum at 0 mm between two maxima."}
   fig6_mono_heights: {kind: profile_panels, groups: [mono_h13, mono_h17, mono_h20, mono_h27],
+    labels: ["mono 1.4 mm, 244 particles (13 mm target)", "mono 1.4 mm, 418 particles (17 mm target)",
+             "mono 1.4 mm, 578 particles (20 mm target)", "mono 1.4 mm, 1054 particles (27 mm target)"],
     caption: "Paper Fig. 6. Base normal-force profiles of mono-sized piles of four heights (13, 17, 20, 27 mm target; particle counts from N = 1.45 H^2), mean over the seeds with 95 % confidence bands, against the distance from the apex."}
   fig7_multi_heights: {kind: profile_panels, groups: [multi_h15, multi_h19, multi_h23, multi_h29],
+    labels: ["multi 1.35-1.65 mm, 282 particles (15 mm target)", "multi 1.35-1.65 mm, 453 particles (19 mm target)",
+             "multi 1.35-1.65 mm, 664 particles (23 mm target)", "multi 1.35-1.65 mm, 1055 particles (29 mm target)"],
     caption: "Paper Fig. 7. Base normal-force profiles of multi-sized piles (1.35-1.65 mm) of four heights (15, 19, 23, 29 mm target), mean over the seeds with 95 % confidence bands, against the distance from the apex."}
   fig8_apex_vs_height: {kind: apex_vs_height, series: {mono: [mono_h13, mono_h17, mono_h20, mono_h27],
                                                        multi: [multi_h15, multi_h19, multi_h23, multi_h29]},

@@ -10,6 +10,7 @@ variants:
   tiny_n80: {scene: config/scenes/smoke_mono.yaml, set: {particles.count: 80}}
 figures:
   tiny_profiles: {kind: profile_panels, groups: [tiny_n40, tiny_n80],
+                  labels: ["mono 1.4 mm, 40 particles", "mono 1.4 mm, 80 particles"],
                   caption: "Tiny study: base normal-force profiles of 40 and 80 particle piles, mean of 2 seeds."}
-  tiny_apex_vs_height: {kind: apex_vs_height, series: {mono: [tiny_n40, tiny_n80]},
+  tiny_apex_vs_height: {kind: apex_vs_height, series: {"mono 1.4 mm, 40 and 80 particles": [tiny_n40, tiny_n80]},
                         caption: "Tiny study: force under the apex against pile height, with fits."}

@@ -22,7 +22,9 @@ the final (full-step) velocities and the stored tangential history for pair cont
 contacts report the force of the last step (positions at the end, half-step velocities).
 """
 import math
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -32,6 +34,7 @@ import pandas as pd
 from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION,
                            DEFAULT_SKIN_DIAMETERS)
 from geometry.pile import initial_particles, wall_segments
+from engine.vtk_output import snapshot_point_data, write_snapshot_vtu
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
@@ -44,7 +47,7 @@ __version__ = "1.0.0"
 # progress at most this often [s of wall time]: a rewritten line on a terminal, else (a log
 # file: Snakemake's) one line each
 PROGRESS_EVERY_S = 1.0
-PROGRESS_LOG_EVERY_S = 10.0
+PROGRESS_LOG_EVERY_S = float(os.environ.get("STRESSDIP_PROGRESS_EVERY_S", 10.0))
 
 
 def engine_version():
@@ -212,7 +215,7 @@ def run(scene, out_dir, quiet=False):
     s = build_system(scene)
     info = {"engine": {"name": ENGINE_NAME, "version": engine_version()},
             "seed": scene["seed"], "dt_s": dt, "deck_sha256": None}
-    rows, snaps = [], []
+    rows, snaps, vtk_points = [], [], []
     progress = Progress(quiet, end["max_time_s"])
     wall = 0.0
 
@@ -226,6 +229,7 @@ def run(scene, out_dir, quiet=False):
                      "n_in_funnel": n_in_funnel(), "n_lost": s.n_removed})
         if snapshots_on:
             snaps.append((s.t, snapshot_frame(s)))
+            vtk_points.append(snapshot_point_data(s))
 
     def fail(reason, **diag):
         info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
@@ -286,6 +290,11 @@ def run(scene, out_dir, quiet=False):
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
                 wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]))
     assert s.n + s.n_removed == n_total
-    return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
-                     timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
-                     pair_contacts=pair_contacts_frame(s))
+    with tempfile.TemporaryDirectory(prefix="stressdip-vtk-") as vtk_dir:
+        vtk_files = {}
+        for k, points in enumerate(vtk_points):
+            path = Path(write_snapshot_vtu(Path(vtk_dir) / f"{k:05d}", points))
+            vtk_files[path.name] = path
+        return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
+                         timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
+                         pair_contacts=pair_contacts_frame(s), snapshot_files=vtk_files)

@@ -96,6 +96,23 @@ def loaded_range(curves, tail=0.01, pad=0.15):
     return lo - pad * span, hi + pad * span
 
 
+def bin_width_m(x):
+    """The bin width of a profile: the spacing of its bin centres (None for one bin)."""
+    steps = np.diff(np.unique(np.round(np.asarray(x, float), 12)))
+    return float(np.median(steps)) if len(steps) else None
+
+
+def profile_axis_label(quantity, bin_m):
+    """y-axis label of a profile with its bin width, e.g. 'base normal force per 5 mm bin [mN]'."""
+    name, unit, _ = QUANTITY_AXES[quantity]
+    if bin_m is None:
+        return f"{name} [{unit}]"
+    width = f"{bin_m * MM:.3g} mm"
+    if quantity == "force_N":
+        return f"base normal force per {width} bin [{unit}]"
+    return f"{name}, {width} bins [{unit}]"
+
+
 def draw_profile(ax, x, y, band, label, color, scale):
     ax.plot(x * MM, y * scale, "-o", ms=2.5, lw=1.2, color=color, label=label)
     if band is not None:
@@ -147,7 +164,7 @@ def profile_figure(groups, out_stem, quantity="force_N", layout="overlay", title
             continue
         ax.axvline(0.0, color="0.6", lw=0.8, ls=":")
         ax.set_xlabel(OFFSET_LABELS[xcol])
-        ax.set_ylabel(f"{name} [{unit}]")
+        ax.set_ylabel(profile_axis_label(quantity, bin_width_m(next(iter(curves.values()))[0])))
         if xr:
             ax.set_xlim(xr[0] * MM, xr[1] * MM)
         # headroom above the curves for the legend (two entries per group: mean, band)
@@ -209,8 +226,13 @@ def apex_height_figure(series, out_stem, y="apex_force_N", runs=None, title=None
             if row["best"]:
                 tag += " best"
             ax.plot(hh * MM, predict(row, np.maximum(hh, 1e-12)) * 1e3, ls, lw=1.2, label=tag)
-        ax.set_xlim(0, 1.1 * np.nanmax(h) * MM)
-        ax.set_ylim(bottom=0)
+        # the error bars inside the axes: a 2-seed CI can reach below zero or past 1.1 H
+        he0 = np.zeros_like(h) if he is None else np.nan_to_num(he)
+        fe0 = np.zeros_like(f) if fe is None else np.nan_to_num(fe)
+        ax.set_xlim(min(0.0, np.nanmin(h - he0) * 1.05) * MM,
+                    max(1.1 * np.nanmax(h), 1.05 * np.nanmax(h + he0)) * MM)
+        ax.set_ylim(min(0.0, np.nanmin(f - fe0) * 1.05) * 1e3,
+                    max(ax.get_ylim()[1], 1.05 * np.nanmax(f + fe0) * 1e3))
         ax.set_xlabel("pile height H [mm]")
         ax.set_ylabel(f"{APEX_FORCE_LABELS.get(y, y)} [mN]")
         ax.set_title(lab)

@@ -10,6 +10,9 @@ A run directory holds
     timeseries.csv        optional: kinetic energy and particle counts in time (TIMESERIES_COLUMNS)
     snapshots/NNNNN.csv   optional: particle states at output instants (SNAPSHOT_COLUMNS), with
                           snapshots/index.csv (snapshot, t_s)
+    snapshots/NNNNN.vt*   optional: the same snapshots as the engine's own VTK output, for
+                          ParaView (XML unstructured grid .vtu): points with
+                          radius, velocity, force and contact count
     <engine files>        optional: engine-specific files kept verbatim (e.g. yade.log), passed
                           as write_run(..., extra_files={name: source path})
 
@@ -146,14 +149,15 @@ def commit_dir(tmp_dir, final_dir):
 
 
 def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=None,
-              snapshots=None, pair_contacts=None, extra_files=None):
+              snapshots=None, pair_contacts=None, extra_files=None, snapshot_files=None):
     """Write a complete run directory atomically.
 
     run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
     wall_time_s; the rest of RUN_JSON_FIELDS is filled here.  particles, base_contacts,
     timeseries, pair_contacts: DataFrames with the contract's columns.  snapshots: list of (t_s, DataFrame).
     extra_files: {file name in the run directory: existing source path}, copied verbatim (engine
-    logs and the like); a name may not shadow a contract file.
+    logs and the like); a name may not shadow a contract file.  snapshot_files: the same for
+    snapshots/ (the engine's VTK files of the snapshots).
     """
     from scene.load import scene_hash
 
@@ -179,10 +183,12 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
                 df[list(SNAPSHOT_COLUMNS)].to_csv(snap_dir / f"{k:05d}.csv", index=False)
                 rows.append({"snapshot": k, "t_s": t})
             pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
-        for name, source in (extra_files or {}).items():
-            if Path(name).name != name or name == "run.json" or (tmp / name).exists():
-                raise RunDirError(f"extra file name '{name}' is not a plain new file name")
-            shutil.copyfile(source, tmp / name)
+        for folder, files in ((tmp, extra_files), (tmp / "snapshots", snapshot_files)):
+            for name, source in (files or {}).items():
+                if Path(name).name != name or name == "run.json" or (folder / name).exists():
+                    raise RunDirError(f"extra file name '{name}' is not a plain new file name")
+                folder.mkdir(exist_ok=True)
+                shutil.copyfile(source, folder / name)
         info = complete_run_info(run_info, scene, n_particles=len(particles))
         (tmp / "run.json").write_text(json.dumps(info, indent=2, sort_keys=False) + "\n")
         commit_dir(tmp, out_dir)

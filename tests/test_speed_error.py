@@ -131,6 +131,8 @@ def synthetic_tree(tmp_path):
     return path, runs
 
 
+# no warning: a synthetic run's zero wall time is no speed-up and no point on a log axis
+@pytest.mark.filterwarnings("error")
 def test_analysis_tells_a_real_difference_from_noise(tmp_path):
     path, runs = synthetic_tree(tmp_path)
     table, recs = analyse(load_study(path), runs)
@@ -144,6 +146,8 @@ def test_analysis_tells_a_real_difference_from_noise(tmp_path):
     assert cheapest_below_noise(table)[0] in ("reference", "same")
 
 
+# no warning: a synthetic run's zero wall time is no speed-up and no point on a log axis
+@pytest.mark.filterwarnings("error")
 def test_analyse_command_writes_table_figure_and_markdown(tmp_path):
     path, runs = synthetic_tree(tmp_path)
     out = tmp_path / "out"

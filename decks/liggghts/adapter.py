@@ -244,6 +244,13 @@ def snapshot_list(post, dt_s):
     return snaps
 
 
+def snapshot_vtk_files(post):
+    """{NNNNN.vtu: path} of the deck's dump custom/vtk files (arrays id, radius, v, f, omegay, c_pair_count_atom), numbered in time order as the CSV
+    snapshots (snapshot_list)."""
+    paths = sorted(post.glob("snapshot_*.vtu"), key=lambda p: int(p.stem.split("_")[-1]))
+    return {f"{k:05d}.vtu": p for k, p in enumerate(paths)}
+
+
 # ------------------------------------------------------------------ run
 
 def work_dir_for(out_dir):
@@ -296,6 +303,6 @@ def run(scene, out_dir, quiet=False, mpi_ranks=None):
     shutil.copyfile(DECK_PATH, work / "pile.liggghts")
     extra = {name: work / name for name in ("log.liggghts", "vars.liggghts", "pile.liggghts")}
     write_run(out_dir, info, scene, particles, base, timeseries=ts, snapshots=snaps,
-              pair_contacts=pairs, extra_files=extra)
+              pair_contacts=pairs, extra_files=extra, snapshot_files=snapshot_vtk_files(post))
     shutil.rmtree(work)
     return Path(out_dir)

@@ -175,6 +175,7 @@ def run_input(scene):
             "clog_window_steps": clog_window_steps(scene),       # None: no clog test
         },
         "end": dict(scene["end"]),
+        "snapshots": bool(scene["numerics"].get("snapshots", False)),
     }
 
 
@@ -258,6 +259,12 @@ def read_outputs(out):
             "result": json.loads((out / "result.json").read_text())}
 
 
+def snapshot_vtk_files(out):
+    """{NNNNN.vtu: path} of VTKRecorder's files out/vtk/NNNNN-spheres.<step>.vtu (point data
+    radii, id, linVelVec, angVelVec, forceVec, torqueVec; cell data coordNumber)."""
+    return {f"{p.name.split('-')[0]}.vtu": p for p in sorted((out / "vtk").glob("*-spheres.*.vtu"))}
+
+
 def run(scene, out_dir, quiet=False):
     """Run the scene in YADE and write the run directory out_dir; EngineFailure on failure."""
     check(scene)
@@ -304,6 +311,8 @@ def run(scene, out_dir, quiet=False):
                   o["base_contacts"], timeseries=o["timeseries"],
                   snapshots=o["snapshots"] if scene["numerics"].get("snapshots") else None,
                   pair_contacts=o["pair_contacts"],
+                  snapshot_files=snapshot_vtk_files(work / "out")
+                  if scene["numerics"].get("snapshots") else None,
                   extra_files={LOG_NAME: work / LOG_NAME,
                                "yade_result.json": work / "out" / "result.json",
                                "yade_input.json": work / "input.json"})

@@ -375,6 +375,13 @@ def main(input_path, out_dir):
     events = sorted(outputs | checks | {k_open, k_max})
     n_lost = 0
     series, snapshots = [], []
+    vtk_recorder = None
+    if inp.get("snapshots"):
+        # YADE's own VTK writer, called at the snapshot instants (not an engine of O.engines):
+        # spheres (points, radii), id, velocity, force and torque, coordination number
+        os.makedirs(os.path.join(out_dir, "vtk"), exist_ok=True)
+        vtk_recorder = VTKRecorder(recorders=["spheres", "id", "velocity", "force",
+                                              "coordNumber"])
     ending, ke_last = "max_time", None
     n_heap_last = n_airborne_last = None
     calm_needed, calm = int(end.get("rest_checks", 1)), 0    # consecutive checks at rest
@@ -399,6 +406,10 @@ def main(input_path, out_dir):
                            "n_lost": n_lost})
             snap = os.path.join(out_dir, "snapshots", "%05d.csv" % len(snapshots))
             write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
+            if vtk_recorder is not None:
+                # the same instant for ParaView: <out>/vtk/NNNNN-spheres.<step>.vtu
+                vtk_recorder.fileName = os.path.join(out_dir, "vtk", "%05d-" % len(snapshots))
+                vtk_recorder()
             snapshots.append({"snapshot": len(snapshots), "t_s": t})
         if k in checks:
             ke_heap, n_heap, n_airborne = end_test_state(yade_to_pid, inertia_by_pid)

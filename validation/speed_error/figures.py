@@ -28,7 +28,8 @@ def pareto_front(x, y):
 
 def panel(ax, table, quantity, ref_wall_s):
     t = table[(table["quantity"] == quantity) & (table["group"] != "reference")]
-    t = t[np.isfinite(t["error"]) & np.isfinite(t["wall_time_s_mean"])]
+    # a log time axis: only positive wall times (a synthetic run records 0 s)
+    t = t[np.isfinite(t["error"]) & (t["wall_time_s_mean"] > 0)]
     for _, r in t.iterrows():
         color = GROUP_COLORS.get(r["group"], "grey")
         below = bool(r["below_noise"])
@@ -45,7 +46,8 @@ def panel(ax, table, quantity, ref_wall_s):
         x, y = ours["wall_time_s_mean"].to_numpy(), 100 * ours["error"].to_numpy()
         f = pareto_front(x, y)
         ax.step(x[f], np.maximum(y[f], FLOOR_PCT), where="post", color="0.6", lw=0.8, zorder=1)
-    ax.axvline(ref_wall_s, color="0.4", ls=":", lw=1)
+    if ref_wall_s > 0:
+        ax.axvline(ref_wall_s, color="0.4", ls=":", lw=1)
     ax.set_xscale("log")
     ax.set_yscale("log")
     for axis in (ax.xaxis, ax.yaxis):

@@ -168,7 +168,10 @@ def analyse(study, runs_root, engines=ENGINES):
     rows = []
     for (name, engine), grp in recs.groupby(["setting", "engine"], sort=False):
         base, dirs = setting_row(study, name, engine, grp)
-        base["speedup_vs_reference"] = ref_wall / base["wall_time_s_mean"]
+        # a wall time of 0 (a synthetic run's) or none (no settled run): no speed-up to state
+        base["speedup_vs_reference"] = (ref_wall / base["wall_time_s_mean"]
+                                        if ref_wall > 0 and base["wall_time_s_mean"] > 0
+                                        else np.nan)
         # the same in particle-steps: free of the machine's load and of the engine's speed
         base["step_ratio_vs_reference"] = ref_steps / (base["steps_mean"] *
                                                        base["n_particles"])
