@@ -1,0 +1,82 @@
+"""Every engine's VTK snapshots read back with VTK itself (the library ParaView is built on):
+the points, radii and velocities equal the contract's CSV snapshot, and force and contact count
+are there."""
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, require_binary
+from rundir.contract import read_snapshots
+from rundir.launch import launch
+from scene.load import load_scene
+
+READER = r"""
+import json, sys, vtk
+from vtk.util.numpy_support import vtk_to_numpy
+r = vtk.vtkXMLUnstructuredGridReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+g = r.GetOutput()
+out = {"points": vtk_to_numpy(g.GetPoints().GetData()).tolist()}
+for data in (g.GetPointData(), g.GetCellData()):
+    for k in range(data.GetNumberOfArrays()):
+        out[data.GetArrayName(k)] = vtk_to_numpy(data.GetArray(k)).tolist()
+print(json.dumps(out))
+"""
+# names of the arrays each engine's writer gives: id, radius, velocity, force, contact count
+ARRAYS = {"ours": ("id", "radius_m", "velocity_m_s", "force_N", "n_contacts"),
+          "liggghts": ("id", "radius", "v", "f", "c_pair_count_atom"),
+          "yade": ("id", "radii", "linVelVec", "forceVec", "coordNumber")}
+# YADE's id is the body id: the particles are its first bodies, in id order (decks/yade/pile.py)
+ID_OFFSET = {"ours": 0, "liggghts": 0, "yade": 1}
+SCENES = {"ours": "config/scenes/smoke_mono.yaml", "liggghts": "config/scenes/smoke_mono.yaml",
+          "yade": "config/scenes/crosscheck_mono.yaml"}
+
+
+def vtk_python():
+    """A Python with VTK's bindings (Debian's python3-vtk9, which ParaView and YADE bring)."""
+    for exe in ("/usr/bin/python3", shutil.which("pvpython")):
+        if exe and subprocess.run([exe, "-c", "import vtk"], capture_output=True).returncode == 0:
+            return exe
+    pytest.skip("no Python with VTK bindings (Debian python3-vtk9) to read VTK files with")
+
+
+def read_vtu(path):
+    r = subprocess.run([vtk_python(), "-c", READER, str(path)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return {k: np.asarray(v) for k, v in json.loads(r.stdout).items()}
+
+
+@pytest.mark.parametrize("engine", ["ours", "liggghts", "yade"])
+def test_vtk_snapshot_reads_back_as_the_csv_snapshot(tmp_path, engine):
+    if engine != "ours":
+        require_binary(engine)
+    scene = load_scene(ROOT / SCENES[engine], {"particles.count": 30, "numerics.snapshots": True})
+    out = tmp_path / "run"
+    launch(engine, scene, out, quiet=True)
+    snaps = read_snapshots(out)
+    vtus = sorted((out / "snapshots").glob("*.vtu"))
+    assert len(vtus) == len(snaps) > 2
+    ids, radius, velocity, force, contacts = ARRAYS[engine]
+    for k in (1, len(snaps) - 1):        # one while pouring, the last
+        t, df = snaps[k]
+        v = read_vtu(vtus[k])
+        order = np.argsort(v[ids])
+        got = v["points"][order]
+        df = df.sort_values("id")
+        assert (v[ids][order].astype(int) + ID_OFFSET[engine]).tolist() == df["id"].tolist()
+        # LIGGGHTS writes its points in single precision (and its CSV with 10 digits)
+        np.testing.assert_allclose(got[:, 0], df["x_m"], rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(got[:, 2], df["z_m"], rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(np.abs(got[:, 1]), 0.0, atol=1e-9)
+        np.testing.assert_allclose(v[radius][order], df["radius_m"], rtol=1e-8)
+        np.testing.assert_allclose(v[velocity][order][:, [0, 2]], df[["vx_m_s", "vz_m_s"]],
+                                   rtol=1e-6, atol=1e-9)
+        assert v[force].shape == (len(df), 3)
+        c = v[contacts]
+        assert c.shape == (len(df),) and (c >= 0).all() and (c == np.round(c)).all()
+    # at the end the heap rests on contacts: most particles have one
+    assert np.count_nonzero(c) > len(c) / 2
