@@ -50,11 +50,15 @@ def test_config_is_validated_before_any_job(project_copy):
 
 def test_tiny_study_runs_end_to_end(project_copy):
     root = project_copy
-    r = snakemake(root, "--cores", "2", "--configfile", "config/tiny_study.yaml")
+    gif = "results/animations/ours/tiny_n40_seed1.gif"
+    r = snakemake(root, "all", gif, "--cores", "2", "--configfile", "config/tiny_study.yaml")
     assert r.returncode == 0, r.stderr[-3000:]
     # each pile's log has the engine's progress and the launcher's last word
     log = (root / "logs/run/ours/tiny_n80/seed1.log").read_text()
     assert "run written to runs/ours/tiny_n80/seed1" in log
+    from PIL import Image
+    with Image.open(root / gif) as film:
+        assert film.n_frames >= 10
     figs = root / "results/figures/ours"
     for name in ("tiny_profiles", "tiny_apex_vs_height"):
         assert (figs / f"{name}.png").stat().st_size > 0 and (figs / f"{name}.pdf").is_file()

@@ -168,3 +168,28 @@ rule paper_comparison:
     shell:
         "python -m postprocess.compare_paper --tables results/tables/{wildcards.engine} "
         "--fits {input.fits} --out-csv {output.csv} --out-md {output.md} > {log} 2>&1"
+
+
+rule pile_animation:
+    """A GIF of one pile being built, from its run directory's snapshots (postprocess/animation.py)."""
+    input:
+        run=lambda w: run_dir(w.engine, w.variant, w.seed),
+        code=POSTPROCESS_CODE,
+    output:
+        "results/animations/{engine}/{variant}_seed{seed}.gif",
+    wildcard_constraints:
+        seed=r"\d+",
+    log:
+        "logs/animations/{engine}/{variant}_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/animations/{engine}/{variant}_seed{seed}.tsv"
+    shell:
+        "python -m postprocess.animation {input.run} --out {output} > {log} 2>&1"
+
+
+rule animations:
+    """The GIF of every pile the study's formation figures draw (kind: snapshots), e.g.
+    `./run snakemake --cores 2 animations` -> results/animations/ours/mono_h27_seed1.gif."""
+    input:
+        [f"results/animations/{ENGINE}/{spec['run'][0]}_seed{spec['run'][1]}.gif"
+         for spec in config["figures"].values() if spec["kind"] == "snapshots"],
