@@ -113,7 +113,7 @@ def main(argv=None):
               f"{exc.record_dir}/run.json)", file=sys.stderr)
         return 1
     except KeyboardInterrupt as exc:
-        print(f"error: interrupted ({exc or 'SIGINT'}): the {args.engine} run was stopped, "
+        print(f"error: interrupted ({str(exc) or 'SIGINT'}): the {args.engine} run was stopped, "
               f"nothing written to {args.out}", file=sys.stderr)
         return 130
     print(f"run written to {args.out}")
