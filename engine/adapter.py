@@ -31,16 +31,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from engine.system import (ContactLaw, System, WallSchedule, DEFAULT_MAX_OVERLAP_FRACTION,
-                           DEFAULT_SKIN_DIAMETERS)
+from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,
+                           DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
 from geometry.pile import initial_particles, wall_segments
 from engine.vtk_output import snapshot_point_data, write_snapshot_vtu
 from rundir.contract import EngineFailure, write_run
 from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
 from scene.load import SceneError, validate
-from scene.protocol import (LOST_BELOW_Z_M, clog_window_steps, funnel_clogged,
-                            gate_open_time_s, heap_at_rest, heap_cluster, in_funnel_mask,
-                            outlet_height_m, rest_checks)
+from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
+                            in_funnel_mask, step_schedule)
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -72,8 +71,6 @@ def check(scene):
 
 # -- building the system ------------------------------------------------------------------------
 
-def step_count(time_s, dt_s):
-    return int(round(time_s / dt_s))
 
 
 def build_system(scene):
@@ -86,7 +83,7 @@ def build_system(scene):
     walls = wall_segments(scene)
     funnel = scene["construction"]["method"] == "funnel"
     # the gate goes, and the funnel starts rising, at the step that reaches the gate-open time
-    t_open = step_count(gate_open_time_s(scene), dt) * dt if funnel else math.inf
+    t_open = step_schedule(scene).gate_open_step * dt if funnel else math.inf
     # a wall acts while t < off: the gate still acts in the force evaluation at t_open
     off = np.array([t_open + 0.5 * dt if s.name == "gate" else math.inf for s in walls])
     schedule = WallSchedule(
@@ -204,10 +201,9 @@ def run(scene, out_dir, quiet=False):
     warm_up()
     num, end = scene["numerics"], scene["end"]
     dt = num["dt_s"]
-    n_out = max(1, step_count(num["output_interval_s"], dt))
-    n_check = max(1, step_count(end["check_interval_s"], dt))
-    n_min = step_count(end["min_time_s"], dt)
-    n_max = step_count(end["max_time_s"], dt)
+    sched = step_schedule(scene)          # every step number of the protocol, as in the decks
+    n_out, n_check = sched.output_every_steps, sched.check_every_steps
+    n_min, n_max = sched.first_check_step, sched.max_steps
     ke_limit = end["kinetic_energy_per_particle_J"]
     snapshots_on = bool(num.get("snapshots", False))
     n_total = scene["particles"]["count"]
@@ -238,9 +234,9 @@ def run(scene, out_dir, quiet=False):
 
     record()
     next_check = n_min
-    calm_needed, calm = rest_checks(scene), 0      # consecutive checks with the heap at rest
+    calm_needed, calm = sched.rest_checks, 0       # consecutive checks with the heap at rest
     rest = None                                    # the last check's heap_rest
-    clog_steps, funnel_since = clog_window_steps(scene), None
+    clog_steps, funnel_since = sched.clog_window_steps, None
     status = None
     try:
         while status is None:
@@ -267,7 +263,7 @@ def run(scene, out_dir, quiet=False):
                 elif s.step >= n_max:
                     status = "did not settle"
             progress.show(s.t, s.kinetic_energy(), n_in_funnel(), wall)
-    except EngineFailure as exc:
+    except SimulationFailure as exc:
         progress.done()
         info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
         info.update(exc.run_info)

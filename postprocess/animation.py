@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
-from postprocess.figures import (MM, draw_discs, draw_walls, frame, pile_x_range_m,  # noqa: E402
+from postprocess.figures import (draw_discs, draw_walls, frame, pile_x_range_m,  # noqa: E402
                                  present, speed_m_s)
 from rundir.contract import RunDirError, read_run, read_snapshots  # noqa: E402
 from scene.protocol import in_funnel_mask  # noqa: E402

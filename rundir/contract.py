@@ -159,7 +159,6 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
     logs and the like); a name may not shadow a contract file.  snapshot_files: the same for
     snapshots/ (the engine's VTK files of the snapshots).
     """
-    from scene.load import scene_hash
 
     _check_columns(particles, PARTICLE_COLUMNS, "particles table")
     _check_columns(base_contacts, BASE_CONTACT_COLUMNS, "base contacts table")

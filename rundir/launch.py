@@ -22,22 +22,18 @@ import importlib
 import sys
 from pathlib import Path
 
+from geometry.pile import check_fits
 from rundir.contract import EngineFailure, failed_record_dir, write_failed_run
+from rundir.engines import ENGINES
 from rundir.preflight import preflight
 from rundir.process import interrupt_on_termination
 from scene.load import SceneError, load_scene_with_cli_overrides
 
-ADAPTERS = {
-    "ours": "engine.adapter",
-    "liggghts": "decks.liggghts.adapter",
-    "yade": "decks.yade.adapter",
-}
-
 
 def adapter(engine):
-    if engine not in ADAPTERS:
-        raise SceneError(f"unknown engine '{engine}' (known: {', '.join(ADAPTERS)})")
-    return importlib.import_module(ADAPTERS[engine])
+    if engine not in ENGINES:
+        raise SceneError(f"unknown engine '{engine}' (known: {', '.join(ENGINES)})")
+    return importlib.import_module(ENGINES[engine].adapter)
 
 
 def launch(engine, scene, out_dir, quiet=False, failed_dir=None):
@@ -75,7 +71,7 @@ def check_out_dir(out, force):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Run one pile scene on one engine.")
-    ap.add_argument("--engine", required=True, choices=sorted(ADAPTERS))
+    ap.add_argument("--engine", required=True, choices=sorted(ENGINES))
     ap.add_argument("--scene", required=True)
     ap.add_argument("--seed", type=int)
     ap.add_argument("--out", required=True)
@@ -92,12 +88,11 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         check_out_dir(args.out, args.force)
-        adapter(args.engine)
-        # the size first: a huge scene's physics checks alone take minutes and gigabytes
-        scene = load_scene_with_cli_overrides(
-            args.scene, args.set, args.seed,
-            before_physics=lambda sc: preflight(args.engine, sc, allow_large=args.allow_large,
-                                                allow_clogging=args.allow_clogging))
+        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
+        # the size first: a huge funnel's capacity check alone takes a minute and gigabytes
+        preflight(args.engine, scene, allow_large=args.allow_large,
+                  allow_clogging=args.allow_clogging)
+        check_fits(scene)
         adapter(args.engine).check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -54,12 +54,12 @@ def parse_override(text):
     return key.strip(), yaml.safe_load(raw)
 
 
-def load_scene_with_cli_overrides(path, set_args=(), seed=None, before_physics=None):
+def load_scene_with_cli_overrides(path, set_args=(), seed=None):
     """load_scene for command lines: '--set field=value' strings and an optional --seed."""
     overrides = dict(parse_override(text) for text in set_args)
     if seed is not None:
         overrides["seed"] = seed
-    return load_scene(path, overrides, before_physics)
+    return load_scene(path, overrides)
 
 
 def check_schema(scene):
@@ -87,14 +87,6 @@ def check_physics(scene):
         if "funnel_rise_speed_m_s" not in c:
             raise SceneError("scene field construction.funnel_rise_speed_m_s is missing "
                              "(needed by method funnel)")
-        from geometry.pile import funnel_capacity
-        cap = funnel_capacity(scene)
-        n = scene["particles"]["count"]
-        if cap < n:
-            raise SceneError(
-                f"scene field particles.count: the funnel holds at most {cap} particles of "
-                f"diameter {hi:.3g} m (geometry.funnel_height_m = "
-                f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
     else:
         for k in ("rain_width_m", "rain_height_m"):
             if k not in c:
@@ -121,17 +113,13 @@ def check_physics(scene):
         raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
 
 
-def validate(scene, before_physics=None):
-    """The schema, then before_physics(scene) if given (cheap checks that must come before the
-    physics checks, which may be costly for a huge scene: the funnel's capacity), then physics."""
+def validate(scene):
     check_schema(scene)
-    if before_physics is not None:
-        before_physics(scene)
     check_physics(scene)
     return scene
 
 
-def load_scene(path, overrides=None, before_physics=None):
+def load_scene(path, overrides=None):
     """Read a YAML scene, apply dotted overrides, validate; raise SceneError naming the field."""
     path = Path(path)
     if not path.is_file():
@@ -142,7 +130,7 @@ def load_scene(path, overrides=None, before_physics=None):
         raise SceneError(f"scene file {path} is not valid YAML: {exc}") from None
     if not isinstance(scene, dict):
         raise SceneError(f"scene file {path} must hold a mapping of sections")
-    return validate(apply_overrides(scene, overrides), before_physics)
+    return validate(apply_overrides(scene, overrides))
 
 
 def scene_hash(scene):

@@ -110,14 +110,16 @@ def test_a_huge_run_is_refused_at_once_with_its_estimate(tmp_path):
 
 
 def engine_children(pid):
-    """Pids whose parent is pid (the engine process the launcher started)."""
+    """Pids of the engine processes the launcher pid started: its children running a pile deck
+    (decks/liggghts/pile.liggghts, decks/yade/pile.py), not `yade --version` and the like."""
     kids = []
     for stat in Path("/proc").glob("[0-9]*/stat"):
         try:
             fields = stat.read_text().rsplit(")", 1)[1].split()
+            cmdline = (stat.parent / "cmdline").read_bytes()
         except OSError:
             continue
-        if int(fields[1]) == pid:
+        if int(fields[1]) == pid and b"/decks/" in cmdline and b"pile" in cmdline:
             kids.append(int(stat.parent.name))
     return kids
 
