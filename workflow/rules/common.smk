@@ -53,6 +53,16 @@ def variant(name):
     return config["variants"][name]
 
 
+def variant_title(name):
+    """A figure title in physical words: the scene file's description, then the variant's own
+    overrides (not the variant's internal name)."""
+    import yaml
+    v = variant(name)
+    title = yaml.safe_load(Path(v["scene"]).read_text()).get("description") or name
+    sets = {**v.get("set", {}), **config.get("set_all", {})}
+    return title + "".join(f"; {k} = {val}" for k, val in sets.items())
+
+
 def scene_overrides(wildcards):
     """--set arguments of a variant, shell-quoted: its own `set`, then the study-wide `set_all`
     (e.g. --config engine=liggghts 'set_all={particles.inertia: sphere}')."""

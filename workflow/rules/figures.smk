@@ -140,13 +140,14 @@ rule figure_engines:
         profiles=lambda w, input: " ".join(f"--profile {shlex.quote(f'{e}={p}')}" for e, p in zip(config["compare_engines"], input.profiles)),
         summaries=lambda w, input: " ".join(shlex.quote(f"{e}={p}") for e, p in zip(config["compare_engines"], input.summaries)),
         stem=lambda w: f"results/figures/engines/{w.variant}",
+        title=lambda w: variant_title(w.variant),
     log:
         "logs/figures/engines/{variant}.log",
     benchmark:
         "results/benchmarks/figures/engines/{variant}.tsv"
     shell:
         "(python -m postprocess.figures profile {params.profiles} --layout overlay "
-        "--title {wildcards.variant:q} --out-stem {params.stem} && "
+        "--title {params.title:q} --out-stem {params.stem} && "
         "python workflow/scripts/figure_table.py --out {output.table} {params.summaries}) > {log} 2>&1"
 
 
