@@ -168,20 +168,24 @@ def growth_snapshots(final, scene, n_rows, angle_deg, n_snapshots, rng, flow_spe
 
 
 def write_synthetic_run(out_dir, particles, base_contacts, scene, simulated_time_s,
-                        pair_contacts=None, snapshots=None, n_lost=0, engine="synthetic"):
+                        pair_contacts=None, snapshots=None, n_lost=0, engine="synthetic",
+                        wall_time_s=0.0):
     info = {"engine": {"name": engine, "version": "0"}, "status": "ok", "seed": scene["seed"],
             "dt_s": scene["numerics"]["dt_s"], "steps": 1,
-            "simulated_time_s": float(simulated_time_s), "wall_time_s": 0.0, "n_lost": n_lost,
+            "simulated_time_s": float(simulated_time_s), "wall_time_s": float(wall_time_s),
+            "n_lost": n_lost,
             "git_revision": "synthetic"}
     return write_run(out_dir, info, scene, particles, base_contacts, pair_contacts=pair_contacts,
                      snapshots=snapshots)
 
 
 def synthetic_pile_run(out_dir, n_rows=14, angle_deg=20.0, diameter_m=1.4e-3, dip=0.0,
-                       apex_x_m=0.0, seed=1, n_snapshots=0, engine="synthetic", noise=0.0):
+                       apex_x_m=0.0, seed=1, n_snapshots=0, engine="synthetic", noise=0.0,
+                       wall_time_s=0.0):
     """Write a synthetic pile run directory; returns (path, particles table with row column).
 
     noise: relative random scatter of the base forces (seeded), to make ensembles differ.
+    wall_time_s: the cost the run records (a synthetic run has none of its own: 0 by default).
     """
     rng = np.random.default_rng(seed)
     scene = synthetic_scene(1, diameter_m)
@@ -199,7 +203,7 @@ def synthetic_pile_run(out_dir, n_rows=14, angle_deg=20.0, diameter_m=1.4e-3, di
                 scene["construction"]["settle_time_s"] + n_snapshots * SNAPSHOT_SPACING_S) + 0.1
     snaps = growth_snapshots(p, scene, n_rows, angle_deg, n_snapshots, rng) if n_snapshots else None
     path = write_synthetic_run(out_dir, p, base, scene, t_end, pair_contacts=pairs,
-                               snapshots=snaps, engine=engine)
+                               snapshots=snaps, engine=engine, wall_time_s=wall_time_s)
     return path, p
 
 

@@ -116,11 +116,13 @@ def synthetic_tree(tmp_path):
     """Synthetic piles in the study layout: reference and 'same' from one generator (seeded
     noise), 'dip' with a deep dip under the apex."""
     runs = tmp_path / "runs"
-    for name, dip, seeds in (("reference", 0.0, range(1, 7)), ("same", 0.0, range(11, 16)),
-                             ("dip", 0.8, range(11, 16))):
+    # each setting with a cost of its own, so the Pareto figure has its points
+    for name, dip, seeds, wall_s in (("reference", 0.0, range(1, 7), 8.0),
+                                     ("same", 0.0, range(11, 16), 4.0),
+                                     ("dip", 0.8, range(11, 16), 2.0)):
         for s in seeds:
             synthetic_pile_run(runs / name / "ours" / f"seed{s}", n_rows=10, dip=dip, seed=s,
-                               noise=0.05)
+                               noise=0.05, wall_time_s=wall_s)
     path = write_study(tmp_path, {
         "reference": {"group": "reference", "knobs": {"dt_fraction": 0.369}},
         "same": {"group": "dt", "knobs": {"dt_fraction": 0.5}},
