@@ -31,13 +31,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from engine.system import (ContactLaw, SimulationFailure, System, WallSchedule,
-                           DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_DIAMETERS)
+from engine import kernels as K
+from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
 from engine.vtk_output import snapshot_point_data, write_snapshot_vtu
 from rundir.contract import EngineFailure, write_run
-from scene.derived import INERTIA_FACTOR, diameter_range_m, sphere_mass_kg
+from scene.derived import INERTIA_FACTOR, diameter_range_m, neighbor_skin_m, sphere_mass_kg
 from scene.load import SceneError, validate
+from scene.schema import setting
 from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
                             in_funnel_mask, step_schedule)
 
@@ -57,9 +58,8 @@ def engine_version():
 def check(scene):
     """Raise SceneError for what this engine cannot run (after the scene's own validation)."""
     validate(scene)
-    num = scene["numerics"]
-    d_min, d_max = diameter_range_m(scene)
-    skin = num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max)
+    _, d_max = diameter_range_m(scene)
+    skin = neighbor_skin_m(scene)
     if skin > 2 * d_max:
         raise SceneError(f"scene field numerics.neighbor_skin_m ({skin} m) is above two largest "
                          f"diameters ({2 * d_max} m): the neighbour list would be needlessly long")
@@ -98,8 +98,8 @@ def build_system(scene):
         walls, schedule, ContactLaw.from_scene(scene["contact"]["particle_particle"]),
         ContactLaw.from_scene(scene["contact"]["particle_wall"]),
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
-        skin_m=num.get("neighbor_skin_m", DEFAULT_SKIN_DIAMETERS * d_max),
-        max_overlap_fraction=num.get("max_overlap_fraction", DEFAULT_MAX_OVERLAP_FRACTION))
+        skin_m=neighbor_skin_m(scene),
+        max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"))
 
 
 # -- tables of the contract -----------------------------------------------------------------------
@@ -139,6 +139,16 @@ def heap_rest(s, ke_limit_J):
     return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2,
                         heap_cluster(i, j, s.x, s.z), n_pair,
                         (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
+
+
+def contact_force_balance(s):
+    """The last step's contact forces summed over the particles (pair forces cancel: what is
+    left is the walls' push), and how many particles touch a wall other than the base: with
+    none, the base load of base_contacts.csv must equal the z sum, whatever the motion."""
+    base = next(i for i, w in enumerate(s.walls) if w.name == "base")
+    others = [i for i in range(len(s.walls)) if i != base]
+    return {"particle_contact_force_sum_N": [float(s.F[:, K.FX].sum()), float(s.F[:, K.FZ].sum())],
+            "n_contacts_with_other_walls": int(np.count_nonzero(s.wall_f[:, others, 2]))}
 
 
 def pair_contacts_frame(s):
@@ -205,7 +215,7 @@ def run(scene, out_dir, quiet=False):
     n_out, n_check = sched.output_every_steps, sched.check_every_steps
     n_min, n_max = sched.first_check_step, sched.max_steps
     ke_limit = end["kinetic_energy_per_particle_J"]
-    snapshots_on = bool(num.get("snapshots", False))
+    snapshots_on = bool(setting(scene, "numerics.snapshots"))
     n_total = scene["particles"]["count"]
 
     s = build_system(scene)
@@ -284,7 +294,8 @@ def run(scene, out_dir, quiet=False):
              particle_ids=[int(i) for i in s.pid[stuck][:50]])
 
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
-                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]))
+                wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]),
+                **contact_force_balance(s))
     assert s.n + s.n_removed == n_total
     with tempfile.TemporaryDirectory(prefix="stressdip-vtk-") as vtk_dir:
         vtk_files = {}

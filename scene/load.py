@@ -15,7 +15,13 @@ import jsonschema
 import yaml
 
 from scene.derived import diameter_range_m, stability_bounds_s, summary
-from scene.schema import SCENE_SCHEMA
+from scene.schema import SCENE_SCHEMA, unit_of
+
+# A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
+# 0.70 of the per-contact bound (0.6994 for blocks of 72 to 400 particles of the paper's law,
+# validation/hard_cases, tests/test_hard_cases.py); both engines rattle silently above it and
+# the speed-error study's dt 0.9 destroyed its piles without a message, so scene.load refuses it.
+DENSE_PACKING_DT_FRACTION = 0.70
 
 
 class SceneError(ValueError):
@@ -109,6 +115,13 @@ def check_physics(scene):
             f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
             f"{bounds[mode]:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
             f"use dt below it")
+    limit = DENSE_PACKING_DT_FRACTION * bounds[mode]
+    if dt > limit:
+        raise SceneError(
+            f"scene field numerics.dt_s = {dt:.4g} s is above the dense-packing limit "
+            f"{limit:.4g} s ({DENSE_PACKING_DT_FRACTION} of the per-contact stability bound "
+            f"{bounds[mode]:.4g} s of the {mode} contact): a packed heap's collective modes "
+            f"rattle silently above it (validation/hard_cases); use dt below it")
     if scene["numerics"]["output_interval_s"] < dt:
         raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
 
@@ -139,16 +152,39 @@ def scene_hash(scene):
     return hashlib.sha256(blob).hexdigest()
 
 
+def explain_rows(scene, schema=None, prefix=""):
+    """(field, value, unit, meaning) of every field of the schema, the scene's value or
+    '(default) value' or '-' when left out without a default; in schema order."""
+    schema = SCENE_SCHEMA if schema is None else schema
+    rows = []
+    for name, sub in schema.get("properties", {}).items():
+        field = prefix + name
+        value = scene.get(name) if isinstance(scene, dict) else None
+        if "properties" in sub and "description" not in sub:       # a section
+            rows += explain_rows(value or {}, sub, field + ".")
+            continue
+        if value is None:
+            value = f"(default) {sub['default']}" if "default" in sub else "-"
+        rows.append((field, value, unit_of(name), sub.get("description", "")))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    ap.add_argument("--explain", action="store_true",
+                    help="every field with its value (or default), unit and meaning")
     args = ap.parse_args(argv)
     try:
         scene = load_scene(args.scene, dict(parse_override(s) for s in args.set))
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    if args.explain:
+        for field, value, unit, meaning in explain_rows(scene):
+            print(f"{field:45s} {str(value):28s} {unit:7s} {meaning}")
+        return 0
     print(yaml.safe_dump(scene, sort_keys=False))
     print(yaml.safe_dump({"derived": summary(scene), "sha256": scene_hash(scene)}, sort_keys=False))
     return 0

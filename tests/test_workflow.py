@@ -3,36 +3,12 @@
 Every workflow test runs in a copy of the project in a temporary directory (project_copy), so
 that the user's runs/, results/, logs/ and .snakemake/ stay as they were."""
 import os
-import shutil
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pandas as pd
-import pytest
-
-from conftest import ROOT
-
-# what the workflow reads: its rules, configs and every package a rule runs
-PROJECT_PARTS = ("Snakefile", "config", "workflow", "engine", "scene", "geometry", "rundir",
-                 "postprocess", "decks", "validation", "bench")
-
-
-@pytest.fixture
-def project_copy(tmp_path):
-    """The project's code and configs copied into tmp_path/project, with their file times (and
-    numba's cache of the engine's kernels, which is keyed by them): no runs, no results."""
-    dest = tmp_path / "project"
-    dest.mkdir()
-    for part in PROJECT_PARTS:
-        src = ROOT / part
-        if src.is_dir():
-            shutil.copytree(src, dest / part, copy_function=shutil.copy2,
-                            ignore=shutil.ignore_patterns("*.pyc"))
-        else:
-            shutil.copy2(src, dest / part)
-    return dest
 
 
 def snakemake(cwd, *args):
@@ -68,6 +44,9 @@ def test_tiny_study_runs_end_to_end(project_copy):
     h40 = pd.read_csv(root / "results/tables/ours/tiny_n40/summary.csv")["height_m_mean"].iloc[0]
     assert summary["height_m_mean"].iloc[0] > h40
     runs = pd.read_csv(root / "results/tables/ours/tiny_n80/runs.csv")
+    # one instant of a creeping 40-80 particle heap (overdamped dashpots, no rolling
+    # resistance): measured 0.960-1.000 of the weight on these piles (tiny_n40 seed 2 the
+    # farthest); the exact balance (base load = net contact force) is test_engine_adapter's
     assert ((runs["weight_balance"] - 1).abs() < 0.05).all()
     fits = pd.read_csv(figs / "tiny_apex_vs_height_fits.csv")
     assert set(fits["model"]) >= {"proportional", "linear", "power"}

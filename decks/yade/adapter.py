@@ -30,6 +30,7 @@ from rundir.process import start_engine_process, stop_process_group
 from scene.derived import INERTIA_FACTOR, sphere_mass_kg
 from scene.load import SceneError
 from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask, step_schedule
+from scene.schema import setting
 
 YADE_SCRIPT = Path(__file__).with_name("pile.py")
 YADE_COMMAND = "yade"
@@ -312,7 +313,7 @@ def run(scene, out_dir, quiet=False):
                 {"particle_ids": [int(i) for i in o["particles"]["id"][stuck]]}, info)
         write_run(out_dir, dict(info, status="ok", reason=None), scene, o["particles"],
                   o["base_contacts"], timeseries=o["timeseries"],
-                  snapshots=o["snapshots"] if scene["numerics"].get("snapshots") else None,
+                  snapshots=o["snapshots"] if setting(scene, "numerics.snapshots") else None,
                   pair_contacts=o["pair_contacts"],
                   snapshot_files=snapshot_vtk_files(work / "out")
                   if scene["numerics"].get("snapshots") else None,
