@@ -48,7 +48,7 @@ from bench import write_table                               # noqa: E402
 from engine import adapter                                  # noqa: E402
 from engine.api import run_particles                        # noqa: E402
 from geometry.pile import Segment                           # noqa: E402
-from rundir.contract import read_run_info                   # noqa: E402
+from rundir.contract import failed_record_dir, read_run_info  # noqa: E402
 from scene.derived import diameter_range_m, sphere_mass_kg  # noqa: E402
 from scene.load import load_scene                           # noqa: E402
 
@@ -108,15 +108,18 @@ def time_pile(engine, scene, work):
     work.parent.mkdir(parents=True, exist_ok=True)
     scene_file = work.parent / f"{work.name}.scene.yaml"
     scene_file.write_text(yaml.safe_dump(scene, sort_keys=False))
+    # a bench times the scene it is given: a clogging funnel shows as a failed run, not a refusal
     cmd = [sys.executable, "-m", "rundir.launch", "--engine", engine, "--scene", str(scene_file),
-           "--out", str(work), "--quiet"]
+           "--out", str(work), "--quiet", "--allow-clogging"]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     process_s = time.perf_counter() - t0
-    if not (work / "run.json").is_file():
+    # the launcher records a failed run (the window's end: "did not settle") in <out>.failed
+    record = work if (work / "run.json").is_file() else failed_record_dir(work)
+    if not (record / "run.json").is_file():
         raise RuntimeError(f"{engine} run of {scene['name']} wrote no run.json "
                            f"(exit {proc.returncode}): {proc.stderr[-500:]}")
-    info = read_run_info(work)
+    info = read_run_info(record)
     note = check_timeable(engine, scene, info)
     return info, stepping_time_s(engine, info, work), process_s, note
 
