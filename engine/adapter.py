@@ -22,8 +22,11 @@ the final (full-step) velocities and the stored tangential history for pair cont
 contacts report the force of the last step (positions at the end, half-step velocities).
 """
 import math
+import os
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -31,6 +34,7 @@ import pandas as pd
 from engine import kernels as K
 from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
+from engine.vtk_output import snapshot_point_data, write_snapshot_vtu
 from rundir.contract import EngineFailure, write_run
 from scene.derived import (INERTIA_FACTOR, dashpot_scheme, diameter_range_m, neighbor_skin_m,
                            sphere_mass_kg)
@@ -41,8 +45,10 @@ from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_c
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
-# progress line at most this often [s of wall time]
+# progress at most this often [s of wall time]: a rewritten line on a terminal, else (a log
+# file: Snakemake's) one line each
 PROGRESS_EVERY_S = 1.0
+PROGRESS_LOG_EVERY_S = float(os.environ.get("STRESSDIP_PROGRESS_EVERY_S", 10.0))
 
 
 def engine_version():
@@ -159,25 +165,30 @@ def pair_contacts_frame(s):
 # -- the run --------------------------------------------------------------------------------------
 
 class Progress:
-    """One rewritten stderr line (only on a TTY and when not quiet)."""
+    """Progress on stderr unless quiet: simulated time, kinetic energy, particles in the funnel
+    and an upper bound of the time left (the run to end.max_time_s at the rate so far).  On a
+    terminal one rewritten line; elsewhere (a log file) one line every PROGRESS_LOG_EVERY_S."""
 
     def __init__(self, quiet, t_end_s):
-        self.on = not quiet and sys.stderr.isatty()
+        self.on = not quiet
+        self.tty = sys.stderr.isatty()
+        self.every = PROGRESS_EVERY_S if self.tty else PROGRESS_LOG_EVERY_S
         self.t_end = t_end_s
-        self.last = -math.inf
+        self.last = time.perf_counter()
 
     def show(self, t_s, ke_J, n_funnel, wall_s, force=False):
         now = time.perf_counter()
-        if not self.on or (now - self.last < PROGRESS_EVERY_S and not force):
+        if not self.on or (now - self.last < self.every and not force):
             return
         self.last = now
         eta = wall_s / t_s * (self.t_end - t_s) if t_s > 0 else math.nan
-        sys.stderr.write(f"\r[ours] t = {t_s:.4f} s  KE = {ke_J:.3e} J  in funnel = {n_funnel}"
-                         f"  ETA <= {eta:.0f} s   ")
+        line = (f"[ours] t = {t_s:.4f} s  KE = {ke_J:.3e} J  in funnel = {n_funnel}"
+                f"  ETA <= {eta:.0f} s")
+        sys.stderr.write(f"\r{line}   " if self.tty else f"{line}\n")
         sys.stderr.flush()
 
     def done(self):
-        if self.on:
+        if self.on and self.tty:
             sys.stderr.write("\n")
 
 
@@ -213,7 +224,7 @@ def run(scene, out_dir, quiet=False):
     s = build_system(scene)
     info = {"engine": {"name": ENGINE_NAME, "version": engine_version()},
             "seed": scene["seed"], "dt_s": dt, "deck_sha256": None}
-    rows, snaps = [], []
+    rows, snaps, vtk_points = [], [], []
     progress = Progress(quiet, end["max_time_s"])
     wall = 0.0
 
@@ -227,6 +238,7 @@ def run(scene, out_dir, quiet=False):
                      "n_in_funnel": n_in_funnel(), "n_lost": s.n_removed})
         if snapshots_on:
             snaps.append((s.t, snapshot_frame(s)))
+            vtk_points.append(snapshot_point_data(s))
 
     def fail(reason, **diag):
         info.update(steps=s.step, simulated_time_s=s.t, wall_time_s=wall, n_lost=s.n_removed)
@@ -288,6 +300,11 @@ def run(scene, out_dir, quiet=False):
                 wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]),
                 **contact_force_balance(s))
     assert s.n + s.n_removed == n_total
-    return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
-                     timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
-                     pair_contacts=pair_contacts_frame(s))
+    with tempfile.TemporaryDirectory(prefix="stressdip-vtk-") as vtk_dir:
+        vtk_files = {}
+        for k, points in enumerate(vtk_points):
+            path = Path(write_snapshot_vtu(Path(vtk_dir) / f"{k:05d}", points))
+            vtk_files[path.name] = path
+        return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
+                         timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
+                         pair_contacts=pair_contacts_frame(s), snapshot_files=vtk_files)

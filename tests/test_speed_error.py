@@ -121,11 +121,13 @@ def synthetic_tree(tmp_path):
     """Synthetic piles in the study layout: reference and 'same' from one generator (seeded
     noise), 'dip' with a deep dip under the apex."""
     runs = tmp_path / "runs"
-    for name, dip, seeds in (("reference", 0.0, range(1, 7)), ("same", 0.0, range(11, 16)),
-                             ("dip", 0.8, range(11, 16))):
+    # each setting with a cost of its own, so the Pareto figure has its points
+    for name, dip, seeds, wall_s in (("reference", 0.0, range(1, 7), 8.0),
+                                     ("same", 0.0, range(11, 16), 4.0),
+                                     ("dip", 0.8, range(11, 16), 2.0)):
         for s in seeds:
             synthetic_pile_run(runs / name / "ours" / f"seed{s}", n_rows=10, dip=dip, seed=s,
-                               noise=0.05)
+                               noise=0.05, wall_time_s=wall_s)
     path = write_study(tmp_path, {
         "reference": {"group": "reference", "knobs": {"dt_fraction": 0.369}},
         "same": {"group": "dt", "knobs": {"dt_fraction": 0.5}},
@@ -134,6 +136,8 @@ def synthetic_tree(tmp_path):
     return path, runs
 
 
+# no warning: a synthetic run's zero wall time is no speed-up and no point on a log axis
+@pytest.mark.filterwarnings("error")
 def test_analysis_tells_a_real_difference_from_noise(tmp_path):
     path, runs = synthetic_tree(tmp_path)
     table, recs = analyse(load_study(path), runs)
@@ -147,6 +151,8 @@ def test_analysis_tells_a_real_difference_from_noise(tmp_path):
     assert cheapest_below_noise(table)[0] in ("reference", "same")
 
 
+# no warning: a synthetic run's zero wall time is no speed-up and no point on a log axis
+@pytest.mark.filterwarnings("error")
 def test_analyse_command_writes_table_figure_and_markdown(tmp_path):
     path, runs = synthetic_tree(tmp_path)
     out = tmp_path / "out"

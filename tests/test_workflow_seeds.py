@@ -21,10 +21,11 @@ ST = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(ST)
 
 
-def dry_run(*args):
-    """The jobs of a dry run with every output counted as missing (whatever is in the tree)."""
+def dry_run(root, *args):
+    """The jobs of a dry run with every output counted as missing, in a copy of the project
+    (tests/conftest.py project_copy: a dry run writes fingerprints and .snakemake/)."""
     exe = Path(sys.executable).with_name("snakemake")
-    r = subprocess.run([str(exe), "-n", "--forceall", "--cores", "1", *args], cwd=ROOT, capture_output=True,
+    r = subprocess.run([str(exe), "-n", "--forceall", "--cores", "1", *args], cwd=root, capture_output=True,
                        text=True, env={"PATH": f"{exe.parent}:/usr/bin:/bin"})
     assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
     return r.stdout + r.stderr
@@ -45,8 +46,8 @@ def test_seed_table_lists_used_and_replaced_seeds_with_their_reasons(tmp_path):
     assert df.set_index("seed").loc[3, "reason"] == "clogged: 16 particles in the funnel"
 
 
-def test_the_20_seed_ensemble_has_its_own_tables_and_shares_the_main_runs():
-    out = dry_run("--configfile", "config/config.yaml", "config/dip_ensemble.yaml", "--",
+def test_the_20_seed_ensemble_has_its_own_tables_and_shares_the_main_runs(project_copy):
+    out = dry_run(project_copy, "--configfile", "config/config.yaml", "config/dip_ensemble.yaml", "--",
                   "results/figures/ours/dip_ensemble.png", "results/tables/ours/mono_h27_s20/seeds.csv")
     for name in ("mono_h27_s20", "multi_h29_s20", "multi_h29_rain_s20"):
         assert f"results/tables/ours/{name}/profile.csv" in out
@@ -54,6 +55,6 @@ def test_the_20_seed_ensemble_has_its_own_tables_and_shares_the_main_runs():
     assert "runs/ours/mono_h27_s20" not in out                  # no run directories of its own
     for seed in (11, 12, 14, 15, 24):
         assert f"runs/failed/ours/mono_h27/seed{seed}" in out
-    main = dry_run("--configfile", "config/config.yaml")
+    main = dry_run(project_copy, "--configfile", "config/config.yaml")
     assert "_s20" not in main                                   # ./run all leaves them alone
     assert "runs/failed/ours/mono_h13/seed3" in main and "results/tables/ours/mono_h13/seeds.csv" in main

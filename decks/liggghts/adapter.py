@@ -23,6 +23,7 @@ import pandas as pd
 # check lives with the deck it guards (render.py), so the render CLI refuses the same scenes
 from decks.liggghts.render import DECK_PATH, MESH_ORDER, check, deck_sha256, render
 from rundir.contract import EngineFailure, write_run
+from rundir.process import start_engine_process, stop_process_group
 
 BINARY = "liggghts"
 MPI_RANKS_ENV = "STRESSDIP_MPI_RANKS"
@@ -90,18 +91,23 @@ def run_liggghts(work, mpi_ranks, quiet):
     log_path = work / "log.liggghts"
     t0 = time.perf_counter()
     try:
-        proc = subprocess.Popen(liggghts_command(mpi_ranks), cwd=work, env=env, text=True,
-                                errors="replace",   # a LIGGGHTS crash may print garbage bytes
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, bufsize=1)
+        proc = start_engine_process(liggghts_command(mpi_ranks), cwd=work, env=env, text=True,
+                                    errors="replace",   # a LIGGGHTS crash may print garbage bytes
+                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, bufsize=1)
     except OSError as exc:
         raise EngineFailure(f"could not start liggghts: {exc}") from None
-    with open(log_path, "w") as log:
-        for line in proc.stdout:
-            log.write(line)
-            if not quiet and is_progress_line(line):
-                sys.stdout.write(line)
-                sys.stdout.flush()
-    rc = proc.wait()
+    try:
+        with open(log_path, "w") as log:
+            for line in proc.stdout:
+                log.write(line)
+                log.flush()
+                # thermo lines to the pile's log (Snakemake's) as they come
+                if not quiet and is_progress_line(line):
+                    sys.stdout.write(line)
+                    sys.stdout.flush()
+        rc = proc.wait()
+    finally:
+        stop_process_group(proc)          # Ctrl-C or SIGTERM: LIGGGHTS and its MPI ranks stop
     wall = time.perf_counter() - t0
     return rc, log_path.read_text(errors="replace"), wall
 
@@ -218,6 +224,13 @@ def snapshot_list(post, dt_s):
     return snaps
 
 
+def snapshot_vtk_files(post):
+    """{NNNNN.vtu: path} of the deck's dump custom/vtk files (arrays id, radius, v, f, omegay, c_pair_count_atom), numbered in time order as the CSV
+    snapshots (snapshot_list)."""
+    paths = sorted(post.glob("snapshot_*.vtu"), key=lambda p: int(p.stem.split("_")[-1]))
+    return {f"{k:05d}.vtu": p for k, p in enumerate(paths)}
+
+
 # ------------------------------------------------------------------ run
 
 def work_dir_for(out_dir):
@@ -272,6 +285,6 @@ def run(scene, out_dir, quiet=False, mpi_ranks=None):
                                             "contact_law.liggghts")}
     extra["heap_final.txt"] = post / "heap_final.txt"     # the end test's heap, per particle id
     write_run(out_dir, info, scene, particles, base, timeseries=ts, snapshots=snaps,
-              pair_contacts=pairs, extra_files=extra)
+              pair_contacts=pairs, extra_files=extra, snapshot_files=snapshot_vtk_files(post))
     shutil.rmtree(work)
     return Path(out_dir)

@@ -26,6 +26,7 @@ import pandas as pd
 from geometry.pile import initial_particles, wall_segments
 from geometry.stl import STL_DEPTH_MARGIN
 from rundir.contract import EngineFailure, staging_dir, write_run
+from rundir.process import start_engine_process, stop_process_group
 from scene.derived import INERTIA_FACTOR, rolling_friction, sphere_mass_kg
 from scene.load import SceneError
 from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask, step_schedule
@@ -197,6 +198,7 @@ def run_input(scene):
                      "check_steps": sched.check_steps(), "output_steps": sched.output_steps(),
                      "rest_checks": sched.rest_checks},
         "end": dict(scene["end"]),
+        "snapshots": bool(scene["numerics"].get("snapshots", False)),
     }
 
 
@@ -252,14 +254,17 @@ def run_yade(work, quiet):
     env.pop("DISPLAY", None)
     t0 = time.perf_counter()
     with open(work / LOG_NAME, "w") as log:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                cwd=work, env=env)
-        for line in proc.stdout:
-            log.write(line)
-            if not quiet:
-                sys.stdout.write(line)
-                sys.stdout.flush()
-        rc = proc.wait()
+        proc = start_engine_process(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                    text=True, cwd=work, env=env)
+        try:
+            for line in proc.stdout:
+                log.write(line)
+                if not quiet:
+                    sys.stdout.write(line)
+                    sys.stdout.flush()
+            rc = proc.wait()
+        finally:
+            stop_process_group(proc)      # Ctrl-C or SIGTERM: YADE stops with the launcher
     return rc, time.perf_counter() - t0
 
 
@@ -275,6 +280,12 @@ def read_outputs(out):
             "timeseries": pd.read_csv(out / "timeseries.csv"),
             "snapshots": snaps,
             "result": json.loads((out / "result.json").read_text())}
+
+
+def snapshot_vtk_files(out):
+    """{NNNNN.vtu: path} of VTKRecorder's files out/vtk/NNNNN-spheres.<step>.vtu (point data
+    radii, id, linVelVec, angVelVec, forceVec, torqueVec; cell data coordNumber)."""
+    return {f"{p.name.split('-')[0]}.vtu": p for p in sorted((out / "vtk").glob("*-spheres.*.vtu"))}
 
 
 def run(scene, out_dir, quiet=False):
@@ -321,6 +332,8 @@ def run(scene, out_dir, quiet=False):
                   o["base_contacts"], timeseries=o["timeseries"],
                   snapshots=o["snapshots"] if setting(scene, "numerics.snapshots") else None,
                   pair_contacts=o["pair_contacts"],
+                  snapshot_files=snapshot_vtk_files(work / "out")
+                  if scene["numerics"].get("snapshots") else None,
                   extra_files={LOG_NAME: work / LOG_NAME,
                                "yade_result.json": work / "out" / "result.json",
                                "yade_input.json": work / "input.json"})

@@ -354,6 +354,23 @@ def main(input_path, out_dir):
     events = sorted(outputs | checks | {k_open, k_max})
     n_lost = 0
     series, snapshots = [], []
+    vtk_recorder = None
+    if inp.get("snapshots"):
+        # YADE's own VTK writer, called at the snapshot instants (not an engine of O.engines):
+        # spheres (points, radii), id, velocity, force and torque, coordination number
+        os.makedirs(os.path.join(out_dir, "vtk"), exist_ok=True)
+        vtk_recorder = VTKRecorder(recorders=["spheres", "id", "velocity", "force",
+                                              "coordNumber"])
+
+    def write_snapshot(t):
+        """snapshots/NNNNN.csv now (and, with snapshots on, vtk/NNNNN-spheres.<step>.vtu)."""
+        snap = os.path.join(out_dir, "snapshots", "%05d.csv" % len(snapshots))
+        write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
+        if vtk_recorder is not None:
+            vtk_recorder.fileName = os.path.join(out_dir, "vtk", "%05d-" % len(snapshots))
+            vtk_recorder()
+        snapshots.append({"snapshot": len(snapshots), "t_s": t})
+
     ending, ke_last = "max_time", None
     n_heap_last = n_airborne_last = None
     calm_needed, calm = inp["schedule"]["rest_checks"], 0    # consecutive checks at rest
@@ -376,9 +393,7 @@ def main(input_path, out_dir):
             series.append({"t_s": t, "kinetic_energy_J": ke,
                            "n_in_funnel": n_in_funnel(yade_to_pid, protocol, t),
                            "n_lost": n_lost})
-            snap = os.path.join(out_dir, "snapshots", "%05d.csv" % len(snapshots))
-            write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
-            snapshots.append({"snapshot": len(snapshots), "t_s": t})
+            write_snapshot(t)
         if k in checks:
             ke_heap, n_heap, n_airborne = end_test_state(yade_to_pid, inertia_by_pid)
             n = len(yade_to_pid)
@@ -407,9 +422,7 @@ def main(input_path, out_dir):
         # the final state is recorded as ours records it: a time-series row and a snapshot
         series.append({"t_s": t, "kinetic_energy_J": kinetic_energy_J(yade_to_pid, inertia_by_pid),
                        "n_in_funnel": n_in_funnel(yade_to_pid, protocol, t), "n_lost": n_lost})
-        snap = os.path.join(out_dir, "snapshots", "%05d.csv" % len(snapshots))
-        write_csv(snap, SNAPSHOT_COLUMNS, particle_rows(yade_to_pid))
-        snapshots.append({"snapshot": len(snapshots), "t_s": t})
+        write_snapshot(t)
 
     write_csv(os.path.join(out_dir, "particles.csv"), PARTICLE_COLUMNS, particle_rows(yade_to_pid))
     write_csv(os.path.join(out_dir, "base_contacts.csv"), BASE_COLUMNS,
