@@ -27,13 +27,21 @@ properties:
       type: object
       required: [kind]
       properties:
-        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains, engines]}
+        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains, engines, dip_map, dip_profiles]}
         groups: {type: array, items: {type: string}}
         labels: {type: array, items: {type: string}}
         series: {type: object}
         run: {type: array}
         engines: {type: array, items: {type: string}}
         caption: {type: string}
+  # the dip map (config/dip_map.yaml): mu_r values and, per series label, one variant per mu_r
+  dip_map:
+    type: object
+    additionalProperties: false
+    required: [mu_r, series]
+    properties:
+      mu_r: {type: array, minItems: 1, items: {type: number, minimum: 0}}
+      series: {type: object, additionalProperties: {type: array, items: {type: string}}}
   liggghts_mpi_ranks: {type: integer, minimum: 1}
   # dotted scene overrides applied to every variant, after its own set
   set_all: {type: object}

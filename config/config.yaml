@@ -30,8 +30,10 @@ variants:
   multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}
   multi_h23: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 664, numerics.dt_s: 0.9e-6}}
   multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
-  # Vanel et al. (1999) control: the same pile built by a wide homogeneous rain
-  multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, numerics.dt_s: 0.9e-6}}
+  # Vanel et al. (1999) control: the same pile built by a homogeneous rain wider than a finite
+  # base about as wide as the funnel pile's footprint; what rolls off the base ends is lost
+  # (config/dip_map.yaml says how the widths were chosen from a measured rain pile)
+  multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, numerics.dt_s: 0.9e-6}}
   # damping sensitivity (NOTES.md: the printed damping is strongly overdamped)
   multi_h29_e05: {scene: config/scenes/paper_multi.yaml,
                   set: {contact.particle_particle.cn_kg_s: 0.0221517,
