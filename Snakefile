@@ -24,6 +24,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/run.smk"
 include: "workflow/rules/postprocess.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/dip.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/speed_error.smk"
 
@@ -31,3 +32,4 @@ include: "workflow/rules/speed_error.smk"
 rule all:
     input:
         figure_targets(),
+        dip_targets(),

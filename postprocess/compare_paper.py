@@ -4,7 +4,8 @@
         --out-csv results/paper_comparison.csv --out-md results/paper_comparison.md
 
 Reads the ensemble summaries (postprocess.ensemble) of the study's variants by name:
-mono_h13..mono_h27, multi_h15..multi_h29, multi_h29_rain; and the Fig. 8 fits table.
+mono_h13..mono_h27, multi_h15..multi_h29, multi_h29_rain; their dip tables (postprocess.dip:
+dip.csv, dip_profile.csv) for the dip statements; and the Fig. 8 fits table.
 Each row: statement, the paper's value, ours (mean +- 95 % CI over seeds), verdict.
 """
 import argparse
@@ -12,6 +13,8 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+
+from postprocess.dip import dip_difference, verdict
 
 MONO = {"mono_h13": 13.0, "mono_h17": 17.0, "mono_h20": 20.0, "mono_h27": 27.0}
 MULTI = {"multi_h15": 15.0, "multi_h19": 19.0, "multi_h23": 23.0, "multi_h29": 29.0}
@@ -32,15 +35,69 @@ def fmt(mean, ci, digits=2):
     return f"{mean:.{digits}f} +- {ci:.{digits}f}"
 
 
-def dip_verdict(mean, ci):
-    """Where the apex/flank ratio's CI lies against 1.  Not a dip verdict on its own: flank
-    maxima of noisy profiles bias the ratio below 1 with or without a dip (a pile built without
-    a localized source, the rain control, is the measured zero: the funnel - rain row)."""
-    if mean + ci < 1.0:
-        return "ratio < 1 beyond the CI"
-    if mean - ci > 1.0:
-        return "ratio > 1 beyond the CI"
-    return "ratio = 1 within the CI"
+def dip_table(tables_dir, variant):
+    """(dip.csv row, tidy table) of a variant (postprocess.dip), or None where it was not made."""
+    d = Path(tables_dir) / variant
+    if not ((d / "dip.csv").is_file() and (d / "dip_profile.csv").is_file()):
+        return None
+    return pd.read_csv(d / "dip.csv").iloc[0], pd.read_csv(d / "dip_profile.csv")
+
+
+def fmt_ci(value, lo, hi, digits=3):
+    return f"{value:+.{digits}f} [{lo:+.{digits}f}, {hi:+.{digits}f}]"
+
+
+def difference_verdict(diff, more, less):
+    """Where the CI of a difference of D lies against 0."""
+    if diff["ci_low"] > 0:
+        return f"{more} (beyond the CI)"
+    if diff["ci_high"] < 0:
+        return f"{less} (beyond the CI)"
+    return "no significant difference"
+
+
+DIP_VARIANTS = (("mono_h27", "mono, rising funnel", "dip"),
+                ("multi_h29", "multi, rising funnel", "dip, deeper than mono"),
+                ("multi_h29_rain", "multi, rain control", "no dip (Vanel 1999)"))
+
+
+def dip_rows(tables_dir):
+    """The paper's dip statements on the dip index D (postprocess.dip; D > 0 is a dip, 95 % CI
+    over seeds, Fieller), the two contrasts (bootstrap over seeds), and the single-run
+    criterion: how often one pile shows the paper's M shape."""
+    rows, dips = [], {}
+    for variant, label, paper in DIP_VARIANTS:
+        got = dip_table(tables_dir, variant)
+        if got is None:
+            continue
+        r, table = got
+        dips[variant] = table
+        rows.append({"statement": f"dip index D, {label} ({int(r['n_seeds'])} seeds)",
+                     "paper": paper, "ours": fmt_ci(r["D"], r["ci_low"], r["ci_high"]),
+                     "verdict": verdict(r)})
+    for a, b, statement, paper, more, less in (
+            ("multi_h29", "mono_h27", "dip deeper for multi-sized (D multi - D mono)", "yes",
+             "multi deeper", "mono deeper"),
+            ("multi_h29", "multi_h29_rain", "D, multi: rising funnel - rain control",
+             "dip for the funnel only (Vanel 1999)", "funnel deeper: a dip", "rain deeper")):
+        if a in dips and b in dips:
+            diff = dip_difference(dips[a], dips[b])
+            rows.append({"statement": statement, "paper": paper,
+                         "ours": fmt_ci(diff["D_difference"], diff["ci_low"], diff["ci_high"]),
+                         "verdict": difference_verdict(diff, more, less)})
+    for variant, label, _ in DIP_VARIANTS:
+        got = dip_table(tables_dir, variant)
+        if got is None:
+            continue
+        r = got[0]
+        rows.append({"statement": f"single runs with the paper's M shape (apex 5 % below both "
+                                  f"shoulders), {label}",
+                     "paper": "every run shown" if "funnel" in label else "none (Vanel 1999)",
+                     "ours": f"{int(r['single_run_dips'])} of {int(r['n_seeds'])}",
+                     "verdict": f"{100 * r['single_run_dip_fraction']:.0f} % (95 % CI "
+                                f"{100 * r['single_run_dip_ci_low']:.0f}-"
+                                f"{100 * r['single_run_dip_ci_high']:.0f} %)"})
+    return rows
 
 
 def comparison_rows(tables_dir, fits=None):
@@ -61,35 +118,7 @@ def comparison_rows(tables_dir, fits=None):
         m, c = mean_ci(s, "angle_of_repose_deg")
         rows.append({"statement": f"{label} angle of repose [deg]", "paper": "about 20",
                      "ours": fmt(m, c, 1), "verdict": f"{m - 20:+.1f} deg"})
-    dips = {}
-    for variant, label, paper in (("mono_h27", "mono, rising funnel", "dip"),
-                                  ("multi_h29", "multi, rising funnel", "dip, deeper than mono"),
-                                  ("multi_h29_rain", "multi, homogeneous rain", "no dip (Vanel 1999)")):
-        s = summary(tables_dir, variant)
-        if s is None:
-            continue
-        m, c = mean_ci(s, "dip_ratio_mean_smoothed")
-        dips[variant] = (m, c)
-        rows.append({"statement": f"apex / flank-peak force ratio, {label}", "paper": paper,
-                     "ours": fmt(m, c, 3), "verdict": dip_verdict(m, c)})
-    if "mono_h27" in dips and "multi_h29" in dips:
-        (a, ca), (b, cb) = dips["mono_h27"], dips["multi_h29"]
-        diff, ci = a - b, (ca ** 2 + cb ** 2) ** 0.5
-        verdict = ("multi deeper (beyond the CI)" if diff - ci > 0 else
-                   "mono deeper (beyond the CI)" if diff + ci < 0 else "no significant difference")
-        rows.append({"statement": "dip deeper for multi-sized (ratio mono - multi)",
-                     "paper": "yes", "ours": fmt(diff, ci, 3), "verdict": verdict})
-    if "multi_h29" in dips and "multi_h29_rain" in dips:
-        # the ratio's own bias (flank maxima of noisy profiles) is the same with and without
-        # a dip; a pile built without a localized source is its measured zero
-        (a, ca), (b, cb) = dips["multi_h29"], dips["multi_h29_rain"]
-        diff, ci = a - b, (ca ** 2 + cb ** 2) ** 0.5
-        verdict = ("funnel below rain: a dip (beyond the CI)" if diff + ci < 0 else
-                   "funnel above rain (beyond the CI)" if diff - ci > 0 else
-                   "no significant difference")
-        rows.append({"statement": "apex / flank ratio, multi: rising funnel - homogeneous rain",
-                     "paper": "dip for the funnel only (Vanel 1999)", "ours": fmt(diff, ci, 3),
-                     "verdict": verdict})
+    rows += dip_rows(tables_dir)
     if fits is not None:
         for group, f in fits.groupby("group" if "group" in fits.columns else "model"):
             best = f[f["best"]].iloc[0] if f["best"].any() else None

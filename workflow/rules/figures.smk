@@ -156,6 +156,10 @@ rule paper_comparison:
         summaries=lambda w: [f"results/tables/{w.engine}/{v}/summary.csv" for v in config["variants"]
                              if v.startswith(("mono_h", "multi_h"))],
         fits="results/figures/{engine}/fig8_apex_vs_height_fits.csv",
+        # the dip statements read the dip index's tables (workflow/rules/dip.smk)
+        dips=lambda w: [f"results/tables/{w.engine}/{v}/{t}.csv" for v in config["variants"]
+                        if v in ("mono_h27", "multi_h29", "multi_h29_rain")
+                        for t in ("dip", "dip_profile")],
         code=POSTPROCESS_CODE,
     output:
         csv="results/{engine}/paper_comparison.csv",

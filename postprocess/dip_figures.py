@@ -1,0 +1,169 @@
+"""Figures and the verdict table of the dip map, from the tables of postprocess.dip.
+
+    python -m postprocess.dip_figures map --point 'LABEL|MU_R|dip.csv' [...] \
+        [--left-out 'LABEL|MU_R|REASON' ...] --out-stem S --verdicts-out V.md
+    python -m postprocess.dip_figures profiles --profile 'LABEL=dip_profile.csv' [...] --out-stem S
+
+map: D against the rolling-resistance coefficient mu_r, one line per series (construction x
+sizes), 95 % CI bars, the zero line (no dip) and the resolvable dip (0.05); S.csv holds the
+points; V.md the verdict table (dip / no dip / not resolved at this power), with the points
+left out and why.
+profiles: each ensemble's mean profile over seeds, force per bin divided by the ensemble's
+flank-window mean F (so every pile reads 1 on its shoulders), with the 95 % CI band of the
+mean, against x / L; the index's windows shaded.
+"""
+import argparse
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from scipy import stats  # noqa: E402
+
+from postprocess.dip import APEX_WINDOW_L, FLANK_WINDOW_L, window_means  # noqa: E402
+from postprocess.figures import save_figure  # noqa: E402
+
+RESOLVABLE_DIP = 0.05
+
+
+def parse_point(text):
+    label, mu, path = text.split("|", 2)
+    return label, float(mu), path
+
+
+def map_table(points):
+    """One row per map point: series, mu_r and the dip.csv row."""
+    rows = []
+    for label, mu, path in points:
+        row = pd.read_csv(path).iloc[0].to_dict()
+        rows.append({"series": label, "mu_r": mu, **row})
+    return pd.DataFrame(rows)
+
+
+def dip_map_figure(table, out_stem, left_out=()):
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    series = list(dict.fromkeys(table["series"]))
+    span = max(float(table["mu_r"].max()), 0.3) if len(table) else 0.3
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, s in enumerate(series):
+        t = table[table["series"] == s].sort_values("mu_r")
+        dx = (i - (len(series) - 1) / 2) * 0.006 * span / 0.3   # side by side, not on top
+        yerr = np.vstack([t["D"] - t["ci_low"], t["ci_high"] - t["D"]])
+        n = "/".join(str(int(v)) for v in sorted(set(t["n_seeds"])))
+        ax.errorbar(t["mu_r"] + dx, t["D"], yerr=yerr, fmt="-o", ms=4, capsize=3,
+                    color=colors[i % len(colors)], label=f"{s} ({n} seeds)")
+    ax.axhline(0.0, color="k", lw=0.9)
+    ax.axhline(RESOLVABLE_DIP, color="0.5", lw=0.8, ls="--", label="a 5 % dip")
+    ax.set_xlim(-0.02 * span / 0.3, span * 1.07)
+    ax.set_xlabel("rolling-resistance coefficient mu_r [-]")
+    ax.set_ylabel("dip index D = 1 - A / F [-]  (95 % CI)")
+    title = "Stress dip under the apex against rolling resistance"
+    if left_out:
+        title += f"\n({len(left_out)} points not run: see the verdict table)"
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return save_figure(fig, out_stem)
+
+
+def fmt(v, digits=3):
+    return f"{v:+.{digits}f}"
+
+
+def verdict_markdown(table, left_out=()):
+    lines = ["| series | mu_r | seeds | D [95 % CI] | verdict | single runs with a paper-like dip | "
+             "height [mm] | angle [deg] | in pile |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in table.sort_values(["series", "mu_r"]).itertuples():
+        lines.append(
+            f"| {r.series} | {r.mu_r:g} | {int(r.n_seeds)} | {fmt(r.D)} [{fmt(r.ci_low)}, "
+            f"{fmt(r.ci_high)}] | {r.verdict} | {int(r.single_run_dips)} of {int(r.n_seeds)} "
+            f"({100 * r.single_run_dip_ci_low:.0f}-{100 * r.single_run_dip_ci_high:.0f} %) | "
+            f"{1e3 * r.height_m_mean:.1f} +- {1e3 * r.height_m_ci95:.1f} | "
+            f"{r.angle_of_repose_deg_mean:.1f} +- {r.angle_of_repose_deg_ci95:.1f} | "
+            f"{r.n_pile_mean:.0f} |")
+    for label, mu, reason in left_out:
+        lines.append(f"| {label} | {mu:g} | 0 | not run | {reason} | | | | |")
+    return "\n".join(lines) + "\n"
+
+
+def mean_scaled_profile(table, confidence=0.95):
+    """x_over_L, mean of force / F over seeds and its CI half width (F: the ensemble's flank
+    window mean), over the bins every seed has."""
+    w = window_means(table)
+    F = w["flank_N"].mean()
+    wide = table.pivot_table(index="seed", columns="x_over_L", values="force_N",
+                             aggfunc="sum").dropna(axis=1) / F
+    n = len(wide)
+    half = stats.t.ppf(0.5 + confidence / 2, n - 1) * wide.std(axis=0, ddof=1) / np.sqrt(n)
+    return np.asarray(wide.columns, float), wide.mean(axis=0).to_numpy(), half.to_numpy(), n
+
+
+def dip_profiles_figure(groups, out_stem):
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for lo, hi in ((-APEX_WINDOW_L[1], APEX_WINDOW_L[1]), (-FLANK_WINDOW_L[1], -FLANK_WINDOW_L[0]),
+                   (FLANK_WINDOW_L[0], FLANK_WINDOW_L[1])):
+        ax.axvspan(lo, hi, color="0.85", lw=0, zorder=0)
+    top = 0.0
+    for i, (label, table) in enumerate(groups.items()):
+        x, m, half, n = mean_scaled_profile(table)
+        c = colors[i % len(colors)]
+        ax.plot(x, m, "-o", ms=2.5, lw=1.2, color=c, label=f"{label} ({n} seeds)")
+        ax.fill_between(x, m - half, m + half, color=c, alpha=0.2, lw=0)
+        top = max(top, float(np.max(m + half)))
+    ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+    ax.set_xlabel("distance from the apex x / L  (L: the pile's half base width)")
+    ax.set_ylabel("base normal force per 0.05 L bin / F [-]")
+    ax.set_title("Mean base normal-force profiles with 95 % bands (grey: the index's windows)",
+                 fontsize=10)
+    ax.set_ylim(0, top * (1 + 0.07 * len(groups)))
+    ax.set_xlim(-1.05, 1.05)
+    ax.legend(fontsize=7, loc="upper right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return save_figure(fig, out_stem)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sm = sub.add_parser("map")
+    sm.add_argument("--point", action="append", default=[], metavar="LABEL|MU_R|CSV")
+    sm.add_argument("--left-out", action="append", default=[], metavar="LABEL|MU_R|REASON")
+    sm.add_argument("--out-stem", required=True)
+    sm.add_argument("--verdicts-out", required=True)
+    sp = sub.add_parser("profiles")
+    sp.add_argument("--profile", action="append", required=True, metavar="LABEL=CSV")
+    sp.add_argument("--out-stem", required=True)
+    a = ap.parse_args(argv)
+    try:
+        if a.cmd == "map":
+            if not a.point:
+                raise ValueError("the dip map has no point to draw (every variant left out?)")
+            table = map_table([parse_point(p) for p in a.point])
+            left = [parse_point(p) for p in a.left_out]
+            dip_map_figure(table, a.out_stem, left)
+            table.to_csv(f"{a.out_stem}.csv", index=False)
+            md = verdict_markdown(table, left)
+            with open(a.verdicts_out, "w") as fh:
+                fh.write(md)
+            print(md)
+        else:
+            groups = {}
+            for item in a.profile:
+                label, path = item.split("=", 1)
+                groups[label] = pd.read_csv(path)
+            dip_profiles_figure(groups, a.out_stem)
+    except (OSError, ValueError, KeyError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

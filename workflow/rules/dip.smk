@@ -1,0 +1,139 @@
+# The dip index (postprocess.dip) per variant, the dip map against rolling resistance, the mean
+# profiles at its extremes and the calibration of the index on the measured scatter
+# (config/dip_map.yaml).
+import functools
+import shlex
+
+from scene.load import SceneError, load_scene
+
+
+@functools.lru_cache(maxsize=None)
+def scene_refusal(name):
+    """Why a variant's scene cannot be run (the scene loader's message), or None.  A map point
+    whose scene field does not exist yet (rolling resistance before branch rolling) is left
+    out of the map, named in its verdict table, instead of failing the whole map."""
+    v = variant(name)
+    try:
+        load_scene(v["scene"], {**v["set"], **config.get("set_all", {})})
+    except SceneError as exc:
+        return str(exc)
+    return None
+
+
+def dip_map_points():
+    """([(series, mu_r, variant)] that can run, [(series, mu_r, reason)] left out)."""
+    spec = config["dip_map"]
+    run, left = [], []
+    for label, names in spec["series"].items():
+        if len(names) != len(spec["mu_r"]):
+            raise ValueError(f"config dip_map.series '{label}': {len(names)} variants for "
+                             f"{len(spec['mu_r'])} mu_r values")
+        for mu, name in zip(spec["mu_r"], names):
+            reason = scene_refusal(name)
+            (left if reason else run).append((label, mu, reason if reason else name))
+    return run, left
+
+
+def dip_extremes():
+    """Per series, the variants at its smallest and largest mu_r that can run."""
+    run, _ = dip_map_points()
+    out = []
+    for label in dict.fromkeys(p[0] for p in run):
+        pts = sorted((mu, v) for lab, mu, v in run if lab == label)
+        for mu, v in dict.fromkeys([pts[0], pts[-1]]):
+            out.append((f"{label}, mu_r = {mu:g}", v))
+    return out
+
+
+def dip_targets():
+    if "dip_map" not in config:
+        return []
+    return [f"results/{ENGINE}/dip_power/power.csv"]
+
+
+rule dip_table:
+    """A variant's seeds -> the dip index (D, 95 % CI, single-run fraction, heights, angles) and
+    the tidy table behind it (seed, x_over_L, force_N)."""
+    input:
+        runs=lambda w: seed_runs(w.engine, w.variant),
+        code=POSTPROCESS_CODE,
+    output:
+        dip="results/tables/{engine}/{variant}/dip.csv",
+        profile="results/tables/{engine}/{variant}/dip_profile.csv",
+    log:
+        "logs/dip/{engine}/{variant}.log",
+    benchmark:
+        "results/benchmarks/dip/{engine}/{variant}.tsv"
+    shell:
+        "python -m postprocess.dip {input.runs} --label {wildcards.variant} "
+        "--profile-out {output.profile} --out {output.dip} > {log} 2>&1"
+
+
+rule figure_dip_map:
+    """D with its CI against mu_r, one line per construction x sizes, and the verdict table."""
+    input:
+        dips=lambda w: [f"results/tables/{w.engine}/{v}/dip.csv" for _, _, v in dip_map_points()[0]],
+        code=POSTPROCESS_CODE,
+    output:
+        png=report_png("results/figures/{engine}/{fig}.png"),
+        pdf="results/figures/{engine}/{fig}.pdf",
+        table="results/figures/{engine}/{fig}.csv",
+        verdicts="results/figures/{engine}/{fig}_verdicts.md",
+    params:
+        points=lambda w: " ".join(
+            "--point " + shlex.quote(f"{lab}|{mu}|results/tables/{w.engine}/{v}/dip.csv")
+            for lab, mu, v in dip_map_points()[0]),
+        left=lambda w: " ".join("--left-out " + shlex.quote(f"{lab}|{mu}|{why}")
+                                for lab, mu, why in dip_map_points()[1]),
+        stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
+    wildcard_constraints:
+        fig=figures_of_kind("dip_map"),
+    log:
+        "logs/figures/{engine}/{fig}.log",
+    shell:
+        "python -m postprocess.dip_figures map {params.points} {params.left} "
+        "--out-stem {params.stem} --verdicts-out {output.verdicts} > {log} 2>&1"
+
+
+rule figure_dip_profiles:
+    """Mean scaled profiles with bands at the map's extremes (smallest and largest mu_r)."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv" for _, v in dip_extremes()],
+        code=POSTPROCESS_CODE,
+    output:
+        png=report_png("results/figures/{engine}/{fig}.png"),
+        pdf="results/figures/{engine}/{fig}.pdf",
+    params:
+        profiles=lambda w: " ".join(
+            "--profile " + shlex.quote(f"{lab}=results/tables/{w.engine}/{v}/dip_profile.csv")
+            for lab, v in dip_extremes()),
+        stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
+    wildcard_constraints:
+        fig=figures_of_kind("dip_profiles"),
+    log:
+        "logs/figures/{engine}/{fig}.log",
+    shell:
+        "python -m postprocess.dip_figures profiles {params.profiles} --out-stem {params.stem} "
+        "> {log} 2>&1"
+
+
+rule dip_power:
+    """The index calibrated on the scatter of the map's mu_r = 0 piles: false-dip rate, power
+    against seeds and pile size, seeds needed (postprocess.dip_power)."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv"
+                            for lab, mu, v in dip_map_points()[0] if mu == 0],
+        code=POSTPROCESS_CODE,
+    output:
+        noise="results/{engine}/dip_power/noise.csv",
+        calibration="results/{engine}/dip_power/calibration.csv",
+        power="results/{engine}/dip_power/power.csv",
+    params:
+        profiles=lambda w: " ".join(
+            shlex.quote(f"{lab}=results/tables/{w.engine}/{v}/dip_profile.csv")
+            for lab, mu, v in dip_map_points()[0] if mu == 0),
+    log:
+        "logs/dip_power/{engine}.log",
+    shell:
+        "python -m postprocess.dip_power --profiles {params.profiles} "
+        "--out-dir results/{wildcards.engine}/dip_power > {log} 2>&1"
