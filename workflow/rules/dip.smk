@@ -83,7 +83,7 @@ rule figure_dip_map:
         points=lambda w: " ".join(
             "--point " + shlex.quote(f"{lab}|{mu}|results/tables/{w.engine}/{v}/dip.csv")
             for lab, mu, v in dip_map_points()[0]),
-        left=lambda w: " ".join("--left-out " + shlex.quote(f"{lab}|{mu}|{why}")
+        left=lambda w: " ".join("--left-out " + shlex.quote(f"{lab}|{mu}|" + why.replace("'", ""))
                                 for lab, mu, why in dip_map_points()[1]),
         stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
     wildcard_constraints:
