@@ -62,7 +62,7 @@ def dip_map_figure(table, out_stem, left_out=()):
     ax.set_ylabel("dip index D = 1 - A / F [-]  (95 % CI)")
     title = "Stress dip under the apex against rolling resistance"
     if left_out:
-        title += f"\n({len(left_out)} points not run: see the verdict table)"
+        title += f"\n({len(left_out)} of {len(left_out) + len(table)} points not run: see the verdict table)"
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=7, loc="best")
     ax.grid(alpha=0.3)
@@ -108,7 +108,7 @@ def dip_profiles_figure(groups, out_stem):
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for lo, hi in ((-APEX_WINDOW_L[1], APEX_WINDOW_L[1]), (-FLANK_WINDOW_L[1], -FLANK_WINDOW_L[0]),
                    (FLANK_WINDOW_L[0], FLANK_WINDOW_L[1])):
-        ax.axvspan(lo, hi, color="0.85", lw=0, zorder=0)
+        ax.axvspan(lo, hi, color="0.92", lw=0, zorder=0)
     top = 0.0
     for i, (label, table) in enumerate(groups.items()):
         x, m, half, n = mean_scaled_profile(table)
