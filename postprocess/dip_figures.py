@@ -156,7 +156,7 @@ def main(argv=None):
         else:
             groups = {}
             for item in a.profile:
-                label, path = item.split("=", 1)
+                label, path = item.rsplit("=", 1)      # labels may hold "mu_r = 0"
                 groups[label] = pd.read_csv(path)
             dip_profiles_figure(groups, a.out_stem)
     except (OSError, ValueError, KeyError) as exc:

@@ -192,11 +192,23 @@ def measure_scatter(table, extent_L=FLAT_TOP_L, far_lag=4):
     apex, flank = window_masks(x)
     a = (wide.to_numpy() * apex).sum(1) / apex.sum()
     f = (wide.to_numpy() * flank).sum(1) / flank.sum()
+    # the spread of one seed's contribution to D (delta method on the measured window means)
+    # and the seeds a 5 % dip needs at 80 % power by it, without the noise model
+    z = a - a.mean() / f.mean() * f
+    sd_one = float(z.std(ddof=1) / f.mean())
+    n_measured = math.ceil(((stats.norm.ppf(0.975) + stats.norm.ppf(TARGET_POWER)) * sd_one
+                            / 0.05) ** 2)
     return {"n_seeds": len(wide), "n_bins": m, "sigma_bin": math.sqrt(sb2),
+            "se_D_one_seed": sd_one, "seeds_for_80pct_dip_0.05_measured": n_measured,
             "lag1_corr": float((c[lag == 1].mean() - ss2) / sb2), "sigma_seed": math.sqrt(ss2),
             "apex_window_rel_sd": float(a.std(ddof=1) / a.mean()),
             "flank_window_rel_sd": float(f.std(ddof=1) / f.mean()),
             "window_corr": float(np.corrcoef(a, f)[0, 1])}
+
+
+def model_se_D_one_seed(noise):
+    """The noise model's spread of one seed's contribution to D (flat shape)."""
+    return se_D("flat", noise, 1)
 
 
 def model_window_sd(noise):
@@ -262,6 +274,7 @@ def main(argv=None):
         m = measure_scatter(t)
         m["label"] = label
         m["model_apex_rel_sd"], m["model_flank_rel_sd"] = model_window_sd(m)
+        m["model_se_D_one_seed"] = model_se_D_one_seed(m)
         measured.append(m)
     noise_df = pd.DataFrame(measured)
     noise = pooled_noise(measured)

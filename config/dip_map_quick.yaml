@@ -1,0 +1,6 @@
+# The part of the dip map that ran on the 2 cores (README, "The stress dip"): seeds 1-10 of every
+# point, laid over the map's config (Snakemake merges config files key by key):
+#
+#   ./run snakemake --cores 2 --keep-going --configfile config/dip_map.yaml config/dip_map_quick.yaml \
+#       -- results/tables/ours/multi_h29/dip.csv results/tables/ours/multi_h29_rain/dip.csv
+seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
