@@ -46,8 +46,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from postprocess.metrics import flank_fits, footprint_width_m
-from postprocess.pile import apex, pile_mask
+from postprocess.metrics import footprint_width_m
+from postprocess.pile import apex, flank_fits, pile_mask
 from rundir.contract import RunDirError, read_run
 
 APEX_WINDOW_L = (0.0, 0.1)       # |x| / L

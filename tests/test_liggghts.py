@@ -73,12 +73,15 @@ def test_rendered_vars_are_exactly_the_scene_numbers(tmp_path):
         "outlet_gap_m": scene["geometry"]["outlet_gap_m"],
         "base_length_m": scene["geometry"]["base_length_m"],
         "funnel_height_m": scene["geometry"]["funnel_height_m"],
-        "settle_time_s": scene["construction"]["settle_time_s"],
         "funnel_rise_speed_m_s": scene["construction"]["funnel_rise_speed_m_s"],
         "ke_per_particle_limit_J": scene["end"]["kinetic_energy_per_particle_J"],
-        "min_time_s": scene["end"]["min_time_s"], "max_time_s": scene["end"]["max_time_s"],
-        "check_interval_s": scene["end"]["check_interval_s"],
-        "output_interval_s": scene["numerics"]["output_interval_s"],
+        # the protocol's step numbers (scene.protocol.step_schedule): nearest steps of its times
+        "schedule_dt_s": scene["numerics"]["dt_s"],
+        "settle_steps": round(scene["construction"]["settle_time_s"] / scene["numerics"]["dt_s"]),
+        "min_steps": round(scene["end"]["min_time_s"] / scene["numerics"]["dt_s"]),
+        "max_steps": round(scene["end"]["max_time_s"] / scene["numerics"]["dt_s"]),
+        "check_steps": round(scene["end"]["check_interval_s"] / scene["numerics"]["dt_s"]),
+        "output_steps": round(scene["numerics"]["output_interval_s"] / scene["numerics"]["dt_s"]),
         "lost_below_z_m": LOST_BELOW_Z_M, "n_particles": scene["particles"]["count"],
         "d_max_m": 1.4e-3, "mesh_half_depth_m": 2 * 1.4e-3,
         # 5 diameters of funnel rise (scene.protocol.CLOG_RISE_DIAMETERS) in steps
@@ -271,12 +274,10 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     limit = scene["end"]["kinetic_energy_per_particle_J"]
     assert float(fields["ke_per_particle_J"]) < limit < float(fields["ke_per_particle_all_J"])
     assert 1 < int(fields["n_heap"]) < 40 and int(fields["n_airborne"]) == 0
-    # the deck's heap (cluster/atom) is scene.protocol.heap_cluster of its own final contacts
-    p0 = run["particles"].reset_index(drop=True)
-    index = {pid: k for k, pid in enumerate(p0["id"])}
-    pc = run["pair_contacts"]
-    heap = heap_cluster(pc["id_i"].map(index), pc["id_j"].map(index), p0["x_m"], p0["z_m"])
-    assert int(heap.sum()) == int(fields["n_heap"])
+    # the deck's heap (cluster/atom) is scene.protocol.heap_cluster of its own final contacts,
+    # member for member (mono sizes: linked centres closer than d = touching)
+    ours, deck = heap_members(run)
+    assert ours == deck and len(deck) == int(fields["n_heap"])
     # the settled state has no airborne particle: each one is in a pair contact or on the base
     p = run["particles"].set_index("id")
     pairs = run["pair_contacts"]
@@ -287,15 +288,45 @@ def test_run_ends_when_the_heap_is_at_rest_with_free_rollers_on_the_base(tmp_pat
     assert free and (p.loc[free, "z_m"] < p.loc[free, "radius_m"]).all()
 
 
+def heap_members(run):
+    """(ids of scene.protocol.heap_cluster on the run's final contacts, ids of the deck's own
+    end-test heap from heap_final.txt)."""
+    p0 = run["particles"].reset_index(drop=True)
+    index = {pid: k for k, pid in enumerate(p0["id"])}
+    pc = run["pair_contacts"]
+    heap = heap_cluster(pc["id_i"].map(index), pc["id_j"].map(index), p0["x_m"], p0["z_m"])
+    dump = adapter.read_dump(run["dir"] / "heap_final.txt")
+    return (set(p0["id"][heap].astype(int)),
+            set(dump["id"][dump["v_in_heap"] > 0.5].astype(int)))
+
+
+def test_multi_sized_pile_runs_and_its_heap_contains_the_contact_cluster(tmp_path):
+    """Sizes 1.35-1.65 mm: the deck runs (cluster/atom's cutoff is the largest drawn diameter;
+    with the scene's 1.65 mm LIGGGHTS refused every uniform-size scene: 'cutoff is longer than
+    pairwise cutoff').  cluster/atom links centres closer than that diameter, so two smaller
+    neighbours a little apart are linked too: the deck's heap holds heap_cluster's and may be
+    larger (measured here: 10 against 3 at the end)."""
+    require_binary("liggghts")
+    scene = load_scene(SMOKE, dict(HEAP_RULE, **{
+        "particles.diameter": {"distribution": "uniform", "min_m": 1.35e-3, "max_m": 1.65e-3},
+        "geometry.slab_thickness_m": 1.65e-3}))
+    out = tmp_path / "liggghts"
+    launch("liggghts", scene, out, quiet=True)
+    run = read_run(out)
+    assert run["info"]["status"] == "ok"
+    ours, deck = heap_members(run)
+    assert ours and ours <= deck
+
+
 def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):
     require_binary("liggghts")
     render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
-    rc, log = run_by_hand(tmp_path, ("dt_s", "2.0e-6"), ("max_time_s", "0.08"))
+    rc, log = run_by_hand(tmp_path, ("max_steps", "40000"))
     assert rc == 0, log[-2000:]
     end = adapter.end_record(log)
-    # the override wins over the rendered 2.2e-6 s and 0.1 s: 0.08 s / 2.0e-6 s steps
+    # the override wins over the rendered round(0.1 s / 2.2e-6 s) = 45455 steps
     assert end["steps"] == 40000
-    assert end["simulated_time_s"] == pytest.approx(0.08, rel=1e-9)
+    assert end["simulated_time_s"] == pytest.approx(40000 * 2.2e-6, rel=1e-12)
     assert (end["status"], end["reason"]) == ("failed", "did_not_settle")
     final = adapter.read_dump(tmp_path / "post" / "particles_final.txt")
     assert len(final) == 40
@@ -304,8 +335,18 @@ def test_deck_runs_by_hand_with_var_overrides_and_stays_planar(tmp_path):
     spin_y = final["omegay"].abs().max()
     assert spin_y > 1.0
     assert final[["omegax", "omegaz"]].abs().to_numpy().max() < 1e-9 * spin_y
-    snaps = adapter.snapshot_list(tmp_path / "post", 2.0e-6)
-    assert [round(t, 9) for t, _ in snaps] == pytest.approx([0.0, 0.02, 0.04, 0.06, 0.08])
+    snaps = adapter.snapshot_list(tmp_path / "post", 2.2e-6)
+    # every output_steps = round(0.02 s / 2.2e-6 s) = 9091 steps (scene.protocol.step_schedule)
+    assert [t for t, _ in snaps][:5] == pytest.approx([k * 9091 * 2.2e-6 for k in range(5)],
+                                                      rel=1e-12, abs=1e-15)
+
+
+def test_a_dt_override_by_hand_is_refused_not_run_on_stale_step_numbers(tmp_path):
+    require_binary("liggghts")
+    render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
+    rc, log = run_by_hand(tmp_path, ("dt_s", "2.0e-6"))
+    assert rc != 0
+    assert "re-render" in log
 
 
 def test_run_that_does_not_settle_is_recorded_as_failed(tmp_path):
@@ -343,7 +384,7 @@ def test_mpi_two_ranks_run_the_same_deck(tmp_path):
     require_binary("liggghts")
     require_binary("mpirun")
     render.render(load_scene(SMOKE, SHORT_RUN), 1, tmp_path)
-    rc, log = run_by_hand(tmp_path, ("max_time_s", "0.07"), mpi_ranks=2)
+    rc, log = run_by_hand(tmp_path, ("max_steps", str(round(0.07 / 2.2e-6))), mpi_ranks=2)
     assert rc == 0, log[-2000:]
     assert "1 by 1 by 2 MPI processor grid" in log or "2 by 1 by 1 MPI processor grid" in log
     end = adapter.end_record(log)
