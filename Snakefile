@@ -27,6 +27,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/dip.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/speed_error.smk"
+include: "workflow/rules/rolling.smk"
 
 
 rule all:

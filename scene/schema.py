@@ -32,6 +32,11 @@ CONTACT = {
         "cn_kg_s": described(NONNEGATIVE, "normal dashpot: force = cn x normal relative speed"),
         "ct_kg_s": described(NONNEGATIVE, "tangential dashpot, while the contact sticks"),
         "friction": described(NONNEGATIVE, "Coulomb friction coefficient mu (dimensionless)"),
+        "rolling_friction": described(
+            NONNEGATIVE, "rolling friction mu_r (dimensionless; engine.kernels.rolling_epsd2_Nm, "
+            "LIGGGHTS rolling_friction epsd2): an elastic-plastic rolling spring of stiffness "
+            "kt r_eff^2 whose torque is capped at mu_r r_eff |Fn|; 0 = no rolling resistance "
+            "(the paper's law)", default=0.0),
     },
 }
 
