@@ -9,10 +9,13 @@
 # variant results/tables/ours/<variant>/dip.csv (D, CI, single-run fraction) and
 # dip_profile.csv (the tidy table: seed, x_over_L, force_N).
 #
-# mu_r > 0 needs the rolling-resistance fields contact.particle_particle.rolling_friction and
-# contact.particle_wall.rolling_friction (branch rolling).  Until the scene schema has them, the
-# workflow leaves those variants out of the map (workflow/rules/dip.smk: the map's log and
-# dip_map.csv name every point left out and why) and builds the mu_r = 0 points alone.
+# mu_r > 0 uses the rolling-resistance fields contact.particle_particle.rolling_friction and
+# contact.particle_wall.rolling_friction (branch rolling).  Where the scene schema lacks them, the
+# workflow leaves those variants out of the map (workflow/rules/dip.smk: the verdict table names
+# every point left out and why) and builds the rest.
+# Measured (README): at mu_r = 0.3 the funnel's 10 mm outlet clogs (seeds 2 and 3 of multi_h29,
+# 676 and 1010 grains left in the funnel); the rain piles at mu_r = 0.3 keep ~1440 grains and are
+# flat-topped (2200 released do not fill the base up to their steeper angle).
 #
 # The mu_r = 0 variants share their names and settings with config/config.yaml (mono_h27,
 # multi_h29, multi_h29_rain), so the run directories are the same piles.
