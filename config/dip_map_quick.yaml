@@ -1,5 +1,5 @@
 # The part of the dip map that ran on the 2 cores (README, "The stress dip"): seeds 1-10 of the
-# mu_r = 0 points, seeds 1-6 of the mu_r = 0.3 multi points, laid over the map's config
+# mu_r = 0 points, seeds 1-6 of the mu_r = 0.1 and 0.3 multi points, laid over the map's config
 # (Snakemake merges config files key by key):
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/dip_map.yaml config/dip_map_quick.yaml \
@@ -9,3 +9,5 @@ seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 variants:
   multi_h29_mur0p3: {seeds: [1, 2, 3, 4, 5, 6]}
   multi_h29_rain_mur0p3: {seeds: [1, 2, 3, 4, 5, 6]}
+  multi_h29_mur0p1: {seeds: [1, 2, 3, 4, 5, 6]}
+  multi_h29_rain_mur0p1: {seeds: [1, 2, 3, 4, 5, 6]}
