@@ -48,7 +48,8 @@ def advance_now(s, n):
               s.pair_i, s.pair_j, s.pair_h, s.n_pairs, s.touch_k, s.touch_inv, s.wall_mask,
               s.cand, s.n_cand, s.wall_touch, s.wall_geom, s.wall_h, s.wall_f, s.walls0,
               s.wall_moves, s.wall_off, s.schedule.gate_open_s, s.schedule.rise_m_s,
-              s.walls_now, s.law_pp, s.law_pw, s.max_overlap_fraction, s.fail, s.stats)
+              s.walls_now, s.law_pp, s.law_pw, s.max_overlap_fraction, s.dashpot_sweeps, s.fail,
+              s.stats)
 
 
 def advance_before(KB, s, n):

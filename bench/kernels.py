@@ -77,7 +77,7 @@ def loop_pair_forces(reps, n_pairs, pair_i, pair_j, h0, P, F, law, dt, overlap_l
     for _ in range(reps):
         h = h0.copy()
         acc += K.pair_forces(n_pairs, pair_i, pair_j, h, P, F, law, dt, True, overlap_limit,
-                             fail, touch_k, touch_inv)
+                             fail, touch_k, touch_inv)[0]
     return acc
 
 

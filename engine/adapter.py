@@ -32,7 +32,8 @@ from engine import kernels as K
 from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
 from rundir.contract import EngineFailure, write_run
-from scene.derived import INERTIA_FACTOR, diameter_range_m, neighbor_skin_m, sphere_mass_kg
+from scene.derived import (INERTIA_FACTOR, dashpot_scheme, diameter_range_m, neighbor_skin_m,
+                           sphere_mass_kg)
 from scene.load import SceneError, validate
 from scene.schema import setting
 from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
@@ -93,7 +94,9 @@ def build_system(scene):
         ContactLaw.from_scene(scene["contact"]["particle_wall"]),
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
         skin_m=neighbor_skin_m(scene),
-        max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"))
+        max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"),
+        dashpot=dashpot_scheme(scene),
+        dashpot_sweeps=setting(scene, "numerics.dashpot_sweeps"))
 
 
 # -- tables of the contract -----------------------------------------------------------------------

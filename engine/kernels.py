@@ -48,6 +48,9 @@ FAIL_OVERLAP = 1
 
 # columns of a packed contact law (one float64 array per contact kind: pair, wall)
 LAW_KN, LAW_KT, LAW_CN, LAW_CT, LAW_MU, LAW_MU_R, LAW_CLIP = 0, 1, 2, 3, 4, 5, 6
+# 1: the normal dashpot is implicit (numerics.dashpot): the step then calls the force passes
+# *_implicit_dashpot and implicit_damping_sweeps applies the dashpot; 0: explicit
+LAW_IMPLICIT = 7
 LAW_SIZE = 8                 # engine.kernels.law_values unpacks exactly this many
 # columns of a contact's history (pairs: pair_h[k]; walls: wall_h[i, k]): tangential
 # displacement vector (x, z) and the rolling spring's torque (y)
@@ -141,6 +144,116 @@ def rolling_on(law):
     return law[LAW_MU_R] > 0.0
 
 
+# -- the normal dashpot, implicit (numerics.dashpot: implicit; engine/README.md derives it) -----
+# The force pass then applies the spring alone in the normal force (pair_forces_implicit_dashpot,
+# wall_forces_implicit_dashpot: the caps still see the law's kn delta - cn vn); after each kick the step
+# damps the touching contacts of the last force evaluation (positions unchanged since) by
+# pairwise impulses along their normals: contact by contact, with the velocities as the sweep
+# left them, the backward-Euler (Gauss-Seidel) update of that contact, removing the fraction
+# a / (1 + a) of its relative normal velocity on the first visit (a = cn dt / m_eff,
+# 1/m_eff = 1/m_i + 1/m_j, wall 1/m_i).  Momentum conserved to round-off, no torque, a
+# touching pair in free fall untouched, kinetic energy never raised, stable for any cn.
+# Clipped law: the step's total normal impulse may not pull (lam >= -kn delta dt).
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, law, dt_s, lam,
+                           first, backward):
+    """One sweep of the wall contacts listed by touching_walls (rows
+    wall_touch[:n_touch], (dx, dz, 1/distance) in wall_geom).  lam[q]: impulse of contact q so
+    far (reset when first); backward: the contacts in reverse order.  Returns the work of the
+    moving walls' damping impulses [J]."""
+    work = 0.0
+    cdt = law[LAW_CN] * dt_s
+    kn_N_m = law[LAW_KN]
+    clip_attractive = law[LAW_CLIP] != 0.0
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
+        c = wall_touch[q]
+        i = cand[c, 0]
+        k = cand[c, 1]
+        inv = wall_geom[q, 2]
+        ex = wall_geom[q, 0] * inv
+        ez = wall_geom[q, 1] * inv
+        vw = walls_now[k, VZ_WALL]
+        vn = P[i, VX] * ex + (P[i, VZ] - vw) * ez
+        w = P[i, INV_M]
+        inv_a1 = 1.0 / (1.0 + cdt * w)          # off the sweep's dependency chain
+        old = 0.0 if first else lam[q]
+        new = old - (cdt * vn + old) * inv_a1
+        if clip_attractive:
+            delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
+                               wall_geom[q, 1] * wall_geom[q, 1]) * inv
+            new = max(new, -kn_N_m * delta * dt_s)
+        dp = new - old
+        lam[q] = new
+        P[i, VX] += dp * w * ex
+        P[i, VZ] += dp * w * ez
+        work += dp * ez * vw
+    return work
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, dt_s, lam, first,
+                           backward):
+    """One sweep of the pair contacts listed by touching_pairs (list indices
+    touch_k[:n_touch], 1/distance in touch_inv).  lam, first, backward as
+    implicit_damping_walls."""
+    cdt = law[LAW_CN] * dt_s
+    kn_N_m = law[LAW_KN]
+    clip_attractive = law[LAW_CLIP] != 0.0
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        inv = touch_inv[q]
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        ex = dx * inv
+        ez = dz * inv
+        vn = (P[i, VX] - P[j, VX]) * ex + (P[i, VZ] - P[j, VZ]) * ez
+        wi = P[i, INV_M]
+        wj = P[j, INV_M]
+        inv_a1 = 1.0 / (1.0 + cdt * (wi + wj))  # off the sweep's dependency chain
+        old = 0.0 if first else lam[q]
+        new = old - (cdt * vn + old) * inv_a1
+        if clip_attractive:
+            delta = P[i, R] + P[j, R] - (dx * dx + dz * dz) * inv
+            new = max(new, -kn_N_m * delta * dt_s)
+        dp = new - old
+        lam[q] = new
+        P[i, VX] += dp * wi * ex
+        P[i, VZ] += dp * wi * ez
+        P[j, VX] -= dp * wj * ex
+        P[j, VZ] -= dp * wj * ez
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_sweeps(n_sweeps, n_wtouch, wall_touch, wall_geom, cand, walls_now,
+                            n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, law_pw,
+                            dt_s, lam_w, lam_p):
+    """The implicit normal dashpot over dt_s: n_sweeps symmetric Gauss-Seidel sweeps of the
+    backward-Euler damping of the touching contacts of the last force evaluation (walls then
+    pairs, then the same contacts back in reverse order).  Returns the moving walls' work [J].
+
+    Symmetric, because the update a symmetric sweep makes, v = (I - M^-1 B' P^-1 B) v*, is
+    M-self-adjoint with eigenvalues in (0, 1]: backward Euler with some symmetric damping
+    matrix below C, which keeps the springs' stability limit.  A forward sweep alone is not
+    self-adjoint and blew up a jammed cluster at 0.8 of its springs' limit (2e-5 s, paper law).
+    """
+    work = 0.0
+    for s in range(n_sweeps):
+        work += implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now,
+                                       law_pw, dt_s, lam_w, s == 0, False)
+        implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, dt_s,
+                               lam_p, s == 0, False)
+        implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, dt_s,
+                               lam_p, False, True)
+        work += implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now,
+                                       law_pw, dt_s, lam_w, False, True)
+    return work
+
+
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll):
     """Compact the pairs of the Verlet list that overlap now into touch_k (their list index)
@@ -212,8 +325,9 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
     columns): the tangential displacement vector (x, z), kept in the tangent plane (LIGGGHTS
     projects it on the current tangent every step), and the rolling torque (written by
     pair_rolling_torques); all reset here when the pair is apart.  update_history False evaluates without changing it (LIGGGHTS' setup pass).
-    touch_k, touch_inv: scratch arrays of at least n_pairs entries.  Returns the largest
-    overlap; a contact deeper than overlap_limit_fraction of the smaller radius sets
+    touch_k, touch_inv: scratch arrays of at least n_pairs entries; afterwards they list the
+    touching pairs (implicit_damping_sweeps reads them).  Returns (largest overlap, touching
+    pairs); a contact deeper than overlap_limit_fraction of the smaller radius sets
     fail = (FAIL_OVERLAP, i, j).
     """
     roll = rolling_on(law)
@@ -258,7 +372,62 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
         fail[0] = FAIL_OVERLAP
         fail[1] = pair_i[worst_k]
         fail[2] = pair_j[worst_k]
-    return overlap_max
+    return overlap_max, n_touch
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
+                overlap_limit_fraction, fail, touch_k, touch_inv):
+    """pair_forces for the implicit dashpot: the normal force applied is the spring alone
+    (implicit_damping_sweeps applies the dashpot), while the Coulomb cap sees the law's
+    normal force kn delta - cn vn with the (already damped) velocity the forces see, i.e. the
+    dashpot force the contact just had, as in the explicit scheme.  A copy of pair_forces'
+    loop, not a branch in it: any change inside that loop changed the compiler's FMA
+    contraction and the explicit scheme's bits (measured); the sub-models are shared."""
+    roll = rolling_on(law)
+    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
+    dt_history = dt_s if update_history else 0.0
+    overlap_max = 0.0
+    worst = 0.0
+    worst_k = -1
+    for q in range(n_touch):
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        ri = P[i, R]
+        rj = P[j, R]
+        ex, ez, delta, ci, cj = contact_geometry(P[i, X] - P[j, X], P[i, Z] - P[j, Z],
+                                                 touch_inv[q], ri, rj)
+        overlap_max = max(overlap_max, delta)
+        # too deep: beyond the limit fraction of the smaller radius (no division needed)
+        excess = delta - overlap_limit_fraction * min(ri, rj)
+        if not excess <= worst:             # deeper, or NaN (coincident centres)
+            worst = excess if excess > worst else math.inf
+            worst_k = k
+        vrx = P[i, VX] - P[j, VX]
+        vrz = P[i, VZ] - P[j, VZ]
+        vn = vrx * ex + vrz * ez
+        # tangent t = (-ez, ex)
+        u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
+        shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        pair_h[k, H_SX] = -s * ez
+        pair_h[k, H_SZ] = s * ex
+        fn = law[LAW_KN] * delta               # the spring alone is applied
+        fxi = fn * ex - ft * ez
+        fzi = fn * ez + ft * ex
+        F[i, FX] += fxi
+        F[i, FZ] += fzi
+        F[i, TY] += ci * ft
+        F[j, FX] -= fxi
+        F[j, FZ] -= fzi
+        F[j, TY] += cj * ft
+    if worst_k >= 0:
+        fail[0] = FAIL_OVERLAP
+        fail[1] = pair_i[worst_k]
+        fail[2] = pair_j[worst_k]
+    return overlap_max, n_touch
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -315,8 +484,8 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update
     wall_h[i, k] is the history of particle i on wall k (H_* columns, as pair_h), wall_f[i, k]
     the (Fn, Fx, Fz) of that contact at this evaluation (0 when apart).  An inactive wall (the
     gate after it opens) exerts nothing and holds no history.  wall_touch, wall_geom: scratch of
-    at least n_cand rows.  Returns (largest overlap, power of the moving walls on the particles
-    [W]).
+    at least n_cand rows (afterwards they list the touching contacts).  Returns (largest
+    overlap, power of the moving walls on the particles [W], touching contacts).
     """
     n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
     dt_history = dt_s if update_history else 0.0
@@ -361,7 +530,60 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update
         wall_f[i, k, 1] = fxi
         wall_f[i, k, 2] = fzi
         power += fzi * vw
-    return overlap_max, power
+    return overlap_max, power, n_touch
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
+                overlap_limit_fraction, fail, wall_touch, wall_geom):
+    """wall_forces for the implicit dashpot: the spring alone applied, the Coulomb and
+    rolling caps on the law's normal force (as pair_forces_implicit_dashpot); wall_f holds the
+    applied (spring) normal force."""
+    n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
+    dt_history = dt_s if update_history else 0.0
+    law = law_values(law)
+    roll = rolling_on(law)
+    overlap_max = 0.0
+    power = 0.0
+    for q in range(n_touch):
+        c = wall_touch[q]
+        i = cand[c, 0]
+        k = cand[c, 1]
+        inv = wall_geom[q, 2]
+        ri = P[i, R]
+        ex, ez, delta, ci, _ = contact_geometry(wall_geom[q, 0], wall_geom[q, 1], inv, ri, 0.0)
+        overlap_max = max(overlap_max, delta)
+        if not delta <= overlap_limit_fraction * ri:        # deeper, or NaN
+            fail[0] = FAIL_OVERLAP
+            fail[1] = i
+            fail[2] = -1 - k
+        vw = walls_now[k, VZ_WALL]
+        vrx = P[i, VX]
+        vrz = P[i, VZ] - vw
+        vn = vrx * ex + vrz * ez
+        u = ex * vrz - ez * vrx + ci * P[i, W]
+        shear = ex * wall_h[i, k, H_SZ] - ez * wall_h[i, k, H_SX]
+        fn = normal_hooke_N(delta, vn, law)
+        ft, s = tangential_history_N(shear, u, fn, law, dt_history)
+        wall_h[i, k, H_SX] = -s * ez
+        wall_h[i, k, H_SZ] = s * ex
+        fs = law[LAW_KN] * delta                # the spring alone is applied
+        fxi = fs * ex - ft * ez
+        fzi = fs * ez + ft * ex
+        F[i, FX] += fxi
+        F[i, FZ] += fzi
+        F[i, TY] += ci * ft
+        if roll:
+            # LIGGGHTS' wall rotation rate: c w / distance (surface_model_default); r_eff = r
+            m = rolling_epsd2_Nm(wall_h[i, k, H_ROLL], ci * P[i, W] * inv, fn, ri, law, dt_s)
+            if update_history:
+                wall_h[i, k, H_ROLL] = m
+            F[i, TY] -= m
+        wall_f[i, k, 0] = fs
+        wall_f[i, k, 1] = fxi
+        wall_f[i, k, 2] = fzi
+        power += fzi * vw
+    return overlap_max, power, n_touch
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -553,10 +775,29 @@ def wall_candidate_list(n, wall_mask, n_walls):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def drift(n, dt_s, P, F, REF):
+    """x += dt v, clear the forces; returns the largest squared displacement since the last
+    list build (the implicit-dashpot step's drift, after its damping sweep)."""
+    d2max = 0.0
+    for i in range(n):
+        x = P[i, X] + dt_s * P[i, VX]
+        z = P[i, Z] + dt_s * P[i, VZ]
+        P[i, X] = x
+        P[i, Z] = z
+        F[i, FX] = 0.0
+        F[i, FZ] = 0.0
+        F[i, TY] = 0.0
+        ddx = x - REF[i, 0]
+        ddz = z - REF[i, 1]
+        d2max = max(d2max, ddx * ddx + ddz * ddz)
+    return d2max
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m, r_max_m,
             pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
             wall_mask, cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now,
-            law_pp, law_pw, overlap_limit_fraction, fail, stats):
+            law_pp, law_pw, overlap_limit_fraction, dashpot_sweeps, fail, stats):
     """n_steps of velocity Verlet as LIGGGHTS' fix nve/sphere does it, from step step0:
 
         v += dt/2 a;  w += dt/2 tau/I;  x += dt v          (a = F/m + g, forces of the last step)
@@ -567,7 +808,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     Between two steps of one call the closing half kick and the next opening half kick are
     done as one kick of dt (the same scheme; one pass over the particles per step instead of
     three); the call ends with the closing half kick, so P holds full-step velocities.
-    law_pp, law_pw: the packed pair and wall laws (LAW_* columns).
+    law_pp, law_pw: the packed pair and wall laws (LAW_* columns).  With the implicit dashpot
+    (LAW_IMPLICIT; the pair law's flag decides) the forces hold no normal dashpot: after each
+    kick dashpot_sweeps sweeps of implicit_damping_sweeps damp the touching contacts of the
+    last force evaluation over the kick's interval, then the drift.  The call's opening and
+    closing half kicks are damped over dt/2 each (reported velocities are damped; a step across
+    a call boundary is damped by two half-step solves instead of one whole).
     REF (N, 2): positions at the last list build.  stats (float64): [0] largest overlap seen
     (max-accumulated), [1] work of the moving walls [J] (accumulated), [2] list builds
     (accumulated).  Stops after the step in which a failure is flagged (fail[0] != 0,
@@ -580,27 +826,54 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     half = 0.5 * dt_s
     half_skin = 0.5 * skin_m
     roll_pp = rolling_on(law_pp)
+    implicit = law_pp[LAW_IMPLICIT] != 0.0
     done = 0
     kick = half
+    n_touch = 0
+    n_wtouch = 0
+    lam_p = np.empty(touch_k.shape[0] if implicit else 0, np.float64)
+    lam_w = np.empty(wall_touch.shape[0] if implicit else 0, np.float64)
+    if implicit:
+        # the touching contacts of the state the call starts from (the last force evaluation)
+        n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
+                                 roll_pp)
+        n_wtouch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
+                                  wall_geom)
     for s in range(n_steps):
         # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0
-        for i in range(n):
-            vx = P[i, VX] + kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
-            vz = P[i, VZ] + kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
-            P[i, W] += kick * F[i, TY] * P[i, INV_I]
-            P[i, VX] = vx
-            P[i, VZ] = vz
-            x = P[i, X] + dt_s * vx
-            z = P[i, Z] + dt_s * vz
-            P[i, X] = x
-            P[i, Z] = z
-            F[i, FX] = 0.0
-            F[i, FZ] = 0.0
-            F[i, TY] = 0.0
-            ddx = x - REF[i, 0]
-            ddz = z - REF[i, 1]
-            d2max = max(d2max, ddx * ddx + ddz * ddz)
+        if implicit:
+            for i in range(n):
+                P[i, VX] += kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+                P[i, VZ] += kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+                P[i, W] += kick * F[i, TY] * P[i, INV_I]
+            if lam_p.shape[0] < touch_k.shape[0]:
+                lam_p = np.empty(touch_k.shape[0], np.float64)
+            if lam_w.shape[0] < wall_touch.shape[0]:
+                lam_w = np.empty(wall_touch.shape[0], np.float64)
+            # the damping of the velocity's own (half or whole) kick interval
+            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wtouch, wall_touch, wall_geom,
+                                                cand, walls_now, n_touch, touch_k, touch_inv,
+                                                pair_i, pair_j, P, law_pp, law_pw, kick,
+                                                lam_w, lam_p)
+            d2max = drift(n, dt_s, P, F, REF)
+        else:
+            for i in range(n):
+                vx = P[i, VX] + kick * (F[i, FX] * P[i, INV_M] + gx_m_s2)
+                vz = P[i, VZ] + kick * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
+                P[i, W] += kick * F[i, TY] * P[i, INV_I]
+                P[i, VX] = vx
+                P[i, VZ] = vz
+                x = P[i, X] + dt_s * vx
+                z = P[i, Z] + dt_s * vz
+                P[i, X] = x
+                P[i, Z] = z
+                F[i, FX] = 0.0
+                F[i, FZ] = 0.0
+                F[i, TY] = 0.0
+                ddx = x - REF[i, 0]
+                ddz = z - REF[i, 1]
+                d2max = max(d2max, ddx * ddx + ddz * ddz)
         kick = dt_s
         step = step0 + s + 1
         t = step * dt_s
@@ -618,10 +891,19 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
             stats[2] += 1.0
-        ov_w, power = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s,
-                                  True, overlap_limit_fraction, fail, wall_touch, wall_geom)
-        ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
-                           overlap_limit_fraction, fail, touch_k, touch_inv)
+        if implicit:
+            ov_w, power, n_wtouch = wall_forces_implicit_dashpot(
+                n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, True,
+                overlap_limit_fraction, fail, wall_touch, wall_geom)
+            ov_p, n_touch = pair_forces_implicit_dashpot(
+                n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
+                overlap_limit_fraction, fail, touch_k, touch_inv)
+        else:
+            ov_w, power, n_wtouch = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                                law_pw, dt_s, True, overlap_limit_fraction, fail,
+                                                wall_touch, wall_geom)
+            ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s,
+                                        True, overlap_limit_fraction, fail, touch_k, touch_inv)
         if roll_pp:
             pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True)
         stats[0] = max(stats[0], ov_w, ov_p)
@@ -636,6 +918,16 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             P[i, VX] += half * (F[i, FX] * P[i, INV_M] + gx_m_s2)
             P[i, VZ] += half * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
             P[i, W] += half * F[i, TY] * P[i, INV_I]
+        if implicit:
+            # and the damping of that half step: the reported velocities are damped ones
+            if lam_p.shape[0] < touch_k.shape[0]:
+                lam_p = np.empty(touch_k.shape[0], np.float64)
+            if lam_w.shape[0] < wall_touch.shape[0]:
+                lam_w = np.empty(wall_touch.shape[0], np.float64)
+            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wtouch, wall_touch, wall_geom,
+                                                cand, walls_now, n_touch, touch_k, touch_inv,
+                                                pair_i, pair_j, P, law_pp, law_pw, half,
+                                                lam_w, lam_p)
     return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
             wall_geom,
             lift_ref)
@@ -650,10 +942,18 @@ def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand
         F[i, FX] = 0.0
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
-    ov_w, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, False,
-                          overlap_limit_fraction, fail, wall_touch, wall_geom)
-    ov_p = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False,
-                       overlap_limit_fraction, fail, touch_k, touch_inv)
+    if law_pp[LAW_IMPLICIT] != 0.0:
+        ov_w, _, _ = wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                                  law_pw, dt_s, False, overlap_limit_fraction,
+                                                  fail, wall_touch, wall_geom)
+        ov_p, _ = pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp,
+                                               dt_s, False, overlap_limit_fraction, fail,
+                                               touch_k, touch_inv)
+    else:
+        ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s,
+                                 False, overlap_limit_fraction, fail, wall_touch, wall_geom)
+        ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False,
+                              overlap_limit_fraction, fail, touch_k, touch_inv)
     if rolling_on(law_pp):
         pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, False)
     return max(ov_w, ov_p)

@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine import kernels as K
-from scene.derived import DEFAULT_SKIN_DIAMETERS, rolling_friction
+# normal dashpot schemes: explicit (LIGGGHTS', force with the half-step velocity) or implicit
+# (the kernels' implicit damping sub-model: backward-Euler impulses)
+from scene.derived import DASHPOTS, DEFAULT_SKIN_DIAMETERS, rolling_friction
 from scene.schema import field_schema
 
 
@@ -35,6 +37,8 @@ DEFAULT_MAX_OVERLAP_FRACTION = field_schema("numerics.max_overlap_fraction")["de
 # Kinetic energy may not exceed this factor times the energy put in (initial kinetic and spring
 # energy, work of gravity and of moving walls); the leapfrog's own energy wobble is far smaller.
 ENERGY_GROWTH_FACTOR = 2.0
+# symmetric Gauss-Seidel sweeps of the implicit dashpot per step (engine/README.md)
+DEFAULT_DASHPOT_SWEEPS = field_schema("numerics.dashpot_sweeps")["default"]
 
 
 @dataclass(frozen=True)
@@ -54,7 +58,7 @@ class ContactLaw:
         return cls(float(d["kn_N_m"]), float(d["kt_N_m"]), float(d["cn_kg_s"]),
                    float(d["ct_kg_s"]), float(d["friction"]), rolling_friction(d))
 
-    def packed(self, clip_attractive_normal):
+    def packed(self, clip_attractive_normal, implicit_dashpot=False):
         """The law as the kernels take it: one float64 array, columns K.LAW_*."""
         law = np.zeros(K.LAW_SIZE)
         law[K.LAW_KN] = self.kn_N_m
@@ -64,6 +68,7 @@ class ContactLaw:
         law[K.LAW_MU] = self.friction
         law[K.LAW_MU_R] = self.rolling_friction
         law[K.LAW_CLIP] = 1.0 if clip_attractive_normal else 0.0
+        law[K.LAW_IMPLICIT] = 1.0 if implicit_dashpot else 0.0
         return law
 
 
@@ -95,7 +100,8 @@ class System:
 
     def __init__(self, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg, ids,
                  inertia_factor, walls, schedule, pp, pw, clip_attractive_normal, gravity_m_s2,
-                 dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION):
+                 dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION,
+                 dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS):
         cols = [np.asarray(a, dtype=np.float64).ravel() for a in
                 (x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg)]
         n = len(cols[0])
@@ -122,7 +128,15 @@ class System:
         self.gx, self.gz = (float(g) for g in gravity_m_s2)
         self.pp, self.pw = pp, pw
         self.clip = bool(clip_attractive_normal)
-        self.law_pp, self.law_pw = pp.packed(self.clip), pw.packed(self.clip)
+        if dashpot not in DASHPOTS:
+            raise ValueError(f"dashpot must be one of {DASHPOTS}, got {dashpot!r}")
+        if int(dashpot_sweeps) < 1:
+            raise ValueError(f"dashpot_sweeps must be >= 1, got {dashpot_sweeps!r}")
+        self.dashpot = dashpot
+        self.dashpot_sweeps = int(dashpot_sweeps)
+        implicit = dashpot == "implicit"
+        self.law_pp = pp.packed(self.clip, implicit)
+        self.law_pw = pw.packed(self.clip, implicit)
         self.max_overlap_fraction = float(max_overlap_fraction)
 
         nw = len(walls)
@@ -240,7 +254,8 @@ class System:
             self.wall_touch, self.wall_geom, self.wall_h,
             self.wall_f, self.walls0, self.wall_moves, self.wall_off,
             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
-            self.law_pp, self.law_pw, self.max_overlap_fraction, self.fail, self.stats)
+            self.law_pp, self.law_pw, self.max_overlap_fraction, self.dashpot_sweeps,
+            self.fail, self.stats)
         self.step += done
         self._check_fail()
         self._check_energy()

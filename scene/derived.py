@@ -11,6 +11,15 @@ stable when  w^2 dt^2 + 4 zeta w dt < 4,  i.e.
     dt < (2 / w) (sqrt(1 + zeta^2) - zeta),
 
 which is 2/w for an undamped spring and tends to 2 m_eff / c for a strong dashpot.
+
+With the normal dashpot implicit (numerics.dashpot: implicit, engine.kernels' implicit
+damping sub-model: backward Euler on the kicked velocity, v' = (v - dt w^2 x) / (1 + 2 zeta w
+dt)) the same analysis gives  w^2 dt^2 - 4 zeta w dt < 4,  i.e.
+
+    dt < (2 / w) (sqrt(1 + zeta^2) + zeta),
+
+2/w undamped and growing with the damping (the two bounds multiply to (2/w)^2).  The
+tangential dashpot stays explicit.
 """
 import math
 
@@ -85,6 +94,32 @@ def leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
     return 2.0 / w * (math.sqrt(1.0 + zeta ** 2) - zeta)
 
 
+def implicit_dashpot_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
+    """Largest stable dt of a spring (explicit) with a backward-Euler dashpot (module
+    docstring)."""
+    w = math.sqrt(k_N_m / m_eff_kg)
+    zeta = damping_ratio(c_kg_s, k_N_m, m_eff_kg)
+    return 2.0 / w * (math.sqrt(1.0 + zeta ** 2) + zeta)
+
+
+# normal dashpot schemes (scene numerics.dashpot): explicit (LIGGGHTS', force with the
+# half-step velocity) or implicit (ours only: backward-Euler damping impulses)
+DASHPOTS = ("explicit", "implicit")
+
+
+def normal_dt_bound_s(k_N_m, c_kg_s, m_eff_kg, dashpot="explicit"):
+    """dt bound of a normal spring-dashpot under the given dashpot scheme."""
+    if dashpot == "implicit":
+        return implicit_dashpot_dt_bound_s(k_N_m, c_kg_s, m_eff_kg)
+    return leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg)
+
+
+def dashpot_scheme(scene):
+    """numerics.dashpot of a scene (its default: scene.schema)."""
+    from scene.schema import setting
+    return setting(scene, "numerics.dashpot")
+
+
 def rolling_friction(law):
     """mu_r of a contact law dict (scene contact.particle_particle or .particle_wall): the
     field, or the schema's default (0, no rolling resistance)."""
@@ -108,12 +143,13 @@ def wall_tangential_rolling_mode(kt_N_m, ct_kg_s, m_kg, kappa):
     return lam * m_mode, ct_kg_s * (p1 + p2) ** 2, m_mode
 
 
-def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None):
+def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None, dashpot="explicit"):
     """Timestep bound of every contact mode of a particle of mass m (I = kappa m r^2), for the
     laws present: pp (particle-particle) and pw (particle-wall) law dicts, None when absent.
 
     The one place where bounds are computed (scenes, engine.api, the verification suite).
-    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair of such particles) and m (wall).
+    Returns {mode: bound_s}.  Normal modes use m_eff = m/2 (pair of such particles) and m (wall),
+    under the normal dashpot scheme (normal_dt_bound_s).
     Tangential modes include the rotational compliance: a contact point of a particle moves as
     a mass m kappa / (1 + kappa) (halved for a pair).  With rolling friction (mu_r > 0) the
     rolling spring kt r_eff^2 adds: for a pair of equal particles, the relative rotation
@@ -124,8 +160,8 @@ def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None):
     m_t = m_kg * kappa / (1.0 + kappa)
     bounds = {}
     if pp is not None:
-        bounds["particle-particle normal"] = leapfrog_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
-                                                                 m_kg / 2.0)
+        bounds["particle-particle normal"] = normal_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
+                                                               m_kg / 2.0, dashpot)
         if pp["kt_N_m"] > 0:
             bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
                 pp["kt_N_m"], pp["ct_kg_s"], m_t / 2.0)
@@ -133,7 +169,8 @@ def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None):
                 bounds["particle-particle rolling"] = leapfrog_dt_bound_s(
                     pp["kt_N_m"], 0.0, 2.0 * kappa * m_kg)
     if pw is not None:
-        bounds["particle-wall normal"] = leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m_kg)
+        bounds["particle-wall normal"] = normal_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m_kg,
+                                                           dashpot)
         if pw["kt_N_m"] > 0 and rolling_friction(pw) > 0:
             bounds["particle-wall tangential and rolling"] = leapfrog_dt_bound_s(
                 *wall_tangential_rolling_mode(pw["kt_N_m"], pw["ct_kg_s"], m_kg, kappa))
@@ -152,7 +189,7 @@ def stability_bounds_s(scene):
     m = sphere_mass_kg(d_min, p["density_kg_m3"])
     return contact_mode_bounds_s(m, INERTIA_FACTOR[p["inertia"]],
                                  scene["contact"]["particle_particle"],
-                                 scene["contact"]["particle_wall"])
+                                 scene["contact"]["particle_wall"], dashpot_scheme(scene))
 
 
 def summary(scene):

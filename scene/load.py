@@ -14,7 +14,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from scene.derived import diameter_range_m, stability_bounds_s, summary
+from scene.derived import dashpot_scheme, diameter_range_m, stability_bounds_s, summary
 from scene.schema import SCENE_SCHEMA, unit_of
 
 # A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
@@ -22,6 +22,13 @@ from scene.schema import SCENE_SCHEMA, unit_of
 # validation/hard_cases, tests/test_hard_cases.py); both engines rattle silently above it and
 # the speed-error study's dt 0.9 destroyed its piles without a message, so scene.load refuses it.
 DENSE_PACKING_DT_FRACTION = 0.70
+# The same with the implicit normal dashpot (numerics.dashpot: implicit), of its own bound: a
+# dense block, a 3000-particle heap and the smoke and paper funnels full of particles ran at
+# 0.55 and blew up at 0.65 (validation/hard_cases, case implicit_dashpot).
+IMPLICIT_DENSE_PACKING_DT_FRACTION = 0.55
+# dt is printed with 6 significant digits (validation/speed_error): a dt at the limit may exceed
+# it by that rounding
+DT_ROUNDING = 1e-6
 
 
 class SceneError(ValueError):
@@ -115,13 +122,16 @@ def check_physics(scene):
             f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
             f"{bounds[mode]:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
             f"use dt below it")
-    limit = DENSE_PACKING_DT_FRACTION * bounds[mode]
-    if dt > limit:
+    fraction = (IMPLICIT_DENSE_PACKING_DT_FRACTION if dashpot_scheme(scene) == "implicit"
+                else DENSE_PACKING_DT_FRACTION)
+    limit = fraction * bounds[mode]
+    if dt > limit * (1.0 + DT_ROUNDING):
         raise SceneError(
             f"scene field numerics.dt_s = {dt:.4g} s is above the dense-packing limit "
-            f"{limit:.4g} s ({DENSE_PACKING_DT_FRACTION} of the per-contact stability bound "
-            f"{bounds[mode]:.4g} s of the {mode} contact): a packed heap's collective modes "
-            f"rattle silently above it (validation/hard_cases); use dt below it")
+            f"{limit:.4g} s ({fraction} of the per-contact stability bound "
+            f"{bounds[mode]:.4g} s of the {mode} contact, {dashpot_scheme(scene)} dashpot): a "
+            f"packed heap's collective modes rattle or blow up above it (validation/hard_cases);"
+            f" use dt below it")
     if scene["numerics"]["output_interval_s"] < dt:
         raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
 

@@ -178,6 +178,15 @@ SCENE_SCHEMA = {
                     {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
                     "a contact deeper than this fraction of the smaller radius is a blow-up "
                     "(ours stops the run)", default=0.3),
+                "dashpot": described(
+                    {"enum": ["explicit", "implicit"]},
+                    "normal dashpot scheme: explicit (the force with the half-step velocity, "
+                    "LIGGGHTS' and YADE's; bound ~2 m_eff / cn for strong dashpots) or implicit "
+                    "(our engine only: backward-Euler damping impulses, engine/README.md; bound "
+                    "set by the springs)", default="explicit"),
+                "dashpot_sweeps": described(
+                    {"type": "integer", "minimum": 1},
+                    "symmetric Gauss-Seidel sweeps of the implicit dashpot per step", default=1),
             },
         },
         "seed": described({"type": "integer", "minimum": 0},

@@ -43,7 +43,7 @@ def stability_refusal(s):
     bounds = contact_mode_bounds_s(min(s.particles["mass_kg"]), INERTIA_FACTOR[s.inertia],
                                    s.contact["particle_particle"]
                                    if len(s.particles["mass_kg"]) > 1 else None,
-                                   s.contact["particle_wall"] if s.walls else None)
+                                   s.contact["particle_wall"] if s.walls else None, s.dashpot)
     mode = min(bounds, key=bounds.get)
     if s.dt_s >= bounds[mode]:
         return (f"not run: dt = {s.dt_s:.3g} s is above the leapfrog stability bound "
@@ -307,6 +307,11 @@ def main(argv=None):
                     help=f"comma-separated subset of {','.join(ENGINES)}")
     ap.add_argument("--cases", default="", help="comma-separated case numbers (default all)")
     ap.add_argument("--no-figure", action="store_true")
+    ap.add_argument("--dashpot", default="explicit", choices=("explicit", "implicit"),
+                    help="ours' normal dashpot scheme (the other engines refuse implicit)")
+    ap.add_argument("--dt-s", type=float, default=None,
+                    help="run every scenario at this dt instead of its own (e.g. the largest "
+                         "dt proposed for the implicit dashpot)")
     args = ap.parse_args(argv)
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
     for e in engines:
@@ -318,6 +323,8 @@ def main(argv=None):
 
     t_start = time.perf_counter()
     scenarios = select(C.suite(quick=args.quick), cases)
+    if args.dashpot != "explicit" or args.dt_s is not None:
+        scenarios = [s.with_dashpot(args.dashpot, args.dt_s) for s in scenarios]
     t0 = time.perf_counter()
     refs = {s.name: O.reference(s) for s in scenarios}
     info = {"command": ["python", "-m", "validation.run_suite"] + argv,

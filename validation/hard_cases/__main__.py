@@ -22,7 +22,8 @@ from validation.hard_cases import cases as C
 from validation.hard_cases.figures import overdamped_figure, quiescent_figure
 
 CASES = ("dt_bounds", "liggghts_pile", "dense_packing", "overdamped_wall", "fast_particle",
-         "size_ratio", "stiff", "quiescent", "tall_pile", "dense_packing_rolling")
+         "size_ratio", "stiff", "quiescent", "tall_pile", "dense_packing_rolling",
+         "implicit_dashpot")
 # the dense-packing stability limit with and without rolling friction, on a finer dt grid
 ROLLING_DENSE_FRACTIONS = (0.6, 0.66, 0.69, 0.7, 0.72, 0.75, 0.8, 0.9)
 
@@ -73,6 +74,8 @@ def run_case(case, engines, piles, out):
         quiescent_figure(series, str(out / "quiescent_energy"))
     elif case == "tall_pile":
         rows += C.case_tall_pile(engines)
+    elif case == "implicit_dashpot" and "ours" in engines:
+        rows += C.case_implicit_dashpot()
     return rows
 
 
