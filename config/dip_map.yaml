@@ -13,8 +13,8 @@
 # contact.particle_wall.rolling_friction (branch rolling).  Where the scene schema lacks them, the
 # workflow leaves those variants out of the map (workflow/rules/dip.smk: the verdict table names
 # every point left out and why) and builds the rest.
-# Measured (README): at mu_r = 0.3 the funnel's 10 mm outlet clogs (seeds 2 and 3 of multi_h29,
-# 676 and 1010 grains left in the funnel); the rain piles at mu_r = 0.3 keep ~1440 grains and are
+# Measured (README): the funnel's 10 mm outlet clogs at mu_r = 0.1 (seeds 2 and 5 of 1-6) and
+# 0.3 (6 of 6, 676-1010 grains left in the funnel); the rain piles at mu_r = 0.3 keep ~1440 grains and are
 # flat-topped (2200 released do not fill the base up to their steeper angle).
 #
 # The mu_r = 0 variants share their names and settings with config/config.yaml (mono_h27,
