@@ -24,6 +24,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/run.smk"
 include: "workflow/rules/postprocess.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/dip.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/speed_error.smk"
 include: "workflow/rules/rolling.smk"
@@ -32,3 +33,4 @@ include: "workflow/rules/rolling.smk"
 rule all:
     input:
         figure_targets(),
+        dip_targets(),
