@@ -11,11 +11,12 @@ from postprocess.dip_figures import main as figures_main
 from test_workflow import snakemake
 
 
-def test_dip_map_runs_every_point_or_names_why_not():
+def test_dip_map_runs_every_point_or_names_why_not(project_copy):
     """Each of the 20 points (4 series x 5 mu_r) is either a pile job of the dry run or a
     --left-out entry naming the scene field it needs (rolling resistance before its merge)."""
     spec = yaml.safe_load((ROOT / "config/dip_map.yaml").read_text())["dip_map"]
-    r = snakemake("-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
+    # a dry run in a copy of the project (tests write nothing into the user's tree)
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
                   "--", "results/figures/ours/dip_map.png")
     out = r.stdout + r.stderr
     assert r.returncode == 0, out[-3000:]
