@@ -36,12 +36,10 @@ from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
 from engine.vtk_output import snapshot_point_data, write_snapshot_vtu
 from rundir.contract import EngineFailure, write_run
-from scene.derived import (INERTIA_FACTOR, dashpot_scheme, diameter_range_m, neighbor_skin_m,
-                           sphere_mass_kg)
-from scene.load import SceneError, validate
-from scene.schema import setting
-from scene.protocol import (LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster,
-                            in_funnel_mask, step_schedule)
+from scene.derived import sphere_mass_kg
+from scene.protocol import LOST_BELOW_Z_M, funnel_clogged, heap_at_rest, heap_cluster, in_funnel_mask
+from scene.resolved import resolve
+from scene.schema import SceneError
 
 ENGINE_NAME = "ours"
 __version__ = "1.0.0"
@@ -57,10 +55,10 @@ def engine_version():
 
 
 def check(scene):
-    """Raise SceneError for what this engine cannot run (after the scene's own validation)."""
-    validate(scene)
-    _, d_max = diameter_range_m(scene)
-    skin = neighbor_skin_m(scene)
+    """Raise SceneError for what this engine cannot run (after the scene's own validation);
+    returns the resolved scene."""
+    scene = resolve(scene)
+    d_max, skin = scene.diameter_max_m, scene.neighbor_skin_m
     if skin > 2 * d_max:
         raise SceneError(f"scene field numerics.neighbor_skin_m ({skin} m) is above two largest "
                          f"diameters ({2 * d_max} m): the neighbour list would be needlessly long")
@@ -76,15 +74,16 @@ def check(scene):
 
 def build_system(scene):
     """The System of a scene at t = 0 (particles, walls and their schedule, contact laws)."""
+    scene = resolve(scene)
     p, num = scene["particles"], scene["numerics"]
     dt = num["dt_s"]
     init = initial_particles(scene, scene["seed"])
     d = np.asarray(init["diameter_m"], float)
     n = len(d)
     walls = wall_segments(scene)
-    funnel = scene["construction"]["method"] == "funnel"
+    funnel = scene.funnel
     # the gate goes, and the funnel starts rising, at the step that reaches the gate-open time
-    t_open = step_schedule(scene).gate_open_step * dt if funnel else math.inf
+    t_open = scene.schedule.gate_open_step * dt if funnel else math.inf
     # a wall acts while t < off: the gate still acts in the force evaluation at t_open
     off = np.array([t_open + 0.5 * dt if s.name == "gate" else math.inf for s in walls])
     schedule = WallSchedule(
@@ -92,17 +91,16 @@ def build_system(scene):
         gate_open_s=t_open,
         rise_m_s=float(scene["construction"].get("funnel_rise_speed_m_s", 0.0)) if funnel
         else 0.0)
-    _, d_max = diameter_range_m(scene)
     return System(
         init["x_m"], init["z_m"], np.zeros(n), np.zeros(n), np.zeros(n), d / 2,
-        sphere_mass_kg(d, p["density_kg_m3"]), init["id"], INERTIA_FACTOR[p["inertia"]],
+        sphere_mass_kg(d, p["density_kg_m3"]), init["id"], scene.inertia_factor,
         walls, schedule, ContactLaw.from_scene(scene["contact"]["particle_particle"]),
         ContactLaw.from_scene(scene["contact"]["particle_wall"]),
         scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
-        skin_m=neighbor_skin_m(scene),
-        max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"),
-        dashpot=dashpot_scheme(scene),
-        dashpot_sweeps=setting(scene, "numerics.dashpot_sweeps"))
+        skin_m=scene.neighbor_skin_m,
+        max_overlap_fraction=num["max_overlap_fraction"],
+        dashpot=scene.dashpot,
+        dashpot_sweeps=num["dashpot_sweeps"])
 
 
 # -- tables of the contract -----------------------------------------------------------------------
@@ -209,16 +207,17 @@ def warm_up():
 
 
 def run(scene, out_dir, quiet=False):
-    """Run the scene's pile and write the run directory; EngineFailure on a failed run."""
-    check(scene)
+    """Run the scene's pile (a ResolvedScene, or a scene dict resolved here) and write the run
+    directory; EngineFailure on a failed run."""
+    scene = check(scene)
     warm_up()
     num, end = scene["numerics"], scene["end"]
     dt = num["dt_s"]
-    sched = step_schedule(scene)          # every step number of the protocol, as in the decks
+    sched = scene.schedule                # every step number of the protocol, as in the decks
     n_out, n_check = sched.output_every_steps, sched.check_every_steps
     n_min, n_max = sched.first_check_step, sched.max_steps
     ke_limit = end["kinetic_energy_per_particle_J"]
-    snapshots_on = bool(setting(scene, "numerics.snapshots"))
+    snapshots_on = bool(num["snapshots"])
     n_total = scene["particles"]["count"]
 
     s = build_system(scene)
@@ -305,6 +304,6 @@ def run(scene, out_dir, quiet=False):
         for k, points in enumerate(vtk_points):
             path = Path(write_snapshot_vtu(Path(vtk_dir) / f"{k:05d}", points))
             vtk_files[path.name] = path
-        return write_run(out_dir, info, scene, particles_frame(s), base_contacts_frame(s),
+        return write_run(out_dir, info, scene.plain(), particles_frame(s), base_contacts_frame(s),
                          timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
                          pair_contacts=pair_contacts_frame(s), snapshot_files=vtk_files)

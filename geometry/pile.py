@@ -10,14 +10,17 @@ Walls at t = 0:
   funnel_right  mirror image
   gate          z = g, |x| <= w/2, normal +z (closes the outlet until the gate opens)
 The funnel plates and the gate move with the funnel; only the base is fixed.
+
+The scene is a scene.resolved.ResolvedScene (a dict is resolved at the door where a derived
+number is needed): the diameter range and defaults are read from it, not re-derived.
 """
 from dataclasses import dataclass
 import math
 
 import numpy as np
 
-from scene.derived import diameter_range_m
-from scene.schema import setting
+from scene.resolved import resolve
+from scene.schema import SceneError
 
 # Initial lattice spacing, in largest diameters: loose enough that no two particles overlap.
 INITIAL_SPACING_DIAMETERS = 1.05
@@ -45,10 +48,11 @@ def funnel_top_half_width_m(geom):
 
 def wall_segments(scene):
     """All walls of the scene at t = 0 (a rain scene has only the base)."""
-    g = scene["geometry"]
-    half_base = g["base_length_m"] / 2
+    rs = resolve(scene)
+    g = rs["geometry"]
+    half_base = rs.half_base_length_m
     walls = [Segment("base", -half_base, 0.0, half_base, 0.0, (0.0, 1.0), False)]
-    if scene["construction"]["method"] != "funnel":
+    if not rs.funnel:
         return walls
     w2, gap, h = g["funnel_outlet_width_m"] / 2, g["outlet_gap_m"], g["funnel_height_m"]
     top = funnel_top_half_width_m(g)
@@ -63,8 +67,9 @@ def wall_segments(scene):
 
 
 def particle_diameters_m(scene, rng):
-    lo, hi = diameter_range_m(scene)
-    n = scene["particles"]["count"]
+    rs = resolve(scene)
+    lo, hi = rs.diameter_min_m, rs.diameter_max_m
+    n = rs["particles"]["count"]
     if lo == hi:
         return np.full(n, lo)
     return rng.uniform(lo, hi, n)
@@ -73,8 +78,9 @@ def particle_diameters_m(scene, rng):
 def funnel_lattice_sites(scene):
     """Hexagonal lattice sites inside the funnel, lowest rows first, that hold a largest particle
     clear of both plates and the gate."""
-    g = scene["geometry"]
-    _, d_max = diameter_range_m(scene)
+    rs = resolve(scene)
+    g = rs["geometry"]
+    d_max = rs.diameter_max_m
     r = d_max / 2
     s = INITIAL_SPACING_DIAMETERS * d_max
     a = math.radians(g["funnel_wall_angle_deg"])
@@ -98,10 +104,10 @@ def funnel_lattice_sites(scene):
 
 def rain_lattice_sites(scene):
     """Rows of release sites over the rain width, from the rain height upward."""
-    c = scene["construction"]
-    _, d_max = diameter_range_m(scene)
-    s = setting(scene, "construction.rain_spacing_diameters") * d_max
-    n = scene["particles"]["count"]
+    rs = resolve(scene)
+    c = rs["construction"]
+    s = c["rain_spacing_diameters"] * rs.diameter_max_m
+    n = rs["particles"]["count"]
     per_row = max(1, int(c["rain_width_m"] // s))
     xs = (np.arange(per_row) - (per_row - 1) / 2) * s
     rows = -(-n // per_row)
@@ -116,18 +122,17 @@ def funnel_capacity(scene):
 def check_fits(scene):
     """SceneError (one line, the field named) when the scene's particles do not fit the
     geometry it builds: a funnel scene whose count exceeds the funnel's lattice sites.  Called
-    by the launcher before any work (geometry sits above scene/, so scene.load cannot)."""
-    from scene.load import SceneError
-    if scene["construction"]["method"] != "funnel":
+    by the launcher before any work (geometry sits above scene/, so scene.resolved cannot)."""
+    rs = resolve(scene)
+    if not rs.funnel:
         return
-    cap = funnel_capacity(scene)
-    n = scene["particles"]["count"]
+    cap = funnel_capacity(rs)
+    n = rs["particles"]["count"]
     if cap < n:
-        _, d_max = diameter_range_m(scene)
         raise SceneError(
             f"scene field particles.count: the funnel holds at most {cap} particles of "
-            f"diameter {d_max:.3g} m (geometry.funnel_height_m = "
-            f"{scene['geometry']['funnel_height_m']} m), but count is {n}")
+            f"diameter {rs.diameter_max_m:.3g} m (geometry.funnel_height_m = "
+            f"{rs['geometry']['funnel_height_m']} m), but count is {n}")
 
 
 def initial_particles(scene, seed):
@@ -137,16 +142,16 @@ def initial_particles(scene, seed):
     enough to keep every pair apart; diameters drawn from the scene's distribution.  Particles
     start at rest.  The same seed gives the same particles in every engine.
     """
+    rs = resolve(scene)
     rng = np.random.default_rng(seed)
-    n = scene["particles"]["count"]
-    d = particle_diameters_m(scene, rng)
-    _, d_max = diameter_range_m(scene)
-    if scene["construction"]["method"] == "funnel":
-        sites = funnel_lattice_sites(scene)[:n]
+    n = rs["particles"]["count"]
+    d = particle_diameters_m(rs, rng)
+    if rs.funnel:
+        sites = funnel_lattice_sites(rs)[:n]
     else:
-        sites = rain_lattice_sites(scene)
+        sites = rain_lattice_sites(rs)
     # jitter within the lattice's clearance breaks the lattice's symmetry
-    clearance = (INITIAL_SPACING_DIAMETERS - 1.0) * d_max
+    clearance = (INITIAL_SPACING_DIAMETERS - 1.0) * rs.diameter_max_m
     jitter = rng.uniform(-0.1 * clearance, 0.1 * clearance, sites.shape)
     sites = sites + jitter
     order = rng.permutation(n)          # which diameter sits at which site

@@ -29,9 +29,8 @@ from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E4
 from geometry.pile import funnel_top_half_width_m, wall_segments  # noqa: E402
 from postprocess.fits import compare_fits, predict  # noqa: E402
 from rundir.contract import RunDirError, read_run, read_snapshots  # noqa: E402
-from scene.derived import mean_diameter_m  # noqa: E402
-from scene.protocol import (LOST_BELOW_Z_M, funnel_lift_m, gate_open_time_s,  # noqa: E402
-                            in_funnel_mask)
+from scene.protocol import LOST_BELOW_Z_M, funnel_lift_m, in_funnel_mask  # noqa: E402
+from scene.resolved import resolve_stored  # noqa: E402
 
 MM = 1e3
 # quantity -> (axis label, unit shown, factor from SI to the unit shown)
@@ -249,9 +248,10 @@ def apex_height_figure(series, out_stem, y="apex_force_N", runs=None, title=None
 
 def draw_walls(ax, scene, t_s):
     """Base and funnel plates at time t (the gate only before it opens)."""
+    scene = resolve_stored(scene)
     lift = funnel_lift_m(scene, t_s)
     for seg in wall_segments(scene):
-        if seg.name == "gate" and t_s >= gate_open_time_s(scene):
+        if seg.name == "gate" and t_s >= scene.gate_open_time_s:
             continue
         dz = lift if seg.moves_with_funnel else 0.0
         ax.plot([seg.x0_m * MM, seg.x1_m * MM], [(seg.z0_m + dz) * MM, (seg.z1_m + dz) * MM],
@@ -313,7 +313,8 @@ def frame(ax, dfs, x_range_m, margin_m):
 
 def pouring_window_s(snaps, scene):
     """(gate opening, first snapshot with the funnel empty, or the last snapshot)."""
-    t0 = gate_open_time_s(scene)
+    scene = resolve_stored(scene)
+    t0 = scene.gate_open_time_s
     for t, df in snaps:
         if t > t0 and not in_funnel_mask(scene, t, df["z_m"].to_numpy()).any():
             return t0, t
@@ -326,6 +327,7 @@ def pick_snapshots(snaps, scene, times_s=None, n=4, phase="all"):
     window (gate opening to funnel empty)."""
     if not snaps:
         raise ValueError("the run has no snapshots (snapshots/index.csv)")
+    scene = resolve_stored(scene)
     t = np.array([s[0] for s in snaps])
     if times_s:
         idx = [int(np.argmin(np.abs(t - ti))) for ti in times_s]
@@ -333,7 +335,7 @@ def pick_snapshots(snaps, scene, times_s=None, n=4, phase="all"):
         t0, t1 = pouring_window_s(snaps, scene)
         idx = [int(np.argmin(np.abs(t - (t0 + (t1 - t0) * (k + 1) / (n + 1))))) for k in range(n)]
     else:
-        gate = gate_open_time_s(scene)
+        gate = scene.gate_open_time_s
         after = np.flatnonzero(t >= gate) if (t >= gate).any() else np.arange(len(t))
         idx = [int(after[k]) for k in np.round(np.linspace(0, len(after) - 1, n)).astype(int)]
     return [snaps[i] for i in idx]
@@ -351,7 +353,7 @@ def speed_m_s(df):
 def snapshot_panels(run_dir, out_stem, n_panels=4, times_s=None, color_by="diameter"):
     """Pile formation (paper Fig. 2): particles as circles coloured by diameter or speed."""
     run, snaps = _read_with_snapshots(run_dir)
-    scene = run["scene"]
+    scene = resolve_stored(run["scene"])
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels)]
     n = len(chosen)
     xr = pile_x_range_m(run)
@@ -381,7 +383,7 @@ def snapshot_panels(run_dir, out_stem, n_panels=4, times_s=None, color_by="diame
         else:
             coll = draw_discs(ax, df, values=vals[k], norm=norm)
         draw_walls(ax, scene, t)
-        frame(ax, [c[1] for c in chosen], xr, 2 * mean_diameter_m(scene))
+        frame(ax, [c[1] for c in chosen], xr, 2 * scene.mean_diameter_m)
         ax.set_title(f"t = {t:.3g} s")
     for ax in axes[0][1:]:
         ax.set_ylabel("")
@@ -393,14 +395,15 @@ def snapshot_panels(run_dir, out_stem, n_panels=4, times_s=None, color_by="diame
 
 
 def flow_threshold_m_s(scene):
-    return FLOW_SPEED_FRACTION * math.sqrt(scene["gravity_m_s2"] * mean_diameter_m(scene))
+    scene = resolve_stored(scene)
+    return FLOW_SPEED_FRACTION * math.sqrt(scene["gravity_m_s2"] * scene.mean_diameter_m)
 
 
 def regions_figure(run_dir, out_stem, times_s=None, n_panels=2, threshold_m_s=None):
     """Static and flowing regions during piling (paper Fig. 3): speed below / above a threshold
     (default FLOW_SPEED_FRACTION sqrt(g d)); particles still in the funnel drawn apart."""
     run, snaps = _read_with_snapshots(run_dir)
-    scene = run["scene"]
+    scene = resolve_stored(run["scene"])
     v_th = flow_threshold_m_s(scene) if threshold_m_s is None else float(threshold_m_s)
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels,
                                                            phase="pouring")]
@@ -413,7 +416,7 @@ def regions_figure(run_dir, out_stem, times_s=None, n_panels=2, threshold_m_s=No
         kind = np.where(funnel, "in funnel", np.where(flowing, "flowing", "static"))
         draw_discs(ax, df, colors=[palette[k] for k in kind])
         draw_walls(ax, scene, t)
-        frame(ax, [c[1] for c in chosen], xr, 2 * mean_diameter_m(scene))
+        frame(ax, [c[1] for c in chosen], xr, 2 * scene.mean_diameter_m)
         for k, c in palette.items():
             ax.scatter([], [], color=c, label=f"{k} ({int(np.sum(kind == k))})", s=25)
         ax.legend(fontsize=7, loc="upper right", title=f"|v| threshold {v_th:.3g} m/s",
@@ -429,7 +432,7 @@ def velocity_figure(run_dir, out_stem, times_s=None, cap_percentile=75.0):
     speed of the moving particles in both panels, drawn 2 diameters long); faster particles (a
     free-falling stream) get capped arrows and keep their true speed in the colour."""
     run, snaps = _read_with_snapshots(run_dir)
-    scene = run["scene"]
+    scene = resolve_stored(run["scene"])
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, 2,
                                                            phase="pouring")]
     xr = pile_x_range_m(run)
@@ -440,7 +443,7 @@ def velocity_figure(run_dir, out_stem, times_s=None, cap_percentile=75.0):
     floor = 1e-3 * v_max
     cap = float(np.percentile(all_speed[all_speed > floor], cap_percentile))
     norm = matplotlib.colors.LogNorm(max(floor, 1e-2 * v_max), v_max)
-    d = mean_diameter_m(scene)
+    d = scene.mean_diameter_m
     fig, axes = plt.subplots(1, len(chosen), figsize=(5.5 * len(chosen), 4.0), squeeze=False,
                              layout="constrained")
     q = None
@@ -489,8 +492,9 @@ def force_chain_figure(run_dir, out_stem, max_line_width=3.0):
                            linewidths=max_line_width * np.clip(fn, 0, None) / fmax,
                            colors="tab:red", capstyle="round")
     ax.add_collection(lines)
-    draw_walls(ax, run["scene"], float(run["info"].get("simulated_time_s") or 0.0))
-    frame(ax, [p], pile_x_range_m(run, include_funnel=False), 2 * mean_diameter_m(run["scene"]))
+    scene = resolve_stored(run["scene"])
+    draw_walls(ax, scene, float(run["info"].get("simulated_time_s") or 0.0))
+    frame(ax, [p], pile_x_range_m(run, include_funnel=False), 2 * scene.mean_diameter_m)
     ax.set_title(f"force chains, line width proportional to fn (max {fmax * 1e3:.3g} mN)")
     fig.tight_layout()
     return save_figure(fig, out_stem)

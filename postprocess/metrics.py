@@ -37,8 +37,8 @@ import pandas as pd
 from postprocess.pile import default_bin_width_m, flank_fits, pile_mask
 from postprocess.profile import base_profile
 from rundir.contract import RunDirError, read_run
-from scene.derived import diameter_range_m, mean_diameter_m
 from scene.protocol import LOST_BELOW_Z_M
+from scene.resolved import resolve_stored
 
 def footprint_width_m(run, mask):
     p = run["particles"][mask]
@@ -93,9 +93,8 @@ def pile_metrics(run, bin_width_m=None, smooth_half_width_m=None, surface_bin_m=
         run = read_run(run)
     w = default_bin_width_m(run) if bin_width_m is None else float(bin_width_m)
     smooth = 2.0 * w if smooth_half_width_m is None else float(smooth_half_width_m)
-    info, scene = run["info"], run["scene"]
+    info, scene = run["info"], resolve_stored(run["scene"])
     mask = pile_mask(run)
-    d_lo, d_hi = diameter_range_m(scene)
     row = {
         "run_dir": str(run.get("dir")),
         "engine": (info.get("engine") or {}).get("name"),
@@ -106,8 +105,8 @@ def pile_metrics(run, bin_width_m=None, smooth_half_width_m=None, surface_bin_m=
         "n_lost": info.get("n_lost"),
         "simulated_time_s": info.get("simulated_time_s"),
         "wall_time_s": info.get("wall_time_s"),
-        "diameter_min_m": d_lo, "diameter_max_m": d_hi,
-        "mean_diameter_m": mean_diameter_m(scene),
+        "diameter_min_m": scene.diameter_min_m, "diameter_max_m": scene.diameter_max_m,
+        "mean_diameter_m": scene.mean_diameter_m,
         "bin_width_m": w,
     }
     row.update(flank_fits(run, surface_bin_m, mask=mask))

@@ -25,8 +25,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from scene.derived import mean_diameter_m
 from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask
+from scene.resolved import resolve_stored
 
 # Relative gap below which two discs count as touching (float round-off in CSV, soft overlaps).
 TOUCH_TOLERANCE = 1e-3
@@ -103,7 +103,7 @@ def apex_x_m(run):
 
 def default_bin_width_m(run):
     """One mean particle diameter of the run's scene."""
-    return mean_diameter_m(run["scene"])
+    return resolve_stored(run["scene"]).mean_diameter_m
 
 
 def bin_index(x_m, x_ref_m, bin_width_m):

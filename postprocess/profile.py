@@ -31,6 +31,7 @@ import pandas as pd
 
 from postprocess.pile import apex_x_m, bin_index, default_bin_width_m, flank_fits
 from rundir.contract import RunDirError, read_run
+from scene.resolved import resolve_stored
 
 ALIGNS = ("apex", "apex_fit", "base")
 
@@ -91,8 +92,9 @@ def base_profile(run, bin_width_m=None, align="apex"):
     if not isinstance(run, dict):
         run = read_run(run)
     w = default_bin_width_m(run) if bin_width_m is None else float(bin_width_m)
-    geom = run["scene"]["geometry"]
-    half_base = 0.5 * geom["base_length_m"]
+    scene = resolve_stored(run["scene"])
+    geom = scene["geometry"]
+    half_base = scene.half_base_length_m
     bc = run["base_contacts"]
     x, fn = bc["x_m"].to_numpy(float), bc["fn_N"].to_numpy(float)
     check_contacts_on_base(x, bc["radius_m"].to_numpy(float), half_base, run.get("dir"))

@@ -3,8 +3,9 @@
     python -m rundir.launch --engine ours --scene config/scenes/smoke_mono.yaml --seed 3 \
         --out runs/smoke/ours/seed3 [--set particles.count=200 ...]
 
-The scene is loaded and validated first; a bad scene stops here with the field named and nothing
-written (exit 2).  An engine failure leaves a run directory whose run.json says status "failed"
+The scene is loaded, validated and resolved once (scene.resolved.ResolvedScene: defaults filled,
+derived numbers computed) and that object is handed to the checks and the engine; a bad scene
+stops here with the field named and nothing written (exit 2).  An engine failure leaves a run directory whose run.json says status "failed"
 and why (exit 1).  Engines are adapters with run(scene, out_dir, quiet), which writes the contract of
 rundir.contract or raises EngineFailure, and check(scene), which raises SceneError for a scene the
 engine cannot run (called before any work) and engine_version().
@@ -27,7 +28,9 @@ from rundir.contract import EngineFailure, failed_record_dir, write_failed_run
 from rundir.engines import ENGINES
 from rundir.preflight import preflight
 from rundir.process import interrupt_on_termination
-from scene.load import SceneError, load_scene_with_cli_overrides
+from scene.load import load_resolved
+from scene.resolved import plain
+from scene.schema import SceneError
 
 
 def adapter(engine):
@@ -37,7 +40,7 @@ def adapter(engine):
 
 
 def launch(engine, scene, out_dir, quiet=False, failed_dir=None):
-    """Run a validated scene on an engine; returns the run directory or raises EngineFailure
+    """Run a resolved scene on an engine; returns the run directory or raises EngineFailure
     after recording the failure in failed_dir (default out_dir; never over a finished run:
     rundir.contract.write_failed_run).  The exception's record_dir says where."""
     mod = adapter(engine)
@@ -47,7 +50,7 @@ def launch(engine, scene, out_dir, quiet=False, failed_dir=None):
         info = dict(engine={"name": engine, "version": getattr(mod, "engine_version", lambda: None)()},
                     seed=scene["seed"], dt_s=scene["numerics"]["dt_s"])
         info.update(exc.run_info)
-        exc.record_dir = write_failed_run(failed_dir or out_dir, info, scene, exc.reason,
+        exc.record_dir = write_failed_run(failed_dir or out_dir, info, plain(scene), exc.reason,
                                           exc.diagnostics)
         raise
 
@@ -88,7 +91,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         check_out_dir(args.out, args.force)
-        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
+        scene = load_resolved(args.scene, set_args=args.set, seed=args.seed)
         # the size first: a huge funnel's capacity check alone takes a minute and gigabytes
         preflight(args.engine, scene, allow_large=args.allow_large,
                   allow_clogging=args.allow_clogging)

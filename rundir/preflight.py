@@ -10,8 +10,8 @@
   (run to end.max_time_s at the engine's measured cost per particle-step) is refused with the
   estimate; rundir.launch --allow-large lifts it.
 """
-from scene.derived import diameter_range_m
-from scene.load import SceneError
+from scene.resolved import resolve
+from scene.schema import SceneError
 
 CLOGGING_OUTLET_DIAMETERS = 3.0
 MEMORY_LIMIT_BYTES = 8e9
@@ -28,10 +28,11 @@ BASE_PROCESS_BYTES = 0.4e9
 
 def check_outlet_passes(scene):
     """SceneError for a funnel outlet too narrow for the particles to flow."""
-    if scene["construction"]["method"] != "funnel":
+    scene = resolve(scene)
+    if not scene.funnel:
         return
     width = scene["geometry"]["funnel_outlet_width_m"]
-    d_max = diameter_range_m(scene)[1]
+    d_max = scene.diameter_max_m
     if width < CLOGGING_OUTLET_DIAMETERS * d_max:
         raise SceneError(
             f"scene field geometry.funnel_outlet_width_m = {width:g} m is below "

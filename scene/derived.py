@@ -40,11 +40,15 @@ def diameter_range_m(scene):
     return d["min_m"], d["max_m"]
 
 
+def neighbor_skin_of(skin_m, d_max_m):
+    """The Verlet skin: numerics.neighbor_skin_m (skin_m) when set, else
+    DEFAULT_SKIN_DIAMETERS largest diameters."""
+    return skin_m if skin_m is not None else DEFAULT_SKIN_DIAMETERS * d_max_m
+
+
 def neighbor_skin_m(scene):
-    """The Verlet skin of a scene: numerics.neighbor_skin_m, else DEFAULT_SKIN_DIAMETERS largest
-    diameters."""
-    skin = scene["numerics"].get("neighbor_skin_m")
-    return skin if skin is not None else DEFAULT_SKIN_DIAMETERS * diameter_range_m(scene)[1]
+    """The Verlet skin of a scene dict (a resolved scene has it: ResolvedScene.neighbor_skin_m)."""
+    return neighbor_skin_of(scene["numerics"].get("neighbor_skin_m"), diameter_range_m(scene)[1])
 
 
 def mean_diameter_m(scene):
@@ -180,35 +184,19 @@ def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None, dashpot="explicit"):
     return bounds
 
 
+def lightest_particle_bounds_s(d_min_m, density_kg_m3, inertia, pp, pw, dashpot):
+    """Timestep bound of every contact mode for the lightest particle (the tightest case):
+    contact_mode_bounds_s of the sphere mass of the smallest diameter d_min_m, moment of
+    inertia `inertia` (sphere or disc).  Returns {mode: bound_s}."""
+    return contact_mode_bounds_s(sphere_mass_kg(d_min_m, density_kg_m3), INERTIA_FACTOR[inertia],
+                                 pp, pw, dashpot)
+
+
 def stability_bounds_s(scene):
-    """Timestep bound of every contact mode, for the lightest particle (the tightest case):
-    contact_mode_bounds_s of the sphere mass of the smallest diameter.  Returns {mode: bound_s}.
-    """
+    """lightest_particle_bounds_s of a scene dict: for trial scenes that are not (yet) valid,
+    e.g. the tools that pick dt from the bound (a resolved scene has ResolvedScene.
+    stability_bounds_s)."""
     p = scene["particles"]
-    d_min, _ = diameter_range_m(scene)
-    m = sphere_mass_kg(d_min, p["density_kg_m3"])
-    return contact_mode_bounds_s(m, INERTIA_FACTOR[p["inertia"]],
-                                 scene["contact"]["particle_particle"],
-                                 scene["contact"]["particle_wall"], dashpot_scheme(scene))
-
-
-def summary(scene):
-    """A dict of the derived numbers worth printing next to a run."""
-    p = scene["particles"]
-    d = mean_diameter_m(scene)
-    m = sphere_mass_kg(d, p["density_kg_m3"])
-    pp, pw = scene["contact"]["particle_particle"], scene["contact"]["particle_wall"]
-    bounds = stability_bounds_s(scene)
-    return {
-        "mean_diameter_m": d,
-        "mean_mass_kg": m,
-        "contact_time_pp_s": contact_time_s(pp["kn_N_m"], m / 2.0),
-        "contact_time_pw_s": contact_time_s(pw["kn_N_m"], m),
-        "damping_ratio_pp": damping_ratio(pp["cn_kg_s"], pp["kn_N_m"], m / 2.0),
-        "damping_ratio_pw": damping_ratio(pw["cn_kg_s"], pw["kn_N_m"], m),
-        "restitution_pp": restitution_coefficient(pp["kn_N_m"], pp["cn_kg_s"], m / 2.0),
-        "restitution_pw": restitution_coefficient(pw["kn_N_m"], pw["cn_kg_s"], m),
-        "weight_overlap_fraction": m * scene["gravity_m_s2"] / (pw["kn_N_m"] * d),
-        "dt_bound_s": min(bounds.values()),
-        "dt_bound_mode": min(bounds, key=bounds.get),
-    }
+    return lightest_particle_bounds_s(diameter_range_m(scene)[0], p["density_kg_m3"],
+                                      p["inertia"], scene["contact"]["particle_particle"],
+                                      scene["contact"]["particle_wall"], dashpot_scheme(scene))

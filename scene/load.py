@@ -2,41 +2,23 @@
 
     python -m scene.load config/scenes/smoke_mono.yaml [--set particles.count=300 ...]
 
-prints the resolved scene and its derived numbers, or the first problem, naming the field.
+prints the scene as written and the derived numbers of its resolved scene (scene.resolved), or
+the first problem, naming the field; --explain prints every field (defaults filled in) with its
+unit and meaning, then the derived numbers.
 """
 import argparse
 import copy
 import hashlib
 import json
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 
-import jsonschema
 import yaml
 
-from scene.derived import dashpot_scheme, diameter_range_m, stability_bounds_s, summary
-from scene.schema import SCENE_SCHEMA, unit_of
-
-# A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
-# 0.70 of the per-contact bound (0.6994 for blocks of 72 to 400 particles of the paper's law,
-# validation/hard_cases, tests/test_hard_cases.py); both engines rattle silently above it and
-# the speed-error study's dt 0.9 destroyed its piles without a message, so scene.load refuses it.
-DENSE_PACKING_DT_FRACTION = 0.70
-# The same with the implicit normal dashpot (numerics.dashpot: implicit), of its own bound: a
-# dense block, a 3000-particle heap and the smoke and paper funnels full of particles ran at
-# 0.55 and blew up at 0.65 (validation/hard_cases, case implicit_dashpot).
-IMPLICIT_DENSE_PACKING_DT_FRACTION = 0.55
-# dt is printed with 6 significant digits (validation/speed_error): a dt at the limit may exceed
-# it by that rounding
-DT_ROUNDING = 1e-6
-
-
-class SceneError(ValueError):
-    """A scene file that cannot be run; the message names the field."""
-
-
-def _field(path):
-    return ".".join(str(p) for p in path) or "<scene>"
+from scene.resolved import (DENSE_PACKING_DT_FRACTION, IMPLICIT_DENSE_PACKING_DT_FRACTION,  # noqa: F401 (re-exported)
+                            ResolvedScene, check_schema, plain, resolve)
+from scene.schema import SCENE_SCHEMA, SceneError, unit_of  # noqa: F401 (SceneError re-exported)
 
 
 def apply_overrides(scene, overrides):
@@ -67,83 +49,15 @@ def parse_override(text):
     return key.strip(), yaml.safe_load(raw)
 
 
-def load_scene_with_cli_overrides(path, set_args=(), seed=None):
-    """load_scene for command lines: '--set field=value' strings and an optional --seed."""
-    overrides = dict(parse_override(text) for text in set_args)
-    if seed is not None:
-        overrides["seed"] = seed
-    return load_scene(path, overrides)
-
-
-def check_schema(scene):
-    validator = jsonschema.Draft202012Validator(SCENE_SCHEMA)
-    errors = sorted(validator.iter_errors(scene), key=lambda e: list(e.absolute_path))
-    if errors:
-        e = errors[0]
-        field = _field(e.absolute_path)
-        if e.validator == "required":
-            missing = [r for r in e.validator_value if r not in e.instance]
-            field = _field(list(e.absolute_path) + missing[:1])
-            raise SceneError(f"scene field {field} is missing")
-        if e.validator == "oneOf" and isinstance(e.instance, dict):
-            raise SceneError(f"scene field {field} must be {{distribution: mono, value_m}} or "
-                             f"{{distribution: uniform, min_m, max_m}}, got {e.instance}")
-        raise SceneError(f"scene field {field}: {e.message}")
-
-
-def check_physics(scene):
-    lo, hi = diameter_range_m(scene)
-    if lo > hi:
-        raise SceneError(f"scene field particles.diameter: min_m {lo} exceeds max_m {hi}")
-    c = scene["construction"]
-    if c["method"] == "funnel":
-        if "funnel_rise_speed_m_s" not in c:
-            raise SceneError("scene field construction.funnel_rise_speed_m_s is missing "
-                             "(needed by method funnel)")
-    else:
-        for k in ("rain_width_m", "rain_height_m"):
-            if k not in c:
-                raise SceneError(f"scene field construction.{k} is missing (needed by method rain)")
-    if scene["geometry"]["slab_thickness_m"] < hi:
-        raise SceneError(f"scene field geometry.slab_thickness_m ({scene['geometry']['slab_thickness_m']}"
-                         f" m) is thinner than the largest particle ({hi} m)")
-    e = scene["end"]
-    if c["method"] == "funnel" and e["min_time_s"] <= c["settle_time_s"]:
-        raise SceneError(f"scene field end.min_time_s ({e['min_time_s']} s) must be after the gate "
-                         f"opens (construction.settle_time_s = {c['settle_time_s']} s)")
-    if e["min_time_s"] >= e["max_time_s"]:
-        raise SceneError(f"scene field end.min_time_s ({e['min_time_s']} s) must be below "
-                         f"end.max_time_s ({e['max_time_s']} s)")
-    dt = scene["numerics"]["dt_s"]
-    bounds = stability_bounds_s(scene)
-    mode = min(bounds, key=bounds.get)
-    if dt >= bounds[mode]:
-        raise SceneError(
-            f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
-            f"{bounds[mode]:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
-            f"use dt below it")
-    fraction = (IMPLICIT_DENSE_PACKING_DT_FRACTION if dashpot_scheme(scene) == "implicit"
-                else DENSE_PACKING_DT_FRACTION)
-    limit = fraction * bounds[mode]
-    if dt > limit * (1.0 + DT_ROUNDING):
-        raise SceneError(
-            f"scene field numerics.dt_s = {dt:.4g} s is above the dense-packing limit "
-            f"{limit:.4g} s ({fraction} of the per-contact stability bound "
-            f"{bounds[mode]:.4g} s of the {mode} contact, {dashpot_scheme(scene)} dashpot): a "
-            f"packed heap's collective modes rattle or blow up above it (validation/hard_cases);"
-            f" use dt below it")
-    if scene["numerics"]["output_interval_s"] < dt:
-        raise SceneError("scene field numerics.output_interval_s is shorter than numerics.dt_s")
-
-
 def validate(scene):
-    check_schema(scene)
-    check_physics(scene)
+    """SceneError naming the first bad field of a scene dict; the dict itself when it is valid
+    (resolve gives the resolved scene)."""
+    resolve(scene)
     return scene
 
 
-def load_scene(path, overrides=None):
-    """Read a YAML scene, apply dotted overrides, validate; raise SceneError naming the field."""
+def read_scene_file(path, overrides=None):
+    """A YAML scene with dotted overrides applied, not yet validated."""
     path = Path(path)
     if not path.is_file():
         raise SceneError(f"scene file {path} does not exist")
@@ -153,30 +67,68 @@ def load_scene(path, overrides=None):
         raise SceneError(f"scene file {path} is not valid YAML: {exc}") from None
     if not isinstance(scene, dict):
         raise SceneError(f"scene file {path} must hold a mapping of sections")
-    return validate(apply_overrides(scene, overrides))
+    return apply_overrides(scene, overrides)
+
+
+def load_resolved(path, overrides=None, set_args=(), seed=None):
+    """The ResolvedScene of a YAML scene file, after dotted overrides (a dict), command-line
+    '--set field=value' strings and an optional --seed; SceneError naming the field."""
+    overrides = dict(overrides or {})
+    overrides.update(parse_override(text) for text in set_args)
+    if seed is not None:
+        overrides["seed"] = seed
+    return resolve(read_scene_file(path, overrides))
+
+
+def load_scene(path, overrides=None):
+    """Read a YAML scene, apply dotted overrides, validate; the scene dict as written (with the
+    overrides), or SceneError naming the field."""
+    return validate(read_scene_file(path, overrides))
 
 
 def scene_hash(scene):
-    """sha256 of the canonical JSON of the resolved scene (seed included)."""
-    blob = json.dumps(scene, sort_keys=True, separators=(",", ":")).encode()
+    """sha256 of the canonical JSON of the scene as written (seed included; a ResolvedScene:
+    its plain scene, without the defaults filled in, so a run's hash is what it always was)."""
+    blob = json.dumps(plain(scene), sort_keys=True, separators=(",", ":")).encode()
     return hashlib.sha256(blob).hexdigest()
 
 
-def explain_rows(scene, schema=None, prefix=""):
-    """(field, value, unit, meaning) of every field of the schema, the scene's value or
-    '(default) value' or '-' when left out without a default; in schema order."""
-    schema = SCENE_SCHEMA if schema is None else schema
-    rows = []
-    for name, sub in schema.get("properties", {}).items():
-        field = prefix + name
-        value = scene.get(name) if isinstance(scene, dict) else None
-        if "properties" in sub and "description" not in sub:       # a section
-            rows += explain_rows(value or {}, sub, field + ".")
-            continue
-        if value is None:
-            value = f"(default) {sub['default']}" if "default" in sub else "-"
-        rows.append((field, value, unit_of(name), sub.get("description", "")))
-    return rows
+def explain_rows(scene):
+    """(field, value, unit, meaning) of every field of the schema, read off the resolved scene:
+    the value as written, '(default) value' where the schema's default filled it in, or '-'
+    when left out without a default; in schema order."""
+    rs = resolve(scene)
+
+    def rows(written, full, schema, prefix):
+        out = []
+        for name, sub in schema.get("properties", {}).items():
+            field = prefix + name
+            value = written.get(name) if isinstance(written, Mapping) else None
+            if "properties" in sub and "description" not in sub:       # a section
+                out += rows(value or {}, full.get(name) or {}, sub, field + ".")
+                continue
+            if value is None:
+                value = f"(default) {full[name]}" if name in full else "-"
+            out.append((field, value, unit_of(name), sub.get("description", "")))
+        return out
+
+    return rows(rs.scene, rs.full, SCENE_SCHEMA, "")
+
+
+def derived_rows(rs):
+    """(name, value, unit) of the derived numbers of a resolved scene: its summary, the
+    stability bound of every contact mode, the Verlet skin and the step schedule."""
+    out = [(name, value, unit_of(name)) for name, value in rs.summary().items()]
+    out += [(f"stability_bound_s[{mode}]", bound, "s")
+            for mode, bound in rs.stability_bounds_s.items()]
+    out += [("diameter_min_m", rs.diameter_min_m, "m"), ("diameter_max_m", rs.diameter_max_m, "m"),
+            ("mass_min_kg", rs.mass_min_kg, "kg"), ("inertia_factor", rs.inertia_factor, ""),
+            ("neighbor_skin_m", rs.neighbor_skin_m, "m"),
+            ("gate_open_time_s", rs.gate_open_time_s, "s")]
+    out += [(f"schedule.{name}", value, "step" if name.endswith("_step") else
+             "steps" if name.endswith("_steps") else unit_of(name))
+            for name, value in vars(rs.schedule).items()]
+    return out
 
 
 def main(argv=None):
@@ -184,19 +136,23 @@ def main(argv=None):
     ap.add_argument("scene")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     ap.add_argument("--explain", action="store_true",
-                    help="every field with its value (or default), unit and meaning")
+                    help="every field with its value (or default), unit and meaning, then the "
+                         "derived numbers")
     args = ap.parse_args(argv)
     try:
-        scene = load_scene(args.scene, dict(parse_override(s) for s in args.set))
+        rs = load_resolved(args.scene, set_args=args.set)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     if args.explain:
-        for field, value, unit, meaning in explain_rows(scene):
+        for field, value, unit, meaning in explain_rows(rs):
             print(f"{field:45s} {str(value):28s} {unit:7s} {meaning}")
+        print("derived (scene.resolved.ResolvedScene):")
+        for name, value, unit in derived_rows(rs):
+            print(f"  {name:50s} {str(value):24s} {unit}")
         return 0
-    print(yaml.safe_dump(scene, sort_keys=False))
-    print(yaml.safe_dump({"derived": summary(scene), "sha256": scene_hash(scene)}, sort_keys=False))
+    print(yaml.safe_dump(rs.plain(), sort_keys=False))
+    print(yaml.safe_dump({"derived": rs.summary(), "sha256": scene_hash(rs)}, sort_keys=False))
     return 0
 
 

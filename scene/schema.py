@@ -5,12 +5,17 @@ for a spring stiffness in newton per metre, ``_kg_s`` for a dashpot coefficient 
 ``_deg`` for angles).  Coordinates: x along the base, z up, y out of the pile's plane.
 """
 
+
+class SceneError(ValueError):
+    """A scene file that cannot be run; the message names the field."""
+
+
 POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 NONNEGATIVE = {"type": "number", "minimum": 0}
 
 # Units by name suffix (longest suffix first), shown by `python -m scene.load SCENE --explain`.
 UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"), ("_N_m", "N/m"),
-                 ("_kg_s", "N s/m"), ("_deg", "degree"), ("_J", "J"), ("_m", "m"), ("_s", "s"))
+                 ("_kg_s", "N s/m"), ("_kg", "kg"), ("_deg", "degree"), ("_J", "J"), ("_m", "m"), ("_s", "s"))
 
 
 def described(schema, description, default=None):

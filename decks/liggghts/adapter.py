@@ -239,8 +239,9 @@ def work_dir_for(out_dir):
 
 
 def run(scene, out_dir, quiet=False, mpi_ranks=None):
-    """Run the scene with LIGGGHTS and write the run directory out_dir."""
-    check(scene)
+    """Run the scene (a ResolvedScene, or a scene dict resolved here) with LIGGGHTS and write
+    the run directory out_dir."""
+    scene = check(scene)
     if shutil.which(BINARY) is None:
         raise EngineFailure("liggghts is not installed (Debian package liggghts)")
     ranks = mpi_ranks or mpi_ranks_from_env()
@@ -284,7 +285,7 @@ def run(scene, out_dir, quiet=False, mpi_ranks=None):
     extra = {name: work / name for name in ("log.liggghts", "vars.liggghts", "pile.liggghts",
                                             "contact_law.liggghts")}
     extra["heap_final.txt"] = post / "heap_final.txt"     # the end test's heap, per particle id
-    write_run(out_dir, info, scene, particles, base, timeseries=ts, snapshots=snaps,
+    write_run(out_dir, info, scene.plain(), particles, base, timeseries=ts, snapshots=snaps,
               pair_contacts=pairs, extra_files=extra, snapshot_files=snapshot_vtk_files(post))
     shutil.rmtree(work)
     return Path(out_dir)

@@ -13,7 +13,9 @@ writes
     post/            empty; the deck writes its output here
 
 The scene is the single source of the numbers: this module only translates names and units
-(all SI, as in the scene).  Nothing here is physics of its own except the translation table.
+(all SI, as in the scene), reading the derived ones (diameters, skin, step schedule) off the
+resolved scene (scene.resolved).  Nothing here is physics of its own except the translation
+table.
 """
 import argparse
 import hashlib
@@ -23,10 +25,10 @@ from pathlib import Path
 from decks.liggghts.contact import CONTACT_LAW_DECK, contact_variables, copy_contact_law
 from geometry.pile import check_fits, initial_particles
 from geometry.stl import write_stl_meshes, STL_DEPTH_MARGIN
-from scene.derived import diameter_range_m, neighbor_skin_m
-from scene.load import SceneError, load_scene_with_cli_overrides, scene_hash, validate
-from scene.protocol import LOST_BELOW_Z_M, step_schedule
-from scene.schema import setting
+from scene.load import load_resolved, scene_hash
+from scene.protocol import LOST_BELOW_Z_M, step_count
+from scene.resolved import resolve
+from scene.schema import SceneError
 
 DECK_PATH = Path(__file__).resolve().parent / "pile.liggghts"
 
@@ -45,11 +47,12 @@ MESH_ORDER = ("base", "funnel_left", "funnel_right")
 
 
 def check(scene):
-    """Raise SceneError for what pile.liggghts cannot run, before any work."""
+    """Raise SceneError for what pile.liggghts cannot run, before any work; returns the
+    resolved scene."""
     # the scene's own checks first (dt against the stability bound above all): LIGGGHTS runs a
     # dt above it to the end without a word (validation/hard_cases, "dt at the bound")
-    validate(scene)
-    if scene["numerics"].get("dashpot", "explicit") != "explicit":
+    scene = resolve(scene)
+    if scene.dashpot != "explicit":
         raise SceneError("scene field numerics.dashpot: LIGGGHTS integrates the dashpot "
                          "explicitly only; 'implicit' is our engine's (engine/README.md)")
     if scene["particles"]["inertia"] != "sphere":
@@ -58,13 +61,15 @@ def check(scene):
             "(fix nve/sphere uses I = 2/5 m r^2 in 3D; its disc inertia needs dimension 2, which "
             "fails with mesh walls in LIGGGHTS 3.8, see decks/liggghts/README.md); got "
             f"'{scene['particles']['inertia']}'")
-    if scene["construction"]["method"] != "funnel":
+    if not scene.funnel:
         raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel "
                          f"piles only, got '{scene['construction']['method']}'")
-    # the deck advances in chunks of round(check_interval_s / dt_s) steps
-    if round(scene["end"]["check_interval_s"] / scene["numerics"]["dt_s"]) < 1:
+    # the deck advances in chunks of round(check_interval_s / dt_s) steps (the schedule's
+    # check_every_steps is at least 1, so the unclipped count decides)
+    if step_count(scene["end"]["check_interval_s"], scene["numerics"]["dt_s"]) < 1:
         raise SceneError("scene field end.check_interval_s is shorter than numerics.dt_s; the "
                          "LIGGGHTS deck checks the end criterion every whole number of steps")
+    return scene
 
 
 def number(value):
@@ -74,24 +79,26 @@ def number(value):
     return repr(float(value)) if isinstance(value, float) else str(value)
 
 
-def scene_variables(scene, seed):
-    """{name: value string} of every variable the deck reads, translated from the scene."""
+def scene_variables(scene, seed, particles=None):
+    """{name: value string} of every variable the deck reads, translated from the scene
+    (particles: its initial_particles for seed, when already drawn)."""
+    scene = resolve(scene)
+    if particles is None:
+        particles = initial_particles(scene, seed)
     c = scene["contact"]
     g, con, end, num = scene["geometry"], scene["construction"], scene["end"], scene["numerics"]
-    d_min, d_max = diameter_range_m(scene)
-    skin = neighbor_skin_m(scene)
-    sched = step_schedule(scene)
+    sched = scene.schedule
     v = {
         # setup
         "dt_s": number(num["dt_s"]),
         "gravity_m_s2": number(scene["gravity_m_s2"]),
         "n_particles": number(scene["particles"]["count"]),
-        "d_max_m": number(d_max),
+        "d_max_m": number(scene.diameter_max_m),
         # the end test's heap links centres closer than this: the largest drawn diameter
         # (LIGGGHTS' cluster/atom refuses a cutoff above the pair cutoff, 2 x the largest radius
         # present, which a uniform size draw never quite reaches)
-        "heap_link_m": number(float(max(initial_particles(scene, seed)["diameter_m"]))),
-        "neighbor_skin_m": number(skin),
+        "heap_link_m": number(float(max(particles["diameter_m"]))),
+        "neighbor_skin_m": number(scene.neighbor_skin_m),
         # materials (1 = particle, 2 = wall) and the contact law: decks/liggghts/contact.py
         **contact_variables(c, c["clip_attractive_normal"]),
         # walls
@@ -115,7 +122,7 @@ def scene_variables(scene, seed):
         "rest_checks": str(sched.rest_checks),
         "clog_window_steps": str(sched.clog_window_steps or 0),     # 0: no clog test
         # output
-        "snapshots": "1" if setting(scene, "numerics.snapshots") else "0",   # 1/0: LIGGGHTS if compares numbers only
+        "snapshots": "1" if num["snapshots"] else "0",   # 1/0: LIGGGHTS if compares numbers only
         # files
         "data_file": "particles.data",
         "mesh_dir": "meshes",
@@ -124,23 +131,24 @@ def scene_variables(scene, seed):
     return v
 
 
-def vars_text(scene, seed):
+def vars_text(scene, seed, particles=None):
     lines = [
         "# LIGGGHTS variables for decks/liggghts/pile.liggghts, rendered by decks/liggghts/render.py",
         f"# scene {scene['name']} (sha256 {scene_hash(scene)}), seed {seed}.  SI units.",
         "# index-style: a -var NAME VALUE on the liggghts command line takes precedence.",
     ]
-    for name, value in scene_variables(scene, seed).items():
+    for name, value in scene_variables(scene, seed, particles).items():
         lines.append(f"variable {name:<24s} index {value}")
     return "\n".join(lines) + "\n"
 
 
-def particles_data_text(scene, seed):
+def particles_data_text(scene, seed, particles=None):
     """read_data file of the initial particles (centres at y = 0, at rest)."""
-    p = initial_particles(scene, seed)
+    scene = resolve(scene)
+    p = initial_particles(scene, seed) if particles is None else particles
     rho = scene["particles"]["density_kg_m3"]
     g = scene["geometry"]
-    d_min, d_max = diameter_range_m(scene)
+    d_max = scene.diameter_max_m
     # a box that holds the particles and the walls at t = 0; the deck resets it with
     # change_box from its variables (so that overriding max_time_s grows it too)
     half_x = 0.5 * g["base_length_m"] + 4 * d_max
@@ -169,14 +177,16 @@ def particles_data_text(scene, seed):
 
 def render(scene, seed, out_dir):
     """Write vars.liggghts, particles.data, meshes/*.stl and an empty post/ into out_dir."""
-    if scene["construction"]["method"] != "funnel":
+    scene = resolve(scene)
+    if not scene.funnel:
         raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel piles "
                          f"only, got '{scene['construction']['method']}'")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "vars.liggghts").write_text(vars_text(scene, seed))
+    particles = initial_particles(scene, seed)          # drawn once, for both files
+    (out / "vars.liggghts").write_text(vars_text(scene, seed, particles))
     copy_contact_law(out)
-    (out / "particles.data").write_text(particles_data_text(scene, seed))
+    (out / "particles.data").write_text(particles_data_text(scene, seed, particles))
     meshes = write_stl_meshes(scene, out / "meshes")
     missing = [m for m in MESH_ORDER if m not in meshes]
     if missing:
@@ -203,7 +213,7 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     args = ap.parse_args(argv)
     try:
-        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
+        scene = load_resolved(args.scene, set_args=args.set, seed=args.seed)
         check_fits(scene)
         check(scene)
         render(scene, scene["seed"], args.out)

@@ -28,9 +28,9 @@ from geometry.stl import STL_DEPTH_MARGIN
 from rundir.contract import EngineFailure, staging_dir, write_run
 from rundir.process import start_engine_process, stop_process_group
 from scene.derived import INERTIA_FACTOR, rolling_friction, sphere_mass_kg
-from scene.load import SceneError
-from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask, step_schedule
-from scene.schema import setting
+from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask
+from scene.resolved import resolve
+from scene.schema import SceneError
 
 YADE_SCRIPT = Path(__file__).with_name("pile.py")
 YADE_COMMAND = "yade"
@@ -141,7 +141,9 @@ YADE_ROLLING_REASON = (
 
 
 def check(scene):
-    """SceneError for a scene this adapter cannot run exactly in YADE."""
+    """SceneError for a scene this adapter cannot run exactly in YADE.  It reads the contact,
+    particles and numerics sections only, so that the verification runner can check its
+    scene-like dicts (validation/runners/yade.py); a ResolvedScene passes as well."""
     if scene.get("numerics", {}).get("dashpot", "explicit") != "explicit":
         raise SceneError("scene field numerics.dashpot: YADE integrates the dashpot "
                          "explicitly only; 'implicit' is our engine's (engine/README.md)")
@@ -158,9 +160,10 @@ def check(scene):
 
 def particle_table(scene):
     """Initial particles with the scene's masses and moments of inertia."""
+    scene = resolve(scene)
     p = initial_particles(scene, scene["seed"])
     rho = scene["particles"]["density_kg_m3"]
-    kappa = INERTIA_FACTOR[scene["particles"]["inertia"]]
+    kappa = scene.inertia_factor
     d = p["diameter_m"]
     m = [sphere_mass_kg(float(di), rho) for di in d]
     r = [float(di) / 2.0 for di in d]
@@ -171,16 +174,19 @@ def particle_table(scene):
 
 def run_input(scene):
     """Everything pile.py needs, as plain JSON data (SI units)."""
+    scene = resolve(scene)
+    written = scene.scene                  # the scene as written: YADE's own defaults
     materials, angles = yade_materials(scene)
     c = scene["construction"]
-    sched = step_schedule(scene)
+    sched = scene.schedule
     return {
         "scene_name": scene["name"],
         "seed": scene["seed"],
         "gravity_m_s2": scene["gravity_m_s2"],
         "dt_s": scene["numerics"]["dt_s"],
         "output_interval_s": scene["numerics"]["output_interval_s"],
-        "verlet_distance_m": scene["numerics"].get("neighbor_skin_m"),
+        # left out: YADE's own verletDist (not the other engines' default skin)
+        "verlet_distance_m": written["numerics"].get("neighbor_skin_m"),
         "materials": materials,
         "friction_angle_rad": angles,
         "particles": particle_table(scene),
@@ -197,8 +203,8 @@ def run_input(scene):
         "schedule": {"gate_open_step": sched.gate_open_step, "max_steps": sched.max_steps,
                      "check_steps": sched.check_steps(), "output_steps": sched.output_steps(),
                      "rest_checks": sched.rest_checks},
-        "end": dict(scene["end"]),
-        "snapshots": bool(scene["numerics"].get("snapshots", False)),
+        "end": dict(written["end"]),           # as written: the input (deck_sha256) as it was
+        "snapshots": bool(scene["numerics"]["snapshots"]),
     }
 
 
@@ -289,7 +295,9 @@ def snapshot_vtk_files(out):
 
 
 def run(scene, out_dir, quiet=False):
-    """Run the scene in YADE and write the run directory out_dir; EngineFailure on failure."""
+    """Run the scene (a ResolvedScene, or a scene dict resolved here) in YADE and write the
+    run directory out_dir; EngineFailure on failure."""
+    scene = resolve(scene)
     check(scene)
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
@@ -328,12 +336,12 @@ def run(scene, out_dir, quiet=False):
                 + (f", their count unchanged since t = {since:.6g} s"
                    if res["ending"] == "clogged" else " at rest"),
                 {"particle_ids": [int(i) for i in o["particles"]["id"][stuck]]}, info)
-        write_run(out_dir, dict(info, status="ok", reason=None), scene, o["particles"],
+        snapshots_on = bool(scene["numerics"]["snapshots"])
+        write_run(out_dir, dict(info, status="ok", reason=None), scene.plain(), o["particles"],
                   o["base_contacts"], timeseries=o["timeseries"],
-                  snapshots=o["snapshots"] if setting(scene, "numerics.snapshots") else None,
+                  snapshots=o["snapshots"] if snapshots_on else None,
                   pair_contacts=o["pair_contacts"],
-                  snapshot_files=snapshot_vtk_files(work / "out")
-                  if scene["numerics"].get("snapshots") else None,
+                  snapshot_files=snapshot_vtk_files(work / "out") if snapshots_on else None,
                   extra_files={LOG_NAME: work / LOG_NAME,
                                "yade_result.json": work / "out" / "result.json",
                                "yade_input.json": work / "input.json"})
@@ -346,7 +354,7 @@ def main(argv=None):
     """Write the run input of a scene, to run pile.py by hand:
     python -m decks.yade.adapter SCENE.yaml input.json [--seed N] [--set FIELD=VALUE ...]
     yade -n -x -j1 decks/yade/pile.py input.json OUTDIR"""
-    from scene.load import load_scene_with_cli_overrides
+    from scene.load import load_resolved
     ap = argparse.ArgumentParser(description="Write the YADE run input JSON of a scene.")
     ap.add_argument("scene")
     ap.add_argument("input_json")
@@ -354,7 +362,7 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     args = ap.parse_args(argv)
     try:
-        scene = load_scene_with_cli_overrides(args.scene, args.set, args.seed)
+        scene = load_resolved(args.scene, set_args=args.set, seed=args.seed)
         check(scene)
     except SceneError as exc:
         print(f"error: {exc}", file=sys.stderr)
