@@ -16,8 +16,9 @@ from pathlib import Path
 
 import yaml
 
-from scene.resolved import (DENSE_PACKING_DT_FRACTION, IMPLICIT_DENSE_PACKING_DT_FRACTION,  # noqa: F401 (re-exported)
-                            ResolvedScene, check_schema, plain, resolve)
+# the dense-packing limits live with the checks in scene.resolved; importers read them here too
+from scene.resolved import (DENSE_PACKING_DT_FRACTION,  # noqa: F401
+                            IMPLICIT_DENSE_PACKING_DT_FRACTION, plain, resolve)  # noqa: F401
 from scene.schema import SCENE_SCHEMA, SceneError, unit_of  # noqa: F401 (SceneError re-exported)
 
 
