@@ -49,7 +49,7 @@ from scipy import stats
 from postprocess.metrics import footprint_width_m
 from postprocess.pile import apex, flank_fits, pile_mask
 from rundir.contract import RunDirError, read_run
-from scene.resolved import resolve_stored
+from scene.resolved import resolve_unchecked
 
 APEX_WINDOW_L = (0.0, 0.1)       # |x| / L
 FLANK_WINDOW_L = (0.2, 0.4)
@@ -85,7 +85,7 @@ def scaled_profile(run, bin_width_L=BIN_WIDTH_L, extent_L=PROFILE_EXTENT_L):
         run = read_run(run)
     frame = pile_frame(run)
     x_ref, L = frame["x_ref_m"], frame["L_m"]
-    half_base = resolve_stored(run["scene"]).half_base_length_m
+    half_base = resolve_unchecked(run["scene"]).half_base_length_m
     bc = run["base_contacts"]
     u = (bc["x_m"].to_numpy(float) - x_ref) / L
     k_max = int(round(extent_L / bin_width_L))

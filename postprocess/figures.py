@@ -30,7 +30,7 @@ from geometry.pile import funnel_top_half_width_m, wall_segments  # noqa: E402
 from postprocess.fits import compare_fits, predict  # noqa: E402
 from rundir.contract import RunDirError, read_run, read_snapshots  # noqa: E402
 from scene.protocol import LOST_BELOW_Z_M, funnel_lift_m, in_funnel_mask  # noqa: E402
-from scene.resolved import resolve_stored  # noqa: E402
+from scene.resolved import resolve_unchecked  # noqa: E402
 
 MM = 1e3
 # quantity -> (axis label, unit shown, factor from SI to the unit shown)
@@ -248,7 +248,7 @@ def apex_height_figure(series, out_stem, y="apex_force_N", runs=None, title=None
 
 def draw_walls(ax, scene, t_s):
     """Base and funnel plates at time t (the gate only before it opens)."""
-    scene = resolve_stored(scene)
+    scene = resolve_unchecked(scene)
     lift = funnel_lift_m(scene, t_s)
     for seg in wall_segments(scene):
         if seg.name == "gate" and t_s >= scene.gate_open_time_s:
@@ -313,7 +313,7 @@ def frame(ax, dfs, x_range_m, margin_m):
 
 def pouring_window_s(snaps, scene):
     """(gate opening, first snapshot with the funnel empty, or the last snapshot)."""
-    scene = resolve_stored(scene)
+    scene = resolve_unchecked(scene)
     t0 = scene.gate_open_time_s
     for t, df in snaps:
         if t > t0 and not in_funnel_mask(scene, t, df["z_m"].to_numpy()).any():
@@ -327,7 +327,7 @@ def pick_snapshots(snaps, scene, times_s=None, n=4, phase="all"):
     window (gate opening to funnel empty)."""
     if not snaps:
         raise ValueError("the run has no snapshots (snapshots/index.csv)")
-    scene = resolve_stored(scene)
+    scene = resolve_unchecked(scene)
     t = np.array([s[0] for s in snaps])
     if times_s:
         idx = [int(np.argmin(np.abs(t - ti))) for ti in times_s]
@@ -353,7 +353,7 @@ def speed_m_s(df):
 def snapshot_panels(run_dir, out_stem, n_panels=4, times_s=None, color_by="diameter"):
     """Pile formation (paper Fig. 2): particles as circles coloured by diameter or speed."""
     run, snaps = _read_with_snapshots(run_dir)
-    scene = resolve_stored(run["scene"])
+    scene = resolve_unchecked(run["scene"])
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels)]
     n = len(chosen)
     xr = pile_x_range_m(run)
@@ -395,7 +395,7 @@ def snapshot_panels(run_dir, out_stem, n_panels=4, times_s=None, color_by="diame
 
 
 def flow_threshold_m_s(scene):
-    scene = resolve_stored(scene)
+    scene = resolve_unchecked(scene)
     return FLOW_SPEED_FRACTION * math.sqrt(scene["gravity_m_s2"] * scene.mean_diameter_m)
 
 
@@ -403,7 +403,7 @@ def regions_figure(run_dir, out_stem, times_s=None, n_panels=2, threshold_m_s=No
     """Static and flowing regions during piling (paper Fig. 3): speed below / above a threshold
     (default FLOW_SPEED_FRACTION sqrt(g d)); particles still in the funnel drawn apart."""
     run, snaps = _read_with_snapshots(run_dir)
-    scene = resolve_stored(run["scene"])
+    scene = resolve_unchecked(run["scene"])
     v_th = flow_threshold_m_s(scene) if threshold_m_s is None else float(threshold_m_s)
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, n_panels,
                                                            phase="pouring")]
@@ -432,7 +432,7 @@ def velocity_figure(run_dir, out_stem, times_s=None, cap_percentile=75.0):
     speed of the moving particles in both panels, drawn 2 diameters long); faster particles (a
     free-falling stream) get capped arrows and keep their true speed in the colour."""
     run, snaps = _read_with_snapshots(run_dir)
-    scene = resolve_stored(run["scene"])
+    scene = resolve_unchecked(run["scene"])
     chosen = [(t, present(df)) for t, df in pick_snapshots(snaps, scene, times_s, 2,
                                                            phase="pouring")]
     xr = pile_x_range_m(run)
@@ -492,7 +492,7 @@ def force_chain_figure(run_dir, out_stem, max_line_width=3.0):
                            linewidths=max_line_width * np.clip(fn, 0, None) / fmax,
                            colors="tab:red", capstyle="round")
     ax.add_collection(lines)
-    scene = resolve_stored(run["scene"])
+    scene = resolve_unchecked(run["scene"])
     draw_walls(ax, scene, float(run["info"].get("simulated_time_s") or 0.0))
     frame(ax, [p], pile_x_range_m(run, include_funnel=False), 2 * scene.mean_diameter_m)
     ax.set_title(f"force chains, line width proportional to fn (max {fmax * 1e3:.3g} mN)")

@@ -38,7 +38,7 @@ from postprocess.pile import default_bin_width_m, flank_fits, pile_mask
 from postprocess.profile import base_profile
 from rundir.contract import RunDirError, read_run
 from scene.protocol import LOST_BELOW_Z_M
-from scene.resolved import resolve_stored
+from scene.resolved import resolve_unchecked
 
 def footprint_width_m(run, mask):
     p = run["particles"][mask]
@@ -93,7 +93,7 @@ def pile_metrics(run, bin_width_m=None, smooth_half_width_m=None, surface_bin_m=
         run = read_run(run)
     w = default_bin_width_m(run) if bin_width_m is None else float(bin_width_m)
     smooth = 2.0 * w if smooth_half_width_m is None else float(smooth_half_width_m)
-    info, scene = run["info"], resolve_stored(run["scene"])
+    info, scene = run["info"], resolve_unchecked(run["scene"])
     mask = pile_mask(run)
     row = {
         "run_dir": str(run.get("dir")),

@@ -26,7 +26,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from scene.protocol import LOST_BELOW_Z_M, in_funnel_mask
-from scene.resolved import resolve_stored
+from scene.resolved import resolve_unchecked
 
 # Relative gap below which two discs count as touching (float round-off in CSV, soft overlaps).
 TOUCH_TOLERANCE = 1e-3
@@ -103,7 +103,7 @@ def apex_x_m(run):
 
 def default_bin_width_m(run):
     """One mean particle diameter of the run's scene."""
-    return resolve_stored(run["scene"]).mean_diameter_m
+    return resolve_unchecked(run["scene"]).mean_diameter_m
 
 
 def bin_index(x_m, x_ref_m, bin_width_m):

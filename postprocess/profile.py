@@ -31,7 +31,7 @@ import pandas as pd
 
 from postprocess.pile import apex_x_m, bin_index, default_bin_width_m, flank_fits
 from rundir.contract import RunDirError, read_run
-from scene.resolved import resolve_stored
+from scene.resolved import resolve_unchecked
 
 ALIGNS = ("apex", "apex_fit", "base")
 
@@ -92,7 +92,7 @@ def base_profile(run, bin_width_m=None, align="apex"):
     if not isinstance(run, dict):
         run = read_run(run)
     w = default_bin_width_m(run) if bin_width_m is None else float(bin_width_m)
-    scene = resolve_stored(run["scene"])
+    scene = resolve_unchecked(run["scene"])
     geom = scene["geometry"]
     half_base = scene.half_base_length_m
     bc = run["base_contacts"]

@@ -16,9 +16,10 @@ here: geometry/ sits above scene/ (it imports scene, not the other way), and the
 the seed and a lattice walk that can take a minute for a huge funnel; geometry.pile computes
 them from the resolved scene.
 
-A scene read back from a run directory (postprocess) is resolved with resolve_stored: the same
-derivation without the refusals, since it was validated when the run started and a later,
-stricter rule must not make old runs unreadable.
+A scene read back from a run directory (postprocess) is resolved with resolve_unchecked: the
+same derivation without the refusals, since it was validated when the run started and a later,
+stricter rule must not make old runs unreadable.  The hard cases (validation/hard_cases) use it
+too, to run a refused scene (dt above the bound) on purpose.
 """
 import copy
 from collections.abc import Mapping
@@ -269,9 +270,9 @@ def resolve(scene):
     return rs
 
 
-def resolve_stored(scene):
-    """A scene read back from a run directory, resolved without the refusals (module
-    docstring)."""
+def resolve_unchecked(scene):
+    """A scene resolved without the refusals: one read back from a run directory, or one
+    refused on purpose (module docstring).  A ResolvedScene passes through."""
     return scene if isinstance(scene, ResolvedScene) else derive(scene)
 
 

@@ -21,7 +21,7 @@ from decks.liggghts import render
 from decks.yade.adapter import run_input
 from engine.adapter import build_system
 from scene.load import load_resolved, load_scene, main as scene_load_main, scene_hash
-from scene.resolved import ResolvedScene, resolve, resolve_stored
+from scene.resolved import ResolvedScene, resolve, resolve_unchecked
 from scene.schema import SceneError
 
 SMOKE = ROOT / "config/scenes/smoke_mono.yaml"
@@ -116,7 +116,7 @@ def test_defaults_are_filled_and_the_scene_as_written_is_kept():
     assert "dashpot" not in rs.scene["numerics"]
     assert rs.plain() == written
     assert scene_hash(rs) == scene_hash(written)
-    assert resolve_stored(written).summary() == rs.summary()
+    assert resolve_unchecked(written).summary() == rs.summary()
 
 
 def test_the_resolved_scene_is_immutable():
@@ -143,7 +143,7 @@ def test_resolve_refuses_a_bad_scene_and_passes_a_resolved_one_through():
     bad["numerics"]["dt_s"] = 2e-6
     with pytest.raises(SceneError, match="numerics.dt_s = 2e-06 s is above the stability bound"):
         resolve(bad)
-    assert resolve_stored(bad).dt_bound_s == rs.dt_bound_s    # a stored scene is not refused
+    assert resolve_unchecked(bad).dt_bound_s == rs.dt_bound_s    # a stored scene is not refused
     with pytest.raises(SceneError, match="particles.count"):
         load_resolved(SMOKE, set_args=["particles.count=0"])
     assert isinstance(load_resolved(SMOKE, seed=7), ResolvedScene)

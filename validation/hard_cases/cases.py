@@ -206,6 +206,7 @@ def liggghts_pile_above_bound(factors=(0.69, 1.05), work_root=None):
     from pathlib import Path
     from decks.liggghts import adapter
     from decks.liggghts.render import render
+    from scene.resolved import resolve_unchecked
     rows = []
     if shutil.which("liggghts") is None:
         return rows
@@ -216,7 +217,7 @@ def liggghts_pile_above_bound(factors=(0.69, 1.05), work_root=None):
         scene["numerics"]["dt_s"] = f * bound          # past scene.load on purpose
         work = Path(tempfile.mkdtemp(prefix="stressdip-hard-", dir=work_root))
         try:
-            render(scene, scene["seed"], work)
+            render(resolve_unchecked(scene), scene["seed"], work)   # past the refusal
             rc, log, wall = adapter.run_liggghts(work, 1, quiet=True)
         finally:
             shutil.rmtree(work, ignore_errors=True)
