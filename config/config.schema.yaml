@@ -56,6 +56,8 @@ properties:
                        description: "MPI ranks of each LIGGGHTS pile"}
   # dotted scene overrides applied to every variant, after its own set
   set_all: {type: object, description: "dotted scene overrides of every variant, after its own set"}
+  engine_set: {type: object, additionalProperties: {type: object},
+               description: "per engine, dotted scene overrides after set_all (an engine's own dt and dashpot)"}
   compare_engines: {type: array, items: {type: string},
                     description: "engines whose piles of every variant are drawn side by side"}
   # config/rolling.yaml: the groups (variant on an engine) of the rolling-friction study

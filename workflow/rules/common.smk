@@ -79,8 +79,10 @@ def variant_title(name):
 
 def scene_overrides(wildcards):
     """--set arguments of a variant, shell-quoted: its own `set`, then the study-wide `set_all`
-    (e.g. --config engine=liggghts 'set_all={particles.inertia: sphere}')."""
-    sets = {**variant(wildcards.variant)["set"], **config.get("set_all", {})}
+    (e.g. --config engine=liggghts 'set_all={particles.inertia: sphere}'), then `engine_set`'s
+    entry for this pile's engine (each engine at its own numerics, config/paper_engines.yaml)."""
+    sets = {**variant(wildcards.variant)["set"], **config.get("set_all", {}),
+            **config.get("engine_set", {}).get(wildcards.engine, {})}
     return " ".join(f"--set {shlex.quote(f'{k}={v}')}" for k, v in sets.items())
 
 

@@ -1,0 +1,18 @@
+# Ours against LIGGGHTS on the paper's pile size (issue 13): paper_mono, sphere inertia, 10 seeds
+# per engine, each engine at its own setting of equal error: ours at the fast setting (implicit
+# dashpot, dt 0.1 of its bound: config/scenes/fast_mono.yaml's choice, for sphere inertia),
+# LIGGGHTS at its reference setting (explicit dashpot, dt 1.0e-6 s = 0.69 of its bound).
+# Mean base profiles with 95 % bands and the metrics side by side:
+#   ./run snakemake --cores 2 --configfile config/paper_engines.yaml
+engine: ours
+compare_engines: [ours, liggghts]
+seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+bin_width_m: 5.0e-3
+set_all: {particles.inertia: sphere, numerics.snapshots: false}
+engine_set:
+  ours: {numerics.dashpot: implicit, numerics.dt_s: 5.27916e-06}
+  liggghts: {numerics.dt_s: 1.0e-6}
+variants:
+  paper_mono: {scene: config/scenes/paper_mono.yaml, set: {}}
+figures:
+  paper_mono_profile: {kind: profiles, groups: [paper_mono], labels: ["paper_mono, ours (fast setting)"]}
