@@ -52,12 +52,28 @@ properties:
     properties:
       mu_r: {type: array, minItems: 1, items: {type: number, minimum: 0}}
       series: {type: object, additionalProperties: {type: array, items: {type: string}}}
+      run_only:
+        type: object
+        additionalProperties: false
+        description: "the points that run (an overlay's part of the map); the others are listed as not run"
+        properties:
+          series: {type: array, items: {type: string}}
+          mu_r: {type: array, items: {type: number, minimum: 0}}
   liggghts_mpi_ranks: {type: integer, minimum: 1, default: 1,
                        description: "MPI ranks of each LIGGGHTS pile"}
   # dotted scene overrides applied to every variant, after its own set
   set_all: {type: object, description: "dotted scene overrides of every variant, after its own set"}
   engine_set: {type: object, additionalProperties: {type: object},
                description: "per engine, dotted scene overrides after set_all (an engine's own dt and dashpot)"}
+  engine_numerics:
+    type: object
+    description: "per engine, the numerics of its piles: dashpot scheme and dt as a fraction of each variant's own stability bound (replaces the variant's dt)"
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        dashpot: {enum: [explicit, implicit]}
+        dt_bound_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
   compare_engines: {type: array, items: {type: string},
                     description: "engines whose piles of every variant are drawn side by side"}
   # config/rolling.yaml: the groups (variant on an engine) of the rolling-friction study

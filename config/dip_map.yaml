@@ -3,68 +3,71 @@
 # size distributions (mono 1.4 mm, multi 1.35-1.65 mm), about 1000 particles in each pile.
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/dip_map.yaml
+#   (the part that ran: config/dip_map_quick.yaml, laid over this one)
 #
 # -> results/figures/ours/dip_map.{png,pdf,csv} (D against mu_r), dip_map_verdicts.md (dip /
-# no dip / not resolved), dip_extremes.png (mean profiles at the extremes, with bands), and per
-# variant results/tables/ours/<variant>/dip.csv (D, CI, single-run fraction) and
-# dip_profile.csv (the tidy table: seed, x_over_L, force_N).
+# no dip / not resolved / not run), dip_extremes.png (mean profiles at the extremes, with bands),
+# and per variant results/tables/ours/<variant>/dip.csv (D, CI, single-run fraction) and
+# dip_profile.csv (the tidy table: seed, x_over_L, force_N); results/ours/dip_power/ (the
+# index's calibration on the mu_r = 0 scatter).
 #
-# mu_r > 0 uses the rolling-resistance fields contact.particle_particle.rolling_friction and
-# contact.particle_wall.rolling_friction (branch rolling).  Where the scene schema lacks them, the
-# workflow leaves those variants out of the map (workflow/rules/dip.smk: the verdict table names
-# every point left out and why) and builds the rest.
-# Measured (README): the funnel's 10 mm outlet clogs at mu_r = 0.1 (seeds 2 and 5 of 1-6) and
-# 0.3 (6 of 6, 676-1010 grains left in the funnel); the rain piles at mu_r = 0.3 keep ~1440 grains and are
-# flat-topped (2200 released do not fill the base up to their steeper angle).
+# Numerics: our engine at the fast setting (engine_numerics: implicit dashpot, dt 0.1 of each
+# variant's own bound, README "Time to solution"); each variant's numerics.dt_s is the explicit
+# reference setting (0.69 of the wall-dashpot bound), which LIGGGHTS uses
+# (--config engine=liggghts, the key points of issue 12).
 #
-# The mu_r = 0 variants share their names and settings with config/config.yaml (mono_h27,
-# multi_h29, multi_h29_rain), so the run directories are the same piles.
+# The funnel's outlet is 20 mm at every mu_r (the paper's 10 mm clogs at mu_r = 0.1 (2 of 6
+# seeds) and 0.3 (6 of 6) at the explicit setting; config/rolling.yaml's 20 mm does not); the
+# paper's 10 mm geometry at mu_r = 0 is config/config.yaml's multi_h29 / mono_h27.
 #
-# The rain control (issue 16): a finite base about as wide as the funnel pile's footprint, a
-# rain wider than that base, and whatever rolls off the base ends lost.  Measured (multi, seed 1,
-# base 0.18 m, rain 0.21 m, 2600 released): 1341 particles stay, height 28.6 mm, flanks
-# 18.8 / 18.5 deg, i.e. the pile fills its base up to the angle of repose (a triangle of base
-# 180 mm at 18.6 deg is 30.3 mm high).  Scaled to the funnel pile (multi_h29: ~1020 in the pile,
-# footprint ~160 mm): base 0.156 m, rain 0.19 m (17 mm beyond each base end), 2200 released.
-# Mono: base 0.145 m (mono_h27's footprint at 20 deg), rain 0.18 m, 2100 released.
+# The rain control (issue 16): a finite base about as wide as the funnel pile's footprint, a rain
+# wider than that base (by 34-35 mm), 2200 (multi) / 2100 (mono) released, and whatever rolls off
+# the base ends lost.  The footprint narrows as mu_r steepens the pile: the multi funnel pile
+# (20 mm outlet, fast setting, seed 1) is 160 / 136 / 114 mm wide at mu_r = 0 / 0.1 / 0.3
+# (python -m postprocess.metrics RUN --out T, footprint_width_m), so the multi rain bases are
+# 4 mm less: 0.156 / 0.133 / 0.111 m, and 0.145 / 0.121 m at mu_r = 0.05 / 0.2 (interpolated,
+# not measured); the mono bases are the multi ones x 0.93 (mono_h27's footprint against
+# multi_h29's at mu_r = 0; not measured at mu_r > 0).
 engine: ours
 # at least 20 seeds per point (issue 12; the power table of README gives the seeds needed)
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]
 bin_width_m: 5.0e-3
+engine_numerics:
+  ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 
 # mu_r of each variant; a variant not listed here is mu_r = 0
 dip_map:
   mu_r: [0.0, 0.05, 0.1, 0.2, 0.3]
   series:
-    "funnel, mono": [mono_h27, mono_h27_mur0p05, mono_h27_mur0p1, mono_h27_mur0p2, mono_h27_mur0p3]
-    "funnel, multi": [multi_h29, multi_h29_mur0p05, multi_h29_mur0p1, multi_h29_mur0p2, multi_h29_mur0p3]
-    "rain, mono": [mono_h27_rain, mono_h27_rain_mur0p05, mono_h27_rain_mur0p1, mono_h27_rain_mur0p2, mono_h27_rain_mur0p3]
-    "rain, multi": [multi_h29_rain, multi_h29_rain_mur0p05, multi_h29_rain_mur0p1, multi_h29_rain_mur0p2, multi_h29_rain_mur0p3]
+    "funnel, mono": [map_funnel_mono_mur0, map_funnel_mono_mur0p05, map_funnel_mono_mur0p1, map_funnel_mono_mur0p2, map_funnel_mono_mur0p3]
+    "funnel, multi": [map_funnel_multi_mur0, map_funnel_multi_mur0p05, map_funnel_multi_mur0p1, map_funnel_multi_mur0p2, map_funnel_multi_mur0p3]
+    "rain, mono": [map_rain_mono_mur0, map_rain_mono_mur0p05, map_rain_mono_mur0p1, map_rain_mono_mur0p2, map_rain_mono_mur0p3]
+    "rain, multi": [map_rain_multi_mur0, map_rain_multi_mur0p05, map_rain_multi_mur0p1, map_rain_multi_mur0p2, map_rain_multi_mur0p3]
 
 variants:
-  mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
-  mono_h27_mur0p05: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
-  mono_h27_mur0p1: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
-  mono_h27_mur0p2: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
-  mono_h27_mur0p3: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-  multi_h29: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6}}
-  multi_h29_mur0p05: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
-  multi_h29_mur0p1: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
-  multi_h29_mur0p2: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
-  multi_h29_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-  mono_h27_rain: {scene: config/scenes/paper_mono.yaml, set: {construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.18, particles.count: 2100, numerics.dt_s: 1.0e-6}}
-  mono_h27_rain_mur0p05: {scene: config/scenes/paper_mono.yaml, set: {construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.18, particles.count: 2100, numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
-  mono_h27_rain_mur0p1: {scene: config/scenes/paper_mono.yaml, set: {construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.18, particles.count: 2100, numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
-  mono_h27_rain_mur0p2: {scene: config/scenes/paper_mono.yaml, set: {construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.18, particles.count: 2100, numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
-  mono_h27_rain_mur0p3: {scene: config/scenes/paper_mono.yaml, set: {construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.18, particles.count: 2100, numerics.dt_s: 1.0e-6, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-  multi_h29_rain: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, numerics.dt_s: 0.9e-6}}
-  multi_h29_rain_mur0p05: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
-  multi_h29_rain_mur0p1: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
-  multi_h29_rain_mur0p2: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
-  multi_h29_rain_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, numerics.dt_s: 0.9e-6, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  map_funnel_mono_mur0: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020}}
+  map_funnel_mono_mur0p05: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
+  map_funnel_mono_mur0p1: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
+  map_funnel_mono_mur0p2: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
+  map_funnel_mono_mur0p3: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  map_funnel_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020}}
+  map_funnel_multi_mur0p05: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
+  map_funnel_multi_mur0p1: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
+  map_funnel_multi_mur0p2: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
+  map_funnel_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  map_rain_mono_mur0: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.179, particles.count: 2100}}
+  map_rain_mono_mur0p05: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, construction.method: rain, geometry.base_length_m: 0.135, construction.rain_width_m: 0.169, particles.count: 2100, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
+  map_rain_mono_mur0p1: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, construction.method: rain, geometry.base_length_m: 0.124, construction.rain_width_m: 0.158, particles.count: 2100, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
+  map_rain_mono_mur0p2: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, construction.method: rain, geometry.base_length_m: 0.113, construction.rain_width_m: 0.147, particles.count: 2100, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
+  map_rain_mono_mur0p3: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, construction.method: rain, geometry.base_length_m: 0.103, construction.rain_width_m: 0.137, particles.count: 2100, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  map_rain_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200}}
+  map_rain_multi_mur0p05: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.145, construction.rain_width_m: 0.179, particles.count: 2200, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
+  map_rain_multi_mur0p1: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.133, construction.rain_width_m: 0.167, particles.count: 2200, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
+  map_rain_multi_mur0p2: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.121, construction.rain_width_m: 0.155, particles.count: 2200, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
+  map_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 
 figures:
   dip_map: {kind: dip_map,
-    caption: "Where the stress dip comes from: the dip index D = 1 - (mean base force within 0.1 L of the apex) / (mean within 0.2-0.4 L), L the pile's half base width, over the seeds of each point with its 95 % confidence interval (Fieller), against the rolling-resistance coefficient mu_r, for the rising funnel and the rain control, mono- and multi-sized. D > 0 is a dip; the rain control has none by construction (Vanel et al. 1999)."}
+    caption: "Where the stress dip comes from: the dip index D = 1 - (mean base force within 0.1 L of the apex) / (mean within 0.2-0.4 L), L the pile's half base width, over the seeds of each point with its 95 % confidence interval (Fieller), against the rolling-resistance coefficient mu_r, for the rising funnel (20 mm outlet) and the rain control, mono- and multi-sized; our engine at the fast setting. D > 0 is a dip; the rain control has none by construction (Vanel et al. 1999)."}
   dip_extremes: {kind: dip_profiles,
     caption: "Mean base normal-force profiles (force per 0.05 L bin against x / L, apex-aligned, both flanks) at the extremes of the dip map: the funnel and rain piles at the smallest and largest mu_r that ran, with 95 % confidence bands of the mean over seeds; the shaded windows are those of the dip index."}

@@ -192,6 +192,19 @@ def stability_bounds_s(scene):
                                  scene["contact"]["particle_wall"], dashpot_scheme(scene))
 
 
+# a dt given as a fraction of the bound is printed (run.json, decks) with this many significant
+# digits; scene.load tolerates the rounding at its limits (DT_ROUNDING)
+DT_SIGNIFICANT_DIGITS = 6
+
+
+def dt_at_bound_fraction_s(scene, fraction):
+    """dt = fraction x the scene's tightest stability bound (stability_bounds_s, under its own
+    dashpot scheme), rounded to DT_SIGNIFICANT_DIGITS: the one definition of "dt at a fraction
+    of the bound" (the speed-error study's settings, the workflow's engine_numerics)."""
+    bound = min(stability_bounds_s(scene).values())
+    return float(f"{fraction * bound:.{DT_SIGNIFICANT_DIGITS - 1}e}")
+
+
 def summary(scene):
     """A dict of the derived numbers worth printing next to a run."""
     p = scene["particles"]

@@ -26,7 +26,7 @@ Snapshots are switched off in every run (the study reads final states only).
 import copy
 import math
 
-from scene.derived import (damping_for_restitution_kg_s, diameter_range_m, mean_diameter_m,
+from scene.derived import (damping_for_restitution_kg_s, diameter_range_m, dt_at_bound_fraction_s, mean_diameter_m,
                            sphere_mass_kg, stability_bounds_s)
 
 KNOB_DEFAULTS = {
@@ -42,8 +42,6 @@ KNOB_DEFAULTS = {
 DASHPOTS = ("explicit", "implicit")
 DAMPING_MODELS = ("printed_ratio", "printed_coefficient", "restitution")
 CONTACT_KINDS = ("particle_particle", "particle_wall")
-# dt printed with this many significant digits (run.json and the tables stay readable)
-DT_DIGITS = 6
 
 
 class SettingError(ValueError):
@@ -67,10 +65,6 @@ def full_knobs(knobs):
     if out["damping"] == "restitution" and not (out["restitution"] and 0 < out["restitution"] <= 1):
         raise SettingError("damping 'restitution' needs restitution in (0, 1]")
     return out
-
-
-def round_sig(x, digits=DT_DIGITS):
-    return float(f"{x:.{digits - 1}e}")
 
 
 def scaled_contact(scene, knobs):
@@ -108,8 +102,7 @@ def setting_overrides(scene, knobs):
         trial["numerics"]["dashpot"] = knobs["dashpot"]
     if knobs["dashpot_sweeps"] is not None:
         over["numerics.dashpot_sweeps"] = int(knobs["dashpot_sweeps"])
-    bound = min(stability_bounds_s(trial).values())
-    over["numerics.dt_s"] = round_sig(knobs["dt_fraction"] * bound)
+    over["numerics.dt_s"] = dt_at_bound_fraction_s(trial, knobs["dt_fraction"])
     over["numerics.snapshots"] = False
     if knobs["neighbor_skin_diameters"] is not None:
         over["numerics.neighbor_skin_m"] = knobs["neighbor_skin_diameters"] * \

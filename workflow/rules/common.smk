@@ -67,22 +67,39 @@ def runs_name(name):
     return variant(name).get("runs_as", name)
 
 
+@functools.lru_cache(maxsize=None)
+def pile_settings(name, engine):
+    """The dotted scene overrides of a variant's piles on an engine, in order: the variant's own
+    `set`, the study-wide `set_all` (e.g. --config engine=liggghts 'set_all={particles.inertia:
+    sphere}'), `engine_set`'s entry for the engine, then `engine_numerics`'s (dashpot, and dt as
+    a fraction of the variant's own stability bound: scene.derived.dt_at_bound_fraction_s), so
+    each engine runs at its own setting of equal error (config/config.yaml)."""
+    from scene.derived import dt_at_bound_fraction_s
+    from scene.load import load_scene
+    v = variant(name)
+    sets = {**v["set"], **config.get("set_all", {}), **config.get("engine_set", {}).get(engine, {})}
+    numerics = config.get("engine_numerics", {}).get(engine, {})
+    if "dashpot" in numerics:
+        sets["numerics.dashpot"] = numerics["dashpot"]
+    if "dt_bound_fraction" in numerics:
+        # the bound under the final dashpot scheme; the variant's own dt is replaced
+        scene = load_scene(v["scene"], {**sets, "numerics.dt_s": 1e-9})
+        sets["numerics.dt_s"] = dt_at_bound_fraction_s(scene, numerics["dt_bound_fraction"])
+    return sets
+
+
 def variant_title(name):
-    """A figure title in physical words: the scene file's description, then the variant's own
-    overrides (not the variant's internal name)."""
+    """A figure title in physical words: the scene file's description, then the overrides of
+    the study engine's piles (not the variant's internal name)."""
     import yaml
     v = variant(name)
     title = yaml.safe_load(Path(v["scene"]).read_text()).get("description") or name
-    sets = {**v.get("set", {}), **config.get("set_all", {})}
-    return title + "".join(f"; {k} = {val}" for k, val in sets.items())
+    return title + "".join(f"; {k} = {val}" for k, val in pile_settings(name, ENGINE).items())
 
 
 def scene_overrides(wildcards):
-    """--set arguments of a variant, shell-quoted: its own `set`, then the study-wide `set_all`
-    (e.g. --config engine=liggghts 'set_all={particles.inertia: sphere}'), then `engine_set`'s
-    entry for this pile's engine (each engine at its own numerics, config/paper_engines.yaml)."""
-    sets = {**variant(wildcards.variant)["set"], **config.get("set_all", {}),
-            **config.get("engine_set", {}).get(wildcards.engine, {})}
+    """--set arguments of a variant's pile on its engine (pile_settings), shell-quoted."""
+    sets = pile_settings(wildcards.variant, wildcards.engine)
     return " ".join(f"--set {shlex.quote(f'{k}={v}')}" for k, v in sets.items())
 
 

@@ -14,21 +14,28 @@ def scene_refusal(name):
     out of the map, named in its verdict table, instead of failing the whole map."""
     v = variant(name)
     try:
-        load_scene(v["scene"], {**v["set"], **config.get("set_all", {})})
+        load_scene(v["scene"], pile_settings(name, ENGINE))
     except SceneError as exc:
         return str(exc)
     return None
 
 
 def dip_map_points():
-    """([(series, mu_r, variant)] that can run, [(series, mu_r, reason)] left out)."""
+    """([(series, mu_r, variant)] that can run, [(series, mu_r, reason)] left out).  An overlay
+    config may restrict what runs with dip_map.run_only {series: [...], mu_r: [...]} (the part
+    of the map that fits a session, config/dip_map_quick.yaml); the other points are named in
+    the verdict table as not run."""
     spec = config["dip_map"]
+    only = spec.get("run_only", {})
     run, left = [], []
     for label, names in spec["series"].items():
         if len(names) != len(spec["mu_r"]):
             raise ValueError(f"config dip_map.series '{label}': {len(names)} variants for "
                              f"{len(spec['mu_r'])} mu_r values")
         for mu, name in zip(spec["mu_r"], names):
+            if label not in only.get("series", [label]) or mu not in only.get("mu_r", [mu]):
+                left.append((label, mu, "not run in this configuration (dip_map.run_only)"))
+                continue
             reason = scene_refusal(name)
             (left if reason else run).append((label, mu, reason if reason else name))
     return run, left
