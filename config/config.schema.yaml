@@ -72,8 +72,9 @@ properties:
       type: object
       additionalProperties: false
       properties:
-        dashpot: {enum: [explicit, implicit]}
-        dt_bound_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+        dashpot: {enum: [explicit, implicit, null]}
+        dt_bound_fraction: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1,
+                            description: "null: the variant's own numerics.dt_s"}
   compare_engines: {type: array, items: {type: string},
                     description: "engines whose piles of every variant are drawn side by side"}
   # config/rolling.yaml: the groups (variant on an engine) of the rolling-friction study

@@ -9,9 +9,16 @@ seeds: [1, 2, 3, 4, 5]
 # each on the flat base and the profile is then mostly lattice noise
 bin_width_m: 5.0e-3
 
-# Timestep of the study: 0.69 of the wall-dashpot stability bound (mono 1.0e-6 s of 1.44e-6 s,
-# multi 0.9e-6 s of 1.29e-6 s) instead of the paper's 0.37, which halves the cost; the presets keep
-# the paper's dt.  What this choice costs in accuracy is measured by the speed_error target.
+# Numerics of the study.  Our engine runs at the fast setting of equal error (engine_numerics:
+# the implicit normal dashpot, dt 0.1 of each variant's own stability bound, e.g. mono 5.70e-6 s,
+# multi 5.40e-6 s; README "Time to solution" gives the errors and the 10-seed check against
+# LIGGGHTS).  Each variant's numerics.dt_s is the explicit reference setting, 0.69 of the
+# wall-dashpot bound (mono 1.0e-6 s of 1.44e-6 s, multi 0.9e-6 s of 1.29e-6 s; the paper's dt is
+# 0.37 of it), which LIGGGHTS (no implicit dashpot) and the reference run of ours use:
+#   ./run snakemake --cores 2 --configfile config/config.yaml config/reference_numerics.yaml
+# (a different setting reruns the piles: their run directories are the same).
+engine_numerics:
+  ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 # Variants: a scene preset plus dotted overrides (see `python -m scene.load --help`).
 # Particle counts for the paper's heights from N = 1.45 H^2 (mono) and 1.26 H^2 (multi), H in mm
 # (docs/paper.md); the measured heights are in results/tables.

@@ -79,9 +79,9 @@ def pile_settings(name, engine):
     v = variant(name)
     sets = {**v["set"], **config.get("set_all", {}), **config.get("engine_set", {}).get(engine, {})}
     numerics = config.get("engine_numerics", {}).get(engine, {})
-    if "dashpot" in numerics:
+    if numerics.get("dashpot") is not None:
         sets["numerics.dashpot"] = numerics["dashpot"]
-    if "dt_bound_fraction" in numerics:
+    if numerics.get("dt_bound_fraction") is not None:
         # the bound under the final dashpot scheme; the variant's own dt is replaced
         scene = load_scene(v["scene"], {**sets, "numerics.dt_s": 1e-9})
         sets["numerics.dt_s"] = dt_at_bound_fraction_s(scene, numerics["dt_bound_fraction"])
