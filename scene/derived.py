@@ -200,3 +200,16 @@ def stability_bounds_s(scene):
     return lightest_particle_bounds_s(diameter_range_m(scene)[0], p["density_kg_m3"],
                                       p["inertia"], scene["contact"]["particle_particle"],
                                       scene["contact"]["particle_wall"], dashpot_scheme(scene))
+
+
+# a dt given as a fraction of the bound is printed (run.json, decks) with this many significant
+# digits; scene.resolved tolerates the rounding at its limits (DT_ROUNDING)
+DT_SIGNIFICANT_DIGITS = 6
+
+
+def dt_at_bound_fraction_s(scene, fraction):
+    """dt = fraction x the scene's tightest stability bound (stability_bounds_s, under its own
+    dashpot scheme), rounded to DT_SIGNIFICANT_DIGITS: the one definition of "dt at a fraction
+    of the bound" (the speed-error study's settings, the workflow's engine_numerics)."""
+    bound = min(stability_bounds_s(scene).values())
+    return float(f"{fraction * bound:.{DT_SIGNIFICANT_DIGITS - 1}e}")
