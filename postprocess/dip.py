@@ -1,7 +1,7 @@
 """The dip index of an ensemble of piles: is the base force under the apex lower than beside it?
 
     python -m postprocess.dip RUN_DIR [RUN_DIR ...] --label NAME --profile-out dip_profile.csv \
-        --out dip.csv [--method fieller|bootstrap]
+        --out dip.csv [--method fieller|bootstrap] [--failed RECORD_DIR ...]
 
 The index (windows fixed before any pile was looked at; issue 12)
   D = 1 - A / F,  A = mean base force per bin over |x| < 0.1 L,  F = the same over
@@ -48,7 +48,7 @@ from scipy import stats
 
 from postprocess.metrics import footprint_width_m
 from postprocess.pile import apex, flank_fits, pile_mask
-from rundir.contract import RunDirError, read_run
+from rundir.contract import RunDirError, read_run, read_run_info
 from scene.resolved import resolve_unchecked
 
 APEX_WINDOW_L = (0.0, 0.1)       # |x| / L
@@ -271,8 +271,22 @@ def verdict(result, resolvable_dip=0.05):
 
 # ---------------------------------------------------------------- command line
 
-def dip_row(run_dirs, label=None, method="fieller"):
-    """(one-row DataFrame of the index and the piles' heights and angles; tidy table)."""
+def failure_columns(n_ok, failed_dirs):
+    """The seeds a point tried and replaced (their failed run records, run.json status failed):
+    how many, why, and the clog rate over every seed tried with its exact 95 % interval.  A
+    clogged pile never finishes, so it has no base profile: D is over the finished seeds only."""
+    reasons = [read_run_info(d).get("reason") or "unknown" for d in failed_dirs]
+    n_clog = sum(r == "clogged" for r in reasons)
+    n_tried = n_ok + len(reasons)
+    lo, hi = clopper_pearson(n_clog, n_tried)
+    return {"n_seeds_tried": n_tried, "n_failed": len(reasons),
+            "failed_reasons": "; ".join(f"{r}: {reasons.count(r)}" for r in sorted(set(reasons))),
+            "clog_rate": n_clog / n_tried, "clog_rate_ci_low": lo, "clog_rate_ci_high": hi}
+
+
+def dip_row(run_dirs, label=None, method="fieller", failed_dirs=()):
+    """(one-row DataFrame of the index, the piles' heights and angles and the point's failed
+    seeds; tidy table)."""
     table, piles = tidy_table(run_dirs)
     res = dip_index(table, method=method)
     row = {"label": label, **res, "verdict": verdict(res)}
@@ -280,6 +294,7 @@ def dip_row(run_dirs, label=None, method="fieller"):
         row[f"{q}_mean"], row[f"{q}_ci95"] = mean_ci(piles[q])
     row["seeds"] = " ".join(str(s) for s in piles["seed"])
     row["centre_from_top_grain"] = int((piles["centre_from"] == "top_grain").sum())
+    row.update(failure_columns(len(piles), failed_dirs))
     return pd.DataFrame([row]), table
 
 
@@ -288,11 +303,13 @@ def main(argv=None):
     ap.add_argument("run_dirs", nargs="+")
     ap.add_argument("--label", default=None)
     ap.add_argument("--method", choices=("fieller", "bootstrap"), default="fieller")
+    ap.add_argument("--failed", nargs="*", default=[], metavar="RECORD_DIR",
+                    help="failed run records of the seeds tried and replaced (clog rate)")
     ap.add_argument("--profile-out", required=True, help="tidy table CSV (seed, x_over_L, force_N)")
     ap.add_argument("--out", required=True, help="one-row CSV: D, CI, single-run fraction, ...")
     args = ap.parse_args(argv)
     try:
-        row, table = dip_row(args.run_dirs, args.label, args.method)
+        row, table = dip_row(args.run_dirs, args.label, args.method, args.failed)
     except (RunDirError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

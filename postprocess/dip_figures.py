@@ -76,18 +76,22 @@ def fmt(v, digits=3):
 
 def verdict_markdown(table, left_out=()):
     lines = ["| series | mu_r | seeds | D [95 % CI] | verdict | single runs with a paper-like dip | "
-             "height [mm] | angle [deg] | in pile |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "height [mm] | angle [deg] | in pile | seeds failed of tried |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in table.sort_values(["series", "mu_r"]).itertuples():
+        # dip.csv written before the clog-rate columns: every seed tried finished
+        failed = (f"{int(r.n_failed)} of {int(r.n_seeds_tried)}"
+                  + (f" ({r.failed_reasons})" if int(r.n_failed) else "")
+                  if pd.notna(getattr(r, "n_failed", np.nan)) else "n/a")
         lines.append(
             f"| {r.series} | {r.mu_r:g} | {int(r.n_seeds)} | {fmt(r.D)} [{fmt(r.ci_low)}, "
             f"{fmt(r.ci_high)}] | {r.verdict} | {int(r.single_run_dips)} of {int(r.n_seeds)} "
             f"({100 * r.single_run_dip_ci_low:.0f}-{100 * r.single_run_dip_ci_high:.0f} %) | "
             f"{1e3 * r.height_m_mean:.1f} +- {1e3 * r.height_m_ci95:.1f} | "
             f"{r.angle_of_repose_deg_mean:.1f} +- {r.angle_of_repose_deg_ci95:.1f} | "
-            f"{r.n_pile_mean:.0f} |")
+            f"{r.n_pile_mean:.0f} | {failed} |")
     for label, mu, reason in left_out:
-        lines.append(f"| {label} | {mu:g} | 0 | not run | {reason} | | | | |")
+        lines.append(f"| {label} | {mu:g} | 0 | not run | {reason} | | | | | |")
     return "\n".join(lines) + "\n"
 
 

@@ -195,3 +195,23 @@ def test_bad_tables_are_refused_by_name():
         dip_index(pd.DataFrame({"seed": [1, 1], "x_over_L": [0.3, -0.3], "force_N": [1.0, 1.0]}))
     with pytest.raises(ValueError, match="at least 2 seeds"):
         dip_index(table_of({1: np.ones(40)}))
+
+
+def test_failure_columns_give_the_clog_rate_over_every_seed_tried(tmp_path):
+    import json
+    from postprocess.dip import failure_columns
+    records = []
+    for i, reason in enumerate(["clogged", "clogged", "blow-up"]):
+        d = tmp_path / f"seed{i}"
+        d.mkdir()
+        (d / "run.json").write_text(json.dumps({"status": "failed", "reason": reason}))
+        records.append(d)
+    cols = failure_columns(17, records)
+    assert cols["n_seeds_tried"] == 20 and cols["n_failed"] == 3
+    assert cols["failed_reasons"] == "blow-up: 1; clogged: 2"
+    assert cols["clog_rate"] == 0.1
+    # exact binomial 95 % interval of 2 / 20 (beta quantiles, hand-checked: 0.0123, 0.3170)
+    assert round(cols["clog_rate_ci_low"], 4) == 0.0123
+    assert round(cols["clog_rate_ci_high"], 4) == 0.3170
+    none = failure_columns(20, [])
+    assert none["n_failed"] == 0 and none["clog_rate"] == 0 and none["failed_reasons"] == ""

@@ -63,6 +63,8 @@ rule dip_table:
     the tidy table behind it (seed, x_over_L, force_N)."""
     input:
         runs=lambda w: seed_runs(w.engine, w.variant),
+        # the seeds tried and replaced (failed_seeds): their records give the clog rate
+        failed=lambda w: failed_seed_runs(w.engine, w.variant),
         code=POSTPROCESS_CODE,
     output:
         dip="results/tables/{engine}/{variant}/dip.csv",
@@ -72,7 +74,7 @@ rule dip_table:
     benchmark:
         "results/benchmarks/dip/{engine}/{variant}.tsv"
     shell:
-        "python -m postprocess.dip {input.runs} --label {wildcards.variant} "
+        "python -m postprocess.dip {input.runs} --failed {input.failed} --label {wildcards.variant} "
         "--profile-out {output.profile} --out {output.dip} > {log} 2>&1"
 
 
