@@ -1,5 +1,5 @@
 # The part of the dip map that ran on the 2 cores this session (README, "The stress dip"): the
-# multi-sized series at mu_r = 0, 0.1 and 0.3, funnel and rain, 20 seeds each (the map's seeds),
+# multi-sized series at the map's extremes, mu_r = 0 and 0.3, funnel and rain, 20 seeds each (the map's seeds),
 # laid over the map's config (Snakemake merges config files key by key); the other points are
 # listed in the verdict table as not run.
 #
@@ -7,4 +7,4 @@
 dip_map:
   run_only:
     series: ["funnel, multi", "rain, multi"]
-    mu_r: [0.0, 0.1, 0.3]
+    mu_r: [0.0, 0.3]
