@@ -26,11 +26,13 @@ variants:
   # every variant ends by the presets' rule (scene/protocol.py: the heap -- the contact cluster
   # under the outlet -- at rest at 3 checks in a row; debris rolling on the base counts only
   # with its vertical motion)
-  # mono_h13 seed 3 and mono_h20 seed 2 are replaced by seed 6 (failed_seeds: rerun, and why they
-  # failed written to results/tables/<engine>/<variant>/seeds.csv)
-  mono_h13: {scene: config/scenes/paper_mono.yaml, seeds: [1, 2, 4, 5, 6], failed_seeds: [3], set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
+  # at the fast setting every seed 1-5 of every variant finishes (2026-12-20); at the explicit
+  # reference mono_h13 seed 3 and mono_h20 seed 2 clogged the funnel (2026-12-13).  A seed that
+  # fails is replaced with `seeds: [...]` and `failed_seeds: [N]` (rerun, and why it failed
+  # written to results/tables/<engine>/<variant>/seeds.csv)
+  mono_h13: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 244, numerics.dt_s: 1.0e-6}}
   mono_h17: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 418, numerics.dt_s: 1.0e-6}}
-  mono_h20: {scene: config/scenes/paper_mono.yaml, seeds: [1, 3, 4, 5, 6], failed_seeds: [2], set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
+  mono_h20: {scene: config/scenes/paper_mono.yaml, set: {particles.count: 578, numerics.dt_s: 1.0e-6}}
   mono_h27: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6}}
   multi_h15: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 282, numerics.dt_s: 0.9e-6}}
   multi_h19: {scene: config/scenes/paper_multi.yaml, set: {particles.count: 453, numerics.dt_s: 0.9e-6}}

@@ -57,4 +57,4 @@ def test_the_20_seed_ensemble_has_its_own_tables_and_shares_the_main_runs(projec
         assert f"runs/failed/ours/mono_h27/seed{seed}" in out
     main = dry_run(project_copy, "--configfile", "config/config.yaml")
     assert "_s20" not in main                                   # ./run all leaves them alone
-    assert "runs/failed/ours/mono_h13/seed3" in main and "results/tables/ours/mono_h13/seeds.csv" in main
+    assert "runs/failed/ours/mono_h27/seed11" not in main       # the overlay's replaced seeds
