@@ -6,7 +6,10 @@
 #   ./run snakemake --cores 2 --configfile config/paper_engines.yaml
 engine: ours
 compare_engines: [ours, liggghts]
-seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+# LIGGGHTS seeds 3 and 8 clogged the funnel (2026-12-20: "clogged" at 1.2 s simulated with 1047
+# of 1054 grains still in the funnel; records in runs/liggghts/paper_mono/seed{3,8}.failed/);
+# they are replaced by 11 and 12 on both engines, so both ensembles hold the same seeds
+seeds: [1, 2, 4, 5, 6, 7, 9, 10, 11, 12]
 bin_width_m: 5.0e-3
 set_all: {particles.inertia: sphere, numerics.snapshots: false}
 engine_set:
