@@ -89,12 +89,15 @@ def pile_settings(name, engine):
 
 
 def variant_title(name):
-    """A figure title in physical words: the scene file's description, then the overrides of
-    the study engine's piles (not the variant's internal name)."""
+    """A figure title in physical words: the scene file's description, then the variant's and
+    the study's physical overrides (not the variant's internal name; numerics.* left out: each
+    engine may run its own, `engine_numerics`)."""
     import yaml
     v = variant(name)
     title = yaml.safe_load(Path(v["scene"]).read_text()).get("description") or name
-    return title + "".join(f"; {k} = {val}" for k, val in pile_settings(name, ENGINE).items())
+    sets = {**v.get("set", {}), **config.get("set_all", {})}
+    return title + "".join(f"; {k} = {val}" for k, val in sets.items()
+                           if not k.startswith("numerics."))
 
 
 def scene_overrides(wildcards):
