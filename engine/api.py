@@ -17,7 +17,9 @@ gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 Optional: max_overlap_fraction (blow-up limit, default 0.3 of the smaller radius), skin_m
 (Verlet skin, default 0.2 largest diameters), dashpot ("explicit", LIGGGHTS' scheme, default;
 or "implicit": backward-Euler damping impulses, engine/README.md, with dashpot_sweeps
-symmetric Gauss-Seidel sweeps per step).
+symmetric Gauss-Seidel sweeps per step), threads (default 1: the serial kernels; K > 1: the
+step's passes on K static chunks, bit-identical from rerun to rerun at a fixed K; 0: the cores
+the process may use; engine/README.md "Threads").
 
 Runs round(t_end_s / dt_s) steps and returns a dict of arrays recorded at t = 0, every
 round(record_interval_s / dt_s) steps and at the last step:
@@ -116,7 +118,7 @@ def gravity_vector(gravity_m_s2):
 def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
                   record_interval_s, clip_attractive_normal=True,
                   max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None,
-                  dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS):
+                  dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS, threads=1):
     """Run free particles between static segment walls; see the module docstring."""
     for f in PARTICLE_FIELDS:
         if f not in particles:
@@ -149,6 +151,9 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
         raise InputError(f"dashpot must be one of {list(DASHPOTS)}, got {dashpot!r}")
     if not (isinstance(dashpot_sweeps, int) and dashpot_sweeps >= 1):
         raise InputError(f"dashpot_sweeps must be an integer >= 1, got {dashpot_sweeps!r}")
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
+        raise InputError(f"threads must be an integer >= 0 (0: the cores the process may use), "
+                         f"got {threads!r}")
     pp, pw = contact_laws(contact)
     check_dt(dt_s, stability_bounds_s(arrays["mass_kg"], inertia, contact, n > 1,
                                       len(walls) > 0, dashpot))
@@ -163,7 +168,7 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
                   INERTIA_FACTOR[inertia], walls, WallSchedule.static(len(walls)), pp, pw,
                   clip_attractive_normal, gravity_vector(gravity_m_s2), dt_s, skin_m=skin_m,
                   max_overlap_fraction=max_overlap_fraction, dashpot=dashpot,
-                  dashpot_sweeps=dashpot_sweeps)
+                  dashpot_sweeps=dashpot_sweeps, threads=threads)
     records = {k: [] for k in ("t_s", "x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s",
                                "wall_fn_N", "wall_force_N", "overlap_max_m")}
 

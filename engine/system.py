@@ -9,11 +9,14 @@ own SimulationFailure with {kind, step, t_s, particle_ids} (engine.adapter recor
 directory as rundir.contract.EngineFailure; the engine does not import the run contract).
 """
 import math
+import os
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from engine import kernels as K
+from engine import parallel
 # normal dashpot schemes: explicit (LIGGGHTS', force with the half-step velocity) or implicit
 # (the kernels' implicit damping sub-model: backward-Euler impulses)
 from scene.derived import DASHPOTS, DEFAULT_SKIN_DIAMETERS, rolling_friction
@@ -39,6 +42,15 @@ DEFAULT_MAX_OVERLAP_FRACTION = field_schema("numerics.max_overlap_fraction")["de
 ENERGY_GROWTH_FACTOR = 2.0
 # symmetric Gauss-Seidel sweeps of the implicit dashpot per step (engine/README.md)
 DEFAULT_DASHPOT_SWEEPS = field_schema("numerics.dashpot_sweeps")["default"]
+
+
+def resolved_threads(threads):
+    """The thread count a run uses: threads >= 1 as given, 0 the cores this process may use
+    (its CPU affinity).  ValueError for anything else."""
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0:
+        raise ValueError(f"threads must be an integer >= 0 (0: the cores the process may use), "
+                         f"got {threads!r}")
+    return int(threads) if threads > 0 else len(os.sched_getaffinity(0))
 
 
 @dataclass(frozen=True)
@@ -101,7 +113,7 @@ class System:
     def __init__(self, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg, ids,
                  inertia_factor, walls, schedule, pp, pw, clip_attractive_normal, gravity_m_s2,
                  dt_s, skin_m=None, max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION,
-                 dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS):
+                 dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS, threads=1):
         cols = [np.asarray(a, dtype=np.float64).ravel() for a in
                 (x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg)]
         n = len(cols[0])
@@ -134,6 +146,9 @@ class System:
             raise ValueError(f"dashpot_sweeps must be >= 1, got {dashpot_sweeps!r}")
         self.dashpot = dashpot
         self.dashpot_sweeps = int(dashpot_sweeps)
+        # 1: engine.kernels.advance (serial); more: engine.parallel.advance_threaded on that
+        # many static chunks, whose results depend on the count, not on the cores that run it
+        self.threads = resolved_threads(threads)
         implicit = dashpot == "implicit"
         self.law_pp = pp.packed(self.clip, implicit)
         self.law_pw = pw.packed(self.clip, implicit)
@@ -246,16 +261,26 @@ class System:
         """Run n_steps steps in one kernel call; raise SimulationFailure on a blow-up."""
         if n_steps <= 0:
             return
+        args = (n_steps, self.step, self.dt, self.gx, self.gz, self.P, self.F, self.REF,
+                self.lift_ref, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
+                self.n_pairs, self.touch_k, self.touch_inv, self.wall_mask, self.cand,
+                self.n_cand, self.wall_touch, self.wall_geom, self.wall_h,
+                self.wall_f, self.walls0, self.wall_moves, self.wall_off,
+                self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
+                self.law_pp, self.law_pw, self.max_overlap_fraction, self.dashpot_sweeps,
+                self.fail, self.stats)
+        if self.threads == 1:
+            out = K.advance(*args)
+        else:
+            # numba runs at most NUMBA_NUM_THREADS threads; the chunks stay self.threads
+            before = numba.get_num_threads()
+            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
+            try:
+                out = parallel.advance_threaded(self.threads, *args)
+            finally:
+                numba.set_num_threads(before)
         (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k, self.touch_inv,
-         self.cand, self.n_cand, self.wall_touch, self.wall_geom, self.lift_ref) = K.advance(
-            n_steps, self.step, self.dt, self.gx, self.gz, self.P, self.F, self.REF,
-            self.lift_ref, self.skin, self.r_max, self.pair_i, self.pair_j, self.pair_h,
-            self.n_pairs, self.touch_k, self.touch_inv, self.wall_mask, self.cand, self.n_cand,
-            self.wall_touch, self.wall_geom, self.wall_h,
-            self.wall_f, self.walls0, self.wall_moves, self.wall_off,
-            self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now,
-            self.law_pp, self.law_pw, self.max_overlap_fraction, self.dashpot_sweeps,
-            self.fail, self.stats)
+         self.cand, self.n_cand, self.wall_touch, self.wall_geom, self.lift_ref) = out
         self.step += done
         self._check_fail()
         self._check_energy()
