@@ -6,6 +6,7 @@
     .venv/bin/python -m bench.speed --smoke-time 0.31 --paper-time 0.3
     .venv/bin/python -m bench.speed --liggghts --repeat 3 --only piles   # medians of 3, alternating
     .venv/bin/python -m bench.speed --only scaling --dashpot both --repeat 3  # implicit dashpot's cost
+    .venv/bin/python -m bench.speed --only scaling --dashpot both --threads 1 2 --repeat 3
 
 Prints a table and writes results/bench/speed.csv (--out).  A measurement, not a test: run it on
 an otherwise idle machine; nothing here asserts a speed.
@@ -31,6 +32,11 @@ gravity between a base and two side walls, through engine.api.run_particles; the
 from the block settled for 0.05 s (contacts closed): explicit and implicit at the scene's dt
 (the implicit dashpot's cost per step on the same state) and implicit at --implicit-dt,
 alternating, medians of --repeat; ns from wall time (compare cpu_time_s on a loaded machine).
+--threads 1 2: each of those rows at each thread count (engine.parallel), alternating; the
+note gives the speed against the first count.  Threads need idle cores: on a loaded machine a
+thread that waits for the CPU stalls every step's synchronisation (wall time, not CPU time,
+is what to read; run it at normal priority with the load below 1).  The piles run at the
+first --threads count (numerics.threads; LIGGGHTS ignores it and runs serially).
 """
 import argparse
 import math
@@ -66,8 +72,9 @@ DEFAULT_SKIN_DIAMETERS = 0.2          # ours' default skin (engine.system); LIGG
 WINDOW_END = "did not settle"         # the expected end of a run cut to a window
 
 
-def pile_overrides(sim_time_s, sphere, skin_m):
-    over = {"numerics.snapshots": False, "numerics.neighbor_skin_m": skin_m}
+def pile_overrides(sim_time_s, sphere, skin_m, threads=1):
+    over = {"numerics.snapshots": False, "numerics.neighbor_skin_m": skin_m,
+            "numerics.threads": threads}
     if sim_time_s > 0:
         over.update({"end.max_time_s": sim_time_s, "end.min_time_s": 0.999 * sim_time_s})
     if sphere:
@@ -129,13 +136,14 @@ def time_pile(engine, scene, work):
 
 
 def pile_rows(name, sim_time_s, with_liggghts, work_dir, repeat=1,
-              skin_diameters=DEFAULT_SKIN_DIAMETERS):
+              skin_diameters=DEFAULT_SKIN_DIAMETERS, threads=1):
     """One row per engine: the median over `repeat` runs (engines alternate, so a drift of the
     machine's speed hits both); with LIGGGHTS the ratios are the medians of the per-round
     ratios (stepping and whole process)."""
     base = load_scene(SCENES[name])
     skin_m = skin_diameters * max(diameter_range_m(base))
-    scene = load_scene(SCENES[name], pile_overrides(sim_time_s, with_liggghts, skin_m))
+    scene = load_scene(SCENES[name], pile_overrides(sim_time_s, with_liggghts, skin_m,
+                                                            threads))
     n = scene["particles"]["count"]
     engines = ["ours", "liggghts"] if with_liggghts else ["ours"]
     runs = {e: [] for e in engines}
@@ -205,23 +213,26 @@ def settled_block(n, scene, settle_s=0.05, dt_s=2.11e-5):
     return p, walls
 
 
-def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, start=None):
+def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, start=None,
+                threads=1):
     """ns/particle-step of the settling block (time-stepping only, after warmup steps);
-    start: (particles, walls) to start from instead of the fresh block."""
+    start: (particles, walls) to start from instead of the fresh block; threads: the step's
+    (engine.parallel; 1 the serial kernels)."""
     p, walls = settling_block(n) if start is None else (dict(start[0]), start[1])
     dt = scene["numerics"]["dt_s"] if dt_s is None else dt_s
     args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)
     clip = scene["contact"]["clip_attractive_normal"]
     if warmup_steps:
         out = run_particles(p, *args, warmup_steps * dt, warmup_steps * dt,
-                            clip_attractive_normal=clip, dashpot=dashpot)
+                            clip_attractive_normal=clip, dashpot=dashpot, threads=threads)
         for k in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
             p[k] = out[k][-1]
     c0 = time.process_time()
     out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip,
-                        dashpot=dashpot)
+                        dashpot=dashpot, threads=threads)
     cpu = time.process_time() - c0
     tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
+    tag += f" threads {threads}" if threads != 1 else ""
     return {"case": f"block N={n}{tag}", "engine": "ours", "n_particles": n, "skin_m": None,
             "simulated_time_s": steps * dt, "steps": out["steps"],
             "wall_time_s": out["wall_time_s"], "process_time_s": None, "cpu_time_s": cpu,
@@ -231,14 +242,57 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
             "note": f"after {warmup_steps} untimed steps; cpu_time_s includes setup"}
 
 
+def scaling_rows(args):
+    """The N-scaling rows: per size, every dashpot variant (--dashpot) at every thread count
+    (--threads), alternating over --repeat rounds (the same load for each), medians."""
+    scene = load_scene(SCENES["smoke_mono"])
+    variants = {"explicit": [("explicit", None)],
+                "implicit": [("implicit", args.implicit_dt)],
+                "both": [("explicit", None), ("implicit", None), ("implicit", args.implicit_dt)]
+                }[args.dashpot]
+    rows = []
+    for k, n in enumerate(args.sizes):
+        steps = args.steps[min(k, len(args.steps) - 1)]
+        # both: the schemes compared on the block settled for 0.05 s (contacts closed)
+        start = settled_block(n, scene, dt_s=args.implicit_dt) if args.dashpot == "both" \
+            else None
+        runs = {(v, th): [] for v in range(len(variants)) for th in args.threads}
+        for _ in range(args.repeat):
+            for v, (dp, dt) in enumerate(variants):
+                for th in args.threads:
+                    runs[v, th].append(scaling_row(n, args.warmup_steps, steps, scene, dp, dt,
+                                                   start, th))
+        size_rows = {}
+        for key, rs in runs.items():
+            rs.sort(key=lambda r: r["ns_per_particle_step"])
+            note = rs[0]["note"]
+            if args.repeat > 1:
+                note += f"; median of {len(rs)}, alternating"
+            size_rows[key] = dict(rs[len(rs) // 2], note=note)
+        for v in range(len(variants)):
+            for th in args.threads:
+                r = size_rows[v, th]
+                if v > 0 and args.dashpot == "both":
+                    base = size_rows[0, th]["ns_per_particle_step"]
+                    r["note"] += f"; {r['ns_per_particle_step'] / base:.2f}x explicit per step"
+                if th != args.threads[0]:
+                    one = size_rows[v, args.threads[0]]["ns_per_particle_step"]
+                    r["note"] += (f"; {one / r['ns_per_particle_step']:.2f}x the speed of "
+                                  f"{args.threads[0]} thread(s)")
+                rows.append(r)
+        print_table(rows[-len(runs):])
+    return rows
+
+
 def print_table(rows):
-    head = f"{'case':<16}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'step [s]':>10}" \
+    w = max([16] + [len(r["case"]) + 2 for r in rows])
+    head = f"{'case':<{w}}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'step [s]':>10}" \
            f"{'ns/p-step':>11}{'ratio':>7}{'proc [s]':>10}{'ns/p-step':>11}{'ratio':>7}  note"
     print(head)
     print("-" * len(head))
     f = lambda v, fmt: format(v, fmt) if v is not None else ""   # noqa: E731
     for r in rows:
-        print(f"{r['case']:<16}{r['engine']:<10}{r['n_particles']:>8}"
+        print(f"{r['case']:<{w}}{r['engine']:<10}{r['n_particles']:>8}"
               f"{r['simulated_time_s']:>11.4g}{r['steps']:>10}{r['wall_time_s']:>10.2f}"
               f"{r['ns_per_particle_step']:>11.1f}{f(r['ratio_liggghts_over_ours'], '.1f'):>7}"
               f"{f(r['process_time_s'], '.2f'):>10}"
@@ -263,6 +317,9 @@ def main(argv=None):
                     help="runs per engine and pile, alternating; the median is reported")
     ap.add_argument("--dashpot", choices=["explicit", "implicit", "both"], default="explicit",
                     help="N-scaling under this normal dashpot scheme (both: see above)")
+    ap.add_argument("--threads", type=int, nargs="+", default=[1],
+                    help="N-scaling at each of these thread counts (numerics.threads; "
+                         "alternating within each round)")
     ap.add_argument("--implicit-dt", type=float, default=2.11e-5,
                     help="dt of the implicit dashpot's fast rows [s]")
     ap.add_argument("--skin-diameters", type=float, nargs="+", default=[DEFAULT_SKIN_DIAMETERS],
@@ -276,34 +333,11 @@ def main(argv=None):
         if args.only in (None, "piles"):
             for name, t in (("smoke_mono", args.smoke_time), ("paper_mono", args.paper_time)):
                 for skin in args.skin_diameters:
-                    rows += pile_rows(name, t, args.liggghts, work, args.repeat, skin)
+                    rows += pile_rows(name, t, args.liggghts, work, args.repeat, skin,
+                                      args.threads[0])
                     print_table(rows[-2:] if args.liggghts else rows[-1:])
         if args.only in (None, "scaling"):
-            scene = load_scene(SCENES["smoke_mono"])
-            for k, n in enumerate(args.sizes):
-                steps = args.steps[min(k, len(args.steps) - 1)]
-                if args.dashpot != "both":
-                    rows.append(scaling_row(n, args.warmup_steps, steps, scene, args.dashpot,
-                                            None if args.dashpot == "explicit"
-                                            else args.implicit_dt))
-                    print_table(rows[-1:])
-                    continue
-                variants = (("explicit", None), ("implicit", None),
-                            ("implicit", args.implicit_dt))
-                runs = [[] for _ in variants]
-                start = settled_block(n, scene, dt_s=args.implicit_dt)
-                for _ in range(args.repeat):              # alternating: same load for each
-                    for v, (dp, dt) in enumerate(variants):
-                        runs[v].append(scaling_row(n, args.warmup_steps, steps, scene, dp, dt,
-                                                   start))
-                for v, rs in enumerate(runs):
-                    rs.sort(key=lambda r: r["ns_per_particle_step"])
-                    rows.append(dict(rs[len(rs) // 2], note=rs[0]["note"] +
-                                     f"; median of {len(rs)}, alternating"))
-                base = rows[-3]["ns_per_particle_step"]
-                for r in rows[-2:]:
-                    r["note"] += f"; {r['ns_per_particle_step'] / base:.2f}x explicit per step"
-                print_table(rows[-3:])
+            rows += scaling_rows(args)
     print()
     print_table(rows)
     print(f"\nwritten {write_table(args.out, COLUMNS, rows)}")

@@ -102,7 +102,8 @@ def build_system(scene):
         skin_m=neighbor_skin_m(scene),
         max_overlap_fraction=setting(scene, "numerics.max_overlap_fraction"),
         dashpot=dashpot_scheme(scene),
-        dashpot_sweeps=setting(scene, "numerics.dashpot_sweeps"))
+        dashpot_sweeps=setting(scene, "numerics.dashpot_sweeps"),
+        threads=int(setting(scene, "numerics.threads")))
 
 
 # -- tables of the contract -----------------------------------------------------------------------
@@ -192,9 +193,9 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def warm_up():
-    """Load (or compile) the kernels on a two-particle system so that the timed run excludes
-    JIT compilation."""
+def warm_up(threads=1):
+    """Load (or compile) the kernels (those of `threads` threads) on a two-particle system so
+    that the timed run excludes JIT compilation."""
     from geometry.pile import Segment
     law = ContactLaw(1.0, 1.0, 0.1, 0.1, 0.5)
     walls = [Segment("base", -1.0, 0.0, 1.0, 0.0, (0.0, 1.0), False),
@@ -202,7 +203,7 @@ def warm_up():
     s = System([0.0, 0.25], [0.2, 0.2], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.1, 0.1],
                [1.0, 1.0], [1, 2], 0.4, walls,
                WallSchedule(np.array([False, True]), np.array([math.inf, 0.01]), 0.01, 0.1),
-               law, law, True, (0.0, -1.0), 1e-3)
+               law, law, True, (0.0, -1.0), 1e-3, threads=threads)
     s.advance(20)
     s.remove_and_sort()
     s.pair_contacts()
@@ -211,7 +212,7 @@ def warm_up():
 def run(scene, out_dir, quiet=False):
     """Run the scene's pile and write the run directory; EngineFailure on a failed run."""
     check(scene)
-    warm_up()
+    warm_up(int(setting(scene, "numerics.threads")))
     num, end = scene["numerics"], scene["end"]
     dt = num["dt_s"]
     sched = step_schedule(scene)          # every step number of the protocol, as in the decks
@@ -223,7 +224,7 @@ def run(scene, out_dir, quiet=False):
 
     s = build_system(scene)
     info = {"engine": {"name": ENGINE_NAME, "version": engine_version()},
-            "seed": scene["seed"], "dt_s": dt, "deck_sha256": None}
+            "seed": scene["seed"], "dt_s": dt, "deck_sha256": None, "threads": s.threads}
     rows, snaps, vtk_points = [], [], []
     progress = Progress(quiet, end["max_time_s"])
     wall = 0.0

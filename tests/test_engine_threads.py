@@ -1,0 +1,165 @@
+"""Threaded stepping (numerics.threads, engine.parallel): reruns at a fixed thread count are
+bit-identical, two threads agree with the serial kernels to round-off, momentum is conserved,
+failures are found as serially, bad input is refused before any work."""
+import math
+
+import numpy as np
+import pytest
+
+from engine import kernels as K
+from engine.api import InputError, run_particles
+from engine.system import ContactLaw, System, WallSchedule, resolved_threads
+from geometry.pile import Segment
+from scene.load import SceneError, load_scene
+
+MASS_KG = 3.5914e-6
+RADIUS_M = 0.7e-3
+G = 9.8
+# the paper's law (smoke_mono.yaml), with rolling friction so that the rolling pass runs too
+PAPER = {"particle_particle": dict(kn_N_m=1471.47, kt_N_m=736.47, cn_kg_s=0.995889,
+                                   ct_kg_s=0.0, friction=1.0),
+         "particle_wall": dict(kn_N_m=1471.47, kt_N_m=736.47, cn_kg_s=4.97450, ct_kg_s=0.0,
+                               friction=1.0)}
+ROLLING = {k: dict(v, rolling_friction=0.1) for k, v in PAPER.items()}
+EXPLICIT_DT_S = 1.0e-6
+IMPLICIT_DT_S = 2.0e-5
+KEYS = ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s", "wall_fn_N", "wall_force_N")
+
+
+def heap_block(n=180, seed=5):
+    """n particles on a jittered, slightly overlapping lattice on a base between two walls,
+    with random velocities: contacts open and close, stick and slide from the first step."""
+    rng = np.random.default_rng(seed)
+    cols = 15
+    s = 1.998 * RADIUS_M
+    k = np.arange(n)
+    x = (k % cols - (cols - 1) / 2) * s + rng.uniform(-0.005, 0.005, n) * RADIUS_M
+    z = RADIUS_M + (k // cols) * s
+    half = (cols / 2 + 1) * s
+    walls = [Segment("base", -half, 0.0, half, 0.0, (0.0, 1.0), False),
+             Segment("left", -half, 0.0, -half, 0.05, (1.0, 0.0), False),
+             Segment("right", half, 0.0, half, 0.05, (-1.0, 0.0), False)]
+    p = dict(x_m=x, z_m=z, vx_m_s=rng.uniform(-0.05, 0.05, n),
+             vz_m_s=rng.uniform(-0.05, 0.05, n),
+             omega_y_rad_s=np.zeros(n), radius_m=np.full(n, RADIUS_M),
+             mass_kg=np.full(n, MASS_KG))
+    return p, walls
+
+
+def run_block(threads, dashpot, contact=ROLLING, steps=600):
+    p, walls = heap_block()
+    dt = EXPLICIT_DT_S if dashpot == "explicit" else IMPLICIT_DT_S
+    return run_particles(p, walls, contact, "sphere", G, dt, steps * dt, 100 * dt,
+                         clip_attractive_normal=False, dashpot=dashpot, threads=threads)
+
+
+@pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
+def test_reruns_at_two_threads_are_bit_identical(dashpot):
+    a = run_block(2, dashpot)
+    b = run_block(2, dashpot)
+    for key in KEYS:
+        assert np.array_equal(a[key], b[key]), key
+
+
+def system(threads, dashpot, contact=ROLLING, dt=EXPLICIT_DT_S):
+    p, walls = heap_block()
+    pp, pw = (ContactLaw.from_scene(contact[k]) for k in ("particle_particle", "particle_wall"))
+    return System(p["x_m"], p["z_m"], p["vx_m_s"], p["vz_m_s"], p["omega_y_rad_s"],
+                  p["radius_m"], p["mass_kg"], np.arange(1, len(p["x_m"]) + 1), 0.4, walls,
+                  WallSchedule.static(len(walls)), pp, pw, False, (0.0, -G), dt,
+                  dashpot=dashpot, threads=threads)
+
+
+# The block is chaotic: a change of one velocity by 2e-16 (relative) grows to 1e-13 in 0.2 ms
+# and 1e-10 in 1 ms (measured, either dashpot, dt 1e-6 to 2e-5 s); so the schemes are compared
+# over 0.3 ms (300 steps of 1e-6 s), where the two thread counts were measured 1e-16..4e-14
+# apart in force (of the largest force) and 1e-15..3e-14 in position and velocity.
+@pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
+def test_two_threads_agree_with_the_serial_kernels_to_round_off(dashpot):
+    one, two = system(1, dashpot), system(2, dashpot)
+    for s in (one, two):
+        for _ in range(3):
+            s.advance(100)
+    assert two.threads == 2 and one.threads == 1
+    assert np.count_nonzero(one.F[:, K.TY]) > 0.5 * one.n         # touching, sticking, rolling
+    scale = np.abs(one.F[:, :3]).max()
+    assert np.abs(two.F[:, :3] - one.F[:, :3]).max() < 1e-11 * scale
+    for col in (K.X, K.Z, K.VX, K.VZ, K.W):
+        assert np.abs(two.P[:, col] - one.P[:, col]).max() < 1e-11 * np.abs(one.P[:, col]).max()
+    assert np.array_equal(one.pair_i[:one.n_pairs], two.pair_i[:two.n_pairs])
+    h = slice(0, one.n_pairs)
+    assert np.abs(two.pair_h[h] - one.pair_h[h]).max() <= 1e-11 * np.abs(one.pair_h[h]).max()
+    assert one.stats[1] == pytest.approx(two.stats[1], rel=1e-11, abs=1e-30)
+
+
+@pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
+def test_free_cluster_conserves_momentum_at_two_threads(dashpot):
+    rng = np.random.default_rng(3)
+    n, cols = 24, 6
+    s = 2 * RADIUS_M * 0.9995
+    row = np.arange(n) // cols
+    p = dict(x_m=(np.arange(n) % cols) * s + 0.5 * s * (row % 2),
+             z_m=RADIUS_M + row * s * math.sqrt(3) / 2, vx_m_s=rng.uniform(-0.05, 0.05, n),
+             vz_m_s=rng.uniform(-0.05, 0.05, n), omega_y_rad_s=np.zeros(n),
+             radius_m=np.full(n, RADIUS_M), mass_kg=np.full(n, MASS_KG))
+    dt = EXPLICIT_DT_S if dashpot == "explicit" else IMPLICIT_DT_S
+    out = run_particles(p, [], PAPER, "sphere", (0.0, 0.0), dt, 200 * dt, 20 * dt,
+                        clip_attractive_normal=False, dashpot=dashpot, threads=2)
+    scale = MASS_KG * np.sum(np.hypot(p["vx_m_s"], p["vz_m_s"]))
+    for key in ("vx_m_s", "vz_m_s"):
+        drift = np.abs(MASS_KG * (out[key].sum(axis=1) - p[key].sum()))
+        assert drift.max() < 1e-13 * scale, key
+    ke = 0.5 * MASS_KG * (out["vx_m_s"] ** 2 + out["vz_m_s"] ** 2).sum(axis=1)
+    assert ke[-1] < 0.9 * ke[0]                            # contacts were active
+
+
+def test_an_overlap_blow_up_names_the_same_particles_as_serially():
+    """Two particles fired into each other: the threaded pass finds the failing pair the serial
+    one finds (the deepest), at the same step."""
+    law = dict(kn_N_m=1.0, kt_N_m=0.5, cn_kg_s=0.0, ct_kg_s=0.0, friction=0.5)
+    contact = {"particle_particle": law, "particle_wall": law}
+    n = 8
+    x = np.arange(n) * 3.0 * RADIUS_M
+    vx = np.zeros(n)
+    vx[4], vx[5] = 30.0, -30.0                 # the pair (5, 6) meets head on
+    p = dict(x_m=x, z_m=np.full(n, 0.01), vx_m_s=vx, vz_m_s=np.zeros(n),
+             omega_y_rad_s=np.zeros(n), radius_m=np.full(n, RADIUS_M),
+             mass_kg=np.full(n, MASS_KG))
+    found = []
+    for threads in (1, 2, 3):
+        with pytest.raises(Exception) as info:
+            run_particles(p, [], contact, "sphere", 0.0, 1e-6, 1e-4, 1e-4, threads=threads)
+        d = info.value.diagnostics
+        found.append((d["kind"], sorted(d["particle_ids"]), d["step"]))
+    assert found[0][0] == "overlap" and found[0][1] == [5, 6]
+    assert found[1] == found[0] and found[2] == found[0]
+
+
+def test_the_scene_sets_the_thread_count():
+    from engine import adapter
+    scene = load_scene("config/scenes/smoke_mono.yaml", {"numerics.threads": 2})
+    assert adapter.build_system(scene).threads == 2
+    scene = load_scene("config/scenes/smoke_mono.yaml")          # absent: the cores
+    assert adapter.build_system(scene).threads == resolved_threads(0)
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, "two", True])
+def test_bad_thread_count_is_a_one_line_scene_error(bad):
+    with pytest.raises(SceneError, match="numerics.threads") as info:
+        load_scene("config/scenes/smoke_mono.yaml", {"numerics.threads": bad})
+    assert "\n" not in str(info.value)
+
+
+def test_bad_thread_count_is_refused_by_the_api():
+    p, walls = heap_block(4)
+    for bad in (-1, 2.0, "2", None):
+        with pytest.raises(InputError, match="threads"):
+            run_particles(p, walls, PAPER, "sphere", G, 1e-6, 1e-5, 1e-5, threads=bad)
+
+
+def test_zero_threads_means_the_cores_the_process_may_use():
+    import os
+    assert resolved_threads(0) == len(os.sched_getaffinity(0))
+    assert resolved_threads(3) == 3
+    with pytest.raises(ValueError):
+        resolved_threads(-2)
