@@ -7,9 +7,10 @@ Scheme (engine/README.md, "Threads"):
     iteration, so what a chunk computes depends on c only, never on which thread runs it or when;
   - the force pass of chunk c is the serial kernels themselves (wall_forces, pair_forces,
     pair_rolling_torques or their implicit-dashpot twins) called on the chunk's slices of the
-    lists, adding into a force buffer of its own, Fbuf[c] (n, 4): a pair's history row, a wall
+    lists, adding into a force buffer of its own (n, 4): a pair's history row, a wall
     contact's history and force rows belong to one chunk, so no two threads write one place;
-  - then the reduction F[i] = ((Fbuf[0, i] + Fbuf[1, i]) + Fbuf[2, i]) + ..., in that fixed
+    (chunk 0 adds into F itself, chunk c > 0 into Fbuf[c - 1]);
+  - then the reduction F[i] = ((F[i] + Fbuf[0, i]) + Fbuf[1, i]) + ..., in that fixed chunk
     order for every particle (and the buffers cleared), in parallel over particle chunks, done
     by the next kick (one parallel region, one barrier, less per step);
   - the largest overlap and displacement are maxima (exact in any order); the moving walls'
@@ -41,28 +42,6 @@ FAIL_WALLS, FAIL_PAIRS = 0, 1
 def chunk_bounds(n, n_chunks, c):
     """[start, stop) of chunk c of n items cut into n_chunks contiguous static chunks."""
     return (c * n) // n_chunks, ((c + 1) * n) // n_chunks
-
-
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
-def reduce_particle(n_chunks, i, F, Fbuf):
-    """F[i] = Fbuf[0, i] + Fbuf[1, i] + ... in chunk order (the same order for every particle
-    and every run); particle i's buffers cleared for the next force pass."""
-    fx = Fbuf[0, i, FX]
-    fz = Fbuf[0, i, FZ]
-    ty = Fbuf[0, i, TY]
-    Fbuf[0, i, FX] = 0.0
-    Fbuf[0, i, FZ] = 0.0
-    Fbuf[0, i, TY] = 0.0
-    for u in range(1, n_chunks):
-        fx += Fbuf[u, i, FX]
-        fz += Fbuf[u, i, FZ]
-        ty += Fbuf[u, i, TY]
-        Fbuf[u, i, FX] = 0.0
-        Fbuf[u, i, FZ] = 0.0
-        Fbuf[u, i, TY] = 0.0
-    F[i, FX] = fx
-    F[i, FZ] = fz
-    F[i, TY] = ty
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -123,12 +102,13 @@ def compact_walls(n_chunks, n_cand, counts, wall_touch, wall_geom):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)
-def chunk_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
+def chunk_forces(n_chunks, P, F, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
                  cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls_now, law_pp,
                  law_pw, dt_s, update_history, overlap_limit_fraction, fails, ov, power,
                  n_touch, n_wtouch):
     """The force pass of every chunk, in parallel: chunk c runs the serial kernels on its
-    slices of the wall candidates and of the pair list into Fbuf[c] (and its failure record,
+    slices of the wall candidates and of the pair list, adding into F (chunk 0, F cleared
+    before) or Fbuf[c - 1] (cleared before) (and its failure record,
     largest overlap, wall power and touching counts into row c of fails, ov, power, n_touch,
     n_wtouch)."""
     implicit = law_pp[LAW_IMPLICIT] != 0.0
@@ -136,7 +116,7 @@ def chunk_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, to
     for c in prange(n_chunks):
         w0, w1 = chunk_bounds(n_cand, n_chunks, c)
         p0, p1 = chunk_bounds(n_pairs, n_chunks, c)
-        Fc = Fbuf[c]
+        Fc = F if c == 0 else Fbuf[c - 1]
         if implicit:
             ov_w, pw, nw = K.wall_forces_implicit_dashpot(
                 w1 - w0, cand[w0:w1], P, Fc, wall_h, wall_f, walls_now, law_pw, dt_s,
@@ -165,11 +145,11 @@ def chunk_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, to
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def threaded_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
+def threaded_forces(n_chunks, P, F, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv,
                     cand, n_cand, wall_touch, wall_geom, wall_h, wall_f, walls_now, law_pp,
                     law_pw, dt_s, update_history, overlap_limit_fraction, fail, fails, compact):
-    """The forces and torques of the walls and pairs into the chunks' buffers Fbuf (clear
-    before; kick_drift's reduce sums them into F), histories updated when update_history, as
+    """The forces and torques of the walls and pairs into F (chunk 0's) and the other chunks'
+    buffers Fbuf (all cleared before; kick_drift's reduce sums them), histories updated when update_history, as
     wall_forces then pair_forces (and the rolling pass) do serially.  compact: also leave the touching lists as the serial passes do
     (touch_k[:n_touch], touch_inv[:n_touch], wall_touch[:n_wtouch], wall_geom: the
     implicit dashpot's sweeps read them).  Returns (largest overlap, power of the moving walls
@@ -178,7 +158,7 @@ def threaded_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k,
     power = np.zeros(n_chunks)
     n_touch = np.zeros(n_chunks, np.int64)
     n_wtouch = np.zeros(n_chunks, np.int64)
-    chunk_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand,
+    chunk_forces(n_chunks, P, F, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand,
                  n_cand, wall_touch, wall_geom, wall_h, wall_f, walls_now, law_pp, law_pw, dt_s,
                  update_history, overlap_limit_fraction, fails, ov, power, n_touch, n_wtouch)
     pick_failure(n_chunks, fails, P, overlap_limit_fraction, fail)
@@ -197,55 +177,93 @@ def threaded_forces(n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k,
     return ov.max(), total_power, nw, nt
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)
-def kick_drift(n_chunks, kick_s, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, reduce, drift_too,
-               d2):
-    """The kick (v += kick a, w += kick tau / I) of every particle, then, when drift_too, the
-    drift x += dt v; d2[c]: chunk c's largest squared displacement since the last list build.
-    reduce: first F[i] = the sum of the chunks' buffers Fbuf[:, i] in chunk order (the
-    buffers cleared): the reduction of the last force pass, done here to spare the step a
-    parallel region of its own (a barrier).  Per particle the arithmetic of
-    engine.kernels.advance's loop."""
-    n = P.shape[0]
-    for c in prange(n_chunks):
-        i0, i1 = chunk_bounds(n, n_chunks, c)
-        d2max = 0.0
-        for i in range(i0, i1):
-            if reduce:
-                reduce_particle(n_chunks, i, F, Fbuf)
-            vx = P[i, VX] + kick_s * (F[i, FX] * P[i, INV_M] + gx_m_s2)
-            vz = P[i, VZ] + kick_s * (F[i, FZ] * P[i, INV_M] + gz_m_s2)
-            P[i, W] += kick_s * F[i, TY] * P[i, INV_I]
-            P[i, VX] = vx
-            P[i, VZ] = vz
-            if drift_too:
-                x = P[i, X] + dt_s * vx
-                z = P[i, Z] + dt_s * vz
-                P[i, X] = x
-                P[i, Z] = z
-                ddx = x - REF[i, 0]
-                ddz = z - REF[i, 1]
-                d2max = max(d2max, ddx * ddx + ddz * ddz)
-        d2[c] = d2max
-
-
-@njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)
-def drift_only(n_chunks, dt_s, P, REF, d2):
-    """x += dt v of every particle (the implicit dashpot's drift, after its sweep); d2 as
-    kick_drift."""
-    n = P.shape[0]
-    for c in prange(n_chunks):
-        i0, i1 = chunk_bounds(n, n_chunks, c)
-        d2max = 0.0
-        for i in range(i0, i1):
-            x = P[i, X] + dt_s * P[i, VX]
-            z = P[i, Z] + dt_s * P[i, VZ]
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def kick_chunk(i0, i1, kick_s, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, reduce, clear,
+               drift_too):
+    """kick_drift on the particles i0 <= i < i1 (a function of its own, not the prange body:
+    numba compiles it as the serial loops are compiled).  Returns their largest squared
+    displacement since the last list build (0 without drift)."""
+    n_rest = Fbuf.shape[0]
+    d2max = 0.0
+    for i in range(i0, i1):
+        fx = F[i, FX]
+        fz = F[i, FZ]
+        ty = F[i, TY]
+        if reduce:
+            # chunk order: F holds chunk 0's sums, Fbuf[c - 1] chunk c's
+            for u in range(n_rest):
+                fx += Fbuf[u, i, FX]
+                fz += Fbuf[u, i, FZ]
+                ty += Fbuf[u, i, TY]
+                Fbuf[u, i, FX] = 0.0
+                Fbuf[u, i, FZ] = 0.0
+                Fbuf[u, i, TY] = 0.0
+        if clear:
+            F[i, FX] = 0.0
+            F[i, FZ] = 0.0
+            F[i, TY] = 0.0
+        else:
+            F[i, FX] = fx
+            F[i, FZ] = fz
+            F[i, TY] = ty
+        vx = P[i, VX] + kick_s * (fx * P[i, INV_M] + gx_m_s2)
+        vz = P[i, VZ] + kick_s * (fz * P[i, INV_M] + gz_m_s2)
+        P[i, W] += kick_s * ty * P[i, INV_I]
+        P[i, VX] = vx
+        P[i, VZ] = vz
+        if drift_too:
+            x = P[i, X] + dt_s * vx
+            z = P[i, Z] + dt_s * vz
             P[i, X] = x
             P[i, Z] = z
             ddx = x - REF[i, 0]
             ddz = z - REF[i, 1]
             d2max = max(d2max, ddx * ddx + ddz * ddz)
-        d2[c] = d2max
+    return d2max
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)
+def kick_drift(n_chunks, kick_s, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, reduce, clear,
+               drift_too, d2):
+    """The kick (v += kick a, w += kick tau / I) of every particle, then, when drift_too, the
+    drift x += dt v, in parallel over particle chunks; d2[c]: chunk c's largest squared
+    displacement since the last list build.  The force of particle i is F[i] (chunk 0's sums
+    of the last force pass) plus, when reduce, Fbuf[0, i], Fbuf[1, i], ... (chunks 1, 2, ...)
+    in that order, the buffers cleared: the reduction of the force pass, done here to spare
+    the step a parallel region (a barrier) of its own.  clear: F zeroed for the next force
+    pass (as the serial drift does), else F keeps the reduced force (the call's last kick:
+    what the caller reads).  Per particle the arithmetic of engine.kernels.advance's loop."""
+    n = P.shape[0]
+    for c in prange(n_chunks):
+        i0, i1 = chunk_bounds(n, n_chunks, c)
+        d2[c] = kick_chunk(i0, i1, kick_s, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, reduce,
+                           clear, drift_too)
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def drift_chunk(i0, i1, dt_s, P, REF):
+    """x += dt v of the particles i0 <= i < i1; their largest squared displacement since the
+    last list build."""
+    d2max = 0.0
+    for i in range(i0, i1):
+        x = P[i, X] + dt_s * P[i, VX]
+        z = P[i, Z] + dt_s * P[i, VZ]
+        P[i, X] = x
+        P[i, Z] = z
+        ddx = x - REF[i, 0]
+        ddz = z - REF[i, 1]
+        d2max = max(d2max, ddx * ddx + ddz * ddz)
+    return d2max
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)
+def drift_only(n_chunks, dt_s, P, REF, d2):
+    """x += dt v of every particle in parallel over particle chunks (the implicit dashpot's
+    drift, after its sweep); d2 as kick_drift."""
+    n = P.shape[0]
+    for c in prange(n_chunks):
+        i0, i1 = chunk_bounds(n, n_chunks, c)
+        d2[c] = drift_chunk(i0, i1, dt_s, P, REF)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -264,7 +282,7 @@ def advance_threaded(n_chunks, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF
     half_skin = 0.5 * skin_m
     implicit = law_pp[LAW_IMPLICIT] != 0.0
     roll_pp = K.rolling_on(law_pp)
-    Fbuf = np.zeros((n_chunks, n, 4))
+    Fbuf = np.zeros((n_chunks - 1, n, 4))       # chunks 1, 2, ...; chunk 0 adds into F
     fails = np.zeros((n_chunks, 2, 4), np.int64)
     d2 = np.zeros(n_chunks)
     done = 0
@@ -281,8 +299,8 @@ def advance_threaded(n_chunks, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF
                                     wall_geom)
     for s in range(n_steps):
         if implicit:
-            kick_drift(n_chunks, kick, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, s > 0, False,
-                       d2)
+            kick_drift(n_chunks, kick, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, s > 0, True,
+                       False, d2)
             if lam_p.shape[0] < touch_k.shape[0]:
                 lam_p = np.empty(touch_k.shape[0], np.float64)
             if lam_w.shape[0] < wall_touch.shape[0]:
@@ -294,7 +312,8 @@ def advance_threaded(n_chunks, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF
                                                   law_pw, kick, lam_w, lam_p)
             drift_only(n_chunks, dt_s, P, REF, d2)
         else:
-            kick_drift(n_chunks, kick, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, s > 0, True, d2)
+            kick_drift(n_chunks, kick, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, s > 0, True,
+                       True, d2)
         d2max = d2.max()
         kick = dt_s
         step = step0 + s + 1
@@ -315,7 +334,7 @@ def advance_threaded(n_chunks, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF
             lift_ref = lift
             stats[2] += 1.0
         ov, power, n_wtouch, n_touch = threaded_forces(
-            n_chunks, P, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand,
+            n_chunks, P, F, Fbuf, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand,
             n_cand, wall_touch, wall_geom, wall_h, wall_f, walls_now, law_pp, law_pw, dt_s, True,
             overlap_limit_fraction, fail, fails, implicit)
         stats[0] = max(stats[0], ov)
@@ -326,7 +345,8 @@ def advance_threaded(n_chunks, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF
             break
     if done > 0:
         # closing half kick: full-step velocities
-        kick_drift(n_chunks, half, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, True, False, d2)
+        kick_drift(n_chunks, half, dt_s, gx_m_s2, gz_m_s2, P, F, Fbuf, REF, True, False,
+                   False, d2)
         if implicit:
             # and the damping of that half step: the reported velocities are damped ones
             if lam_p.shape[0] < touch_k.shape[0]:
