@@ -3,6 +3,7 @@ pile at a time on every core (numerics.threads).
 
     .venv/bin/python -m bench.cores                                   # 4 fast_mono piles
     .venv/bin/python -m bench.cores --scene config/scenes/fast_smoke.yaml --seeds 1 2 3 4 --rounds 2
+    .venv/bin/python -m bench.cores --max-time 0.3       # each pile's first 0.3 s only
 
 Each layout runs the same piles, each pile as its own `python -m rundir.launch --engine ours`
 process (snapshots off, output in a temporary directory), and is timed from the first start to
@@ -37,13 +38,17 @@ COLUMNS = ["layout", "round", "piles", "threads_per_pile", "piles_at_once", "wal
            "stepping_s_per_pile", "statuses", "load_1min", "note"]
 
 
-def launch_cmd(scene, seed, out, threads):
-    return [sys.executable, "-m", "rundir.launch", "--engine", "ours", "--scene", str(scene),
-            "--seed", str(seed), "--out", str(out), "--quiet", "--allow-clogging",
-            "--set", "numerics.snapshots=false", "--set", f"numerics.threads={threads}"]
+def launch_cmd(scene, seed, out, threads, max_time_s=None):
+    cmd = [sys.executable, "-m", "rundir.launch", "--engine", "ours", "--scene", str(scene),
+           "--seed", str(seed), "--out", str(out), "--quiet", "--allow-clogging",
+           "--set", "numerics.snapshots=false", "--set", f"numerics.threads={threads}"]
+    if max_time_s:
+        cmd += ["--set", f"end.max_time_s={max_time_s}",
+                "--set", f"end.min_time_s={0.99 * max_time_s}"]
+    return cmd
 
 
-def run_layout(scene, seeds, work, threads, at_once):
+def run_layout(scene, seeds, work, threads, at_once, max_time_s=None):
     """Run the piles `at_once` at a time with `threads` each; (wall s, CPU s of the children,
     stepping s per pile, statuses)."""
     cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -56,7 +61,8 @@ def run_layout(scene, seeds, work, threads, at_once):
             seed = queue.pop(0)
             out = Path(work) / f"t{threads}-seed{seed}"
             outs.append(out)
-            running.append(subprocess.Popen(launch_cmd(scene, seed, out, threads), cwd=ROOT,
+            running.append(subprocess.Popen(launch_cmd(scene, seed, out, threads, max_time_s),
+                                            cwd=ROOT,
                                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE))
         time.sleep(0.05)
         for p in [p for p in running if p.poll() is not None]:
@@ -80,6 +86,9 @@ def main(argv=None):
     ap.add_argument("--cores", type=int, default=len(os.sched_getaffinity(0)),
                     help="cores to fill (default: those this process may use)")
     ap.add_argument("--rounds", type=int, default=1, help="alternating rounds of both layouts")
+    ap.add_argument("--max-time", type=float, default=None,
+                    help="run each pile only to this simulated time [s] (a window; the run "
+                         "then ends 'did not settle', timed all the same)")
     ap.add_argument("--out", default=str(ROOT / "results/bench/cores.csv"))
     args = ap.parse_args(argv)
     layouts = [("side by side", 1, args.cores), ("threaded", args.cores, 1)]
@@ -90,14 +99,15 @@ def main(argv=None):
                 load = os.getloadavg()[0]
                 wall, cpu, stepping, statuses = run_layout(
                     args.scene, args.seeds, Path(work) / f"r{r}-{name.replace(' ', '_')}",
-                    threads, at_once)
+                    threads, at_once, args.max_time)
                 rows.append({"layout": name, "round": r, "piles": len(args.seeds),
                              "threads_per_pile": threads, "piles_at_once": at_once,
                              "wall_s": wall, "cpu_s": cpu,
                              "stepping_s_per_pile": float(np.mean(stepping)),
                              "statuses": " ".join(statuses), "load_1min": load,
                              "note": f"{Path(args.scene).name}, seeds "
-                                     f"{' '.join(map(str, args.seeds))}"})
+                                     f"{' '.join(map(str, args.seeds))}" +
+                                     (f", window {args.max_time} s" if args.max_time else "")})
                 print(f"{name:<14} round {r}: wall {wall:7.1f} s  cpu {cpu:7.1f} s  "
                       f"stepping/pile {np.mean(stepping):6.1f} s  load {load:.2f}  "
                       f"{' '.join(statuses)}", flush=True)

@@ -189,12 +189,13 @@ SCENE_SCHEMA = {
                     "symmetric Gauss-Seidel sweeps of the implicit dashpot per step", default=1),
                 "threads": described(
                     {"type": "integer", "minimum": 0},
-                    "threads of our engine's step (count; engine/README.md, Threads): 1 the "
-                    "serial kernels; K > 1 the force, kick and drift passes on K static chunks, "
-                    "bit-identical from rerun to rerun at a fixed K and within round-off of 1 "
-                    "(the implicit dashpot's sweep stays serial); 0 the cores the process may "
-                    "use (its CPU affinity). Other engines ignore it (LIGGGHTS: MPI ranks)",
-                    default=0),
+                    "threads of our engine's step (a count; engine/README.md, Threads): 1 "
+                    "(default) the serial kernels; K > 1 the force, kick and drift passes on K "
+                    "static chunks, bit-identical from rerun to rerun at a fixed K and within "
+                    "round-off of 1 (the implicit dashpot's sweep stays serial); 0 the cores "
+                    "the process may use (its CPU affinity: the results then depend on the "
+                    "machine). Other engines ignore it (LIGGGHTS: MPI ranks)",
+                    default=1),
             },
         },
         "seed": described({"type": "integer", "minimum": 0},

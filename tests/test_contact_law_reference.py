@@ -23,7 +23,7 @@ from validation import observables as O
 from validation.run_suite import run_engine
 
 DATA = Path(__file__).resolve().parent / "data/contact_law_reference"
-# threads 1: the references are the serial kernels' (engine.kernels.advance)
+# threads 1 (the default, pinned here): the references are the serial kernels'
 TINY_PILE = {"particles.count": 40, "geometry.base_length_m": 0.08,
              "end.kinetic_energy_per_particle_J": 1e-11, "numerics.threads": 1}
 

@@ -139,7 +139,9 @@ def test_the_scene_sets_the_thread_count():
     from engine import adapter
     scene = load_scene("config/scenes/smoke_mono.yaml", {"numerics.threads": 2})
     assert adapter.build_system(scene).threads == 2
-    scene = load_scene("config/scenes/smoke_mono.yaml")          # absent: the cores
+    scene = load_scene("config/scenes/smoke_mono.yaml")          # absent: serial
+    assert adapter.build_system(scene).threads == 1
+    scene = load_scene("config/scenes/smoke_mono.yaml", {"numerics.threads": 0})
     assert adapter.build_system(scene).threads == resolved_threads(0)
 
 

@@ -84,6 +84,16 @@ def scene_overrides(wildcards):
     return " ".join(f"--set {shlex.quote(f'{k}={v}')}" for k, v in sets.items())
 
 
+def pile_overrides(wildcards, threads):
+    """scene_overrides, plus --set numerics.threads=<the rule's threads> for our engine when
+    they differ from the scene default (1, serial: then the command stays as before, and so do
+    the piles' bits).  Other engines ignore numerics.threads (LIGGGHTS: resources.tasks)."""
+    sets = scene_overrides(wildcards)
+    if wildcards.engine == "ours" and threads != 1:
+        sets += f" --set numerics.threads={threads}"
+    return sets
+
+
 def run_dir(engine, name, seed):
     return f"runs/{engine}/{runs_name(name)}/seed{seed}"
 

@@ -9,8 +9,12 @@ rule run_pile:
         code=lambda w: pile_code(w.engine, variant(w.variant)["scene"]),
     output:
         directory("runs/{engine}/{variant}/seed{seed}"),
+    # Our engine's threads per pile (numerics.threads, engine/README.md "Threads"): 1.  On
+    # these 2 cores a study runs fastest with piles side by side, one thread each (--cores 2:
+    # two piles at a time), not one pile at a time on both (bench.cores, README "Both cores").
+    threads: 1
     params:
-        overrides=scene_overrides,
+        overrides=pile_overrides,
     resources:
         # an MPI engine (rundir/engines.py: LIGGGHTS) runs on config liggghts_mpi_ranks ranks
         tasks=lambda w: config.get("liggghts_mpi_ranks", 1) if ENGINES[w.engine].mpi else 1,
@@ -37,8 +41,9 @@ rule record_failed_seed:
         code=lambda w: pile_code(w.engine, variant(w.variant)["scene"]),
     output:
         directory("runs/failed/{engine}/{variant}/seed{seed}"),
+    threads: 1                      # as run_pile
     params:
-        overrides=scene_overrides,
+        overrides=pile_overrides,
     log:
         "logs/run/failed/{engine}/{variant}/seed{seed}.log",
     wildcard_constraints:
