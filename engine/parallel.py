@@ -7,9 +7,9 @@ Scheme (engine/README.md, "Threads"):
     iteration, so what a chunk computes depends on c only, never on which thread runs it or when;
   - the force pass of chunk c is the serial kernels themselves (wall_forces, pair_forces,
     pair_rolling_torques or their implicit-dashpot twins) called on the chunk's slices of the
-    lists, adding into a force buffer of its own (n, 4): a pair's history row, a wall
-    contact's history and force rows belong to one chunk, so no two threads write one place;
-    (chunk 0 adds into F itself, chunk c > 0 into Fbuf[c - 1]);
+    lists, adding into a force buffer of its own (n, 4; chunk 0 into F itself, chunk c > 0
+    into Fbuf[c - 1]): a pair's history row, a wall contact's history and force rows belong
+    to one chunk, so no two threads write one place;
   - then the reduction F[i] = ((F[i] + Fbuf[0, i]) + Fbuf[1, i]) + ..., in that fixed chunk
     order for every particle (and the buffers cleared), in parallel over particle chunks, done
     by the next kick (one parallel region, one barrier, less per step);
@@ -20,8 +20,8 @@ Scheme (engine/README.md, "Threads"):
   - serial: the implicit dashpot's symmetric Gauss-Seidel sweep (sequential by construction),
     the list builds (every few hundred steps), placing the walls, the setup force pass.
 
-So a run with a fixed thread count is bit-identical from rerun to rerun (and on any machine,
-whatever numba's threading layer), and differs from the serial kernels (threads = 1) only by
+So a run with a fixed thread count is bit-identical from rerun to rerun (whatever numba's
+threading layer and however many cores run the chunks), and differs from the serial kernels (threads = 1) only by
 the order of the force sums: round-off.  Every kernel takes all its parameters as arguments;
 the caller (engine.system.System.advance) sets numba's thread count around the call.
 """
