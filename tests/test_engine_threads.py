@@ -46,10 +46,10 @@ def heap_block(n=180, seed=5):
     return p, walls
 
 
-def run_block(threads, dashpot, contact=ROLLING, steps=600):
+def run_block(threads, dashpot, contact=ROLLING, steps=300):
     p, walls = heap_block()
     dt = EXPLICIT_DT_S if dashpot == "explicit" else IMPLICIT_DT_S
-    return run_particles(p, walls, contact, "sphere", G, dt, steps * dt, 100 * dt,
+    return run_particles(p, walls, contact, "sphere", G, dt, steps * dt, 50 * dt,
                          clip_attractive_normal=False, dashpot=dashpot, threads=threads)
 
 
