@@ -141,7 +141,10 @@ def test_an_interrupt_stops_the_engine_and_writes_nothing(tmp_path, engine, scen
     with open(log, "w") as fh:
         proc = subprocess.Popen([sys.executable, "-m", "rundir.launch", "--engine", engine,
                                  "--scene", scene, "--out", str(out),
-                                 "--set", "particles.count=150"],
+                                 "--set", "particles.count=150",
+                                 # long enough that the interrupt always lands mid-run: on idle
+                                 # cores the 150-particle pile was at rest (0.54 s) before it
+                                 "--set", "end.min_time_s=6.0"],
                                 cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT, text=True)
     try:
         kids, t0 = [], time.perf_counter()
