@@ -43,3 +43,7 @@ def interrupt_on_termination():
         raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
     for sig in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, raise_interrupt)
+    # A process started in the background by a non-interactive shell (`nohup bash -c '...' &`)
+    # inherits SIGINT ignored, and Python then leaves it ignored: Ctrl-C or Snakemake's SIGINT
+    # would let the pile run on.  Restore it.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
