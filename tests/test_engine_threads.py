@@ -12,14 +12,10 @@ from engine.system import ContactLaw, System, WallSchedule, resolved_threads
 from geometry.pile import Segment
 from scene.load import SceneError, load_scene
 
-MASS_KG = 3.5914e-6
-RADIUS_M = 0.7e-3
-G = 9.8
-# the paper's law (smoke_mono.yaml), with rolling friction so that the rolling pass runs too
-PAPER = {"particle_particle": dict(kn_N_m=1471.47, kt_N_m=736.47, cn_kg_s=0.995889,
-                                   ct_kg_s=0.0, friction=1.0),
-         "particle_wall": dict(kn_N_m=1471.47, kt_N_m=736.47, cn_kg_s=4.97450, ct_kg_s=0.0,
-                               friction=1.0)}
+# the paper's law (smoke_mono.yaml) and its grain, as the implicit dashpot's tests use them;
+# with rolling friction so that the rolling pass runs too
+from test_engine_implicit import G, MASS_KG, PAPER, RADIUS_M  # noqa: E402
+
 ROLLING = {k: dict(v, rolling_friction=0.1) for k, v in PAPER.items()}
 EXPLICIT_DT_S = 1.0e-6
 IMPLICIT_DT_S = 2.0e-5
