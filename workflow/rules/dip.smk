@@ -53,9 +53,13 @@ def dip_extremes():
 
 
 def dip_targets():
-    if "dip_map" not in config:
-        return []
-    return [f"results/{ENGINE}/dip_power/power.csv"]
+    targets = []
+    if "dip_map" in config:
+        targets.append(f"results/{ENGINE}/dip_power/power.csv")
+    # a study on several engines (compare_engines): each variant's D on each, and the difference
+    if config.get("compare_engines"):
+        targets += [f"results/engines/{v}/dip_engines.csv" for v in config["variants"]]
+    return targets
 
 
 rule dip_table:
@@ -146,3 +150,22 @@ rule dip_power:
     shell:
         "python -m postprocess.dip_power --profiles {params.profiles} "
         "--out-dir results/{wildcards.engine}/dip_power > {log} 2>&1"
+
+
+rule dip_engines:
+    """One variant on the engines of compare_engines: D with its CI on each, and each engine's
+    difference from the first with its bootstrap CI (postprocess.dip_compare)."""
+    input:
+        profiles=lambda w: [f"results/tables/{e}/{w.variant}/dip_profile.csv" for e in config["compare_engines"]],
+        code=POSTPROCESS_CODE,
+    output:
+        csv="results/engines/{variant}/dip_engines.csv",
+        md="results/engines/{variant}/dip_engines.md",
+    params:
+        profiles=lambda w, input: " ".join(
+            "--profile " + shlex.quote(f"{e}={p}") for e, p in zip(config["compare_engines"], input.profiles)),
+    log:
+        "logs/dip/engines/{variant}.log",
+    shell:
+        "python -m postprocess.dip_compare {params.profiles} --out {output.csv} --out-md {output.md} "
+        "> {log} 2>&1"
