@@ -1,0 +1,24 @@
+# Speed against error on the paper's pile (issue 13: "on the smoke and paper piles").
+#   python -m validation.speed_error study --study validation/speed_error/paper_mono.yaml \
+#       --out results/speed_error_paper --runs runs/speed_error_paper --jobs 1
+# The paper_mono scene as printed (1.4 mm discs, disc inertia, the paper's funnel with its
+# 10 mm outlet, 1000 particles).  Reference: the explicit dashpot at the paper dt 1.0e-6 s
+# (0.6926 of the wall-dashpot bound 1.44381e-6 s, the default study's reference setting);
+# against it the implicit dashpot at 0.1, 0.2 and 0.3 of its own bound (5.70e-5 s with disc
+# inertia).  Seeds as in study.yaml: the reference 1-8, every other setting 11-20 (disjoint, so
+# the two ensembles are independent and the Welch CI of their difference is the noise floor).
+scene: config/scenes/paper_mono.yaml
+reference: reference
+# profile bins [m]: the paper's 5 mm
+bin_width_m: 5.0e-3
+seeds:
+  reference: [1, 2, 3, 4, 5, 6, 7, 8]
+  variant: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20]
+  liggghts: []
+settings:
+  reference:
+    group: reference
+    knobs: {dt_fraction: 0.6926}
+  implicit_dt0.1: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.1}}
+  implicit_dt0.2: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.2}}
+  implicit_dt0.3: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.3}}
