@@ -148,6 +148,11 @@ def test_analysis_tells_a_real_difference_from_noise(tmp_path):
     assert prof.loc["same", "below_noise"] and apex.loc["same", "below_noise"]
     assert not prof.loc["dip", "below_noise"] and not apex.loc["dip", "below_noise"]
     assert apex.loc["dip", "signed_difference"] < -0.3
+    # the dip index sees the same: D rises by the dip, an absolute difference far above noise
+    dip = table[table["quantity"] == "dip_index_D"].set_index("setting")
+    assert dip.loc["same", "below_noise"] and not dip.loc["dip", "below_noise"]
+    assert dip.loc["dip", "signed_difference"] > 0.3
+    assert dip.loc["reference", "error"] == 0.0
     assert cheapest_below_noise(table)[0] in ("reference", "same")
 
 

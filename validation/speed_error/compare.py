@@ -6,9 +6,16 @@ Quantities (postprocess conventions; one row per run from postprocess.metrics):
                      reference mean profile in that window.  Window: bins whose centre is within
                      half the reference's mean footprint width of the apex (rolled-out particles
                      far out on the base are left out).
+  dip_index_D        D(setting) - D(reference) of the dip index (postprocess.dip: ratio of the
+                     ensemble means of the apex and flank windows), an absolute difference (D
+                     is near 0), its noise floor the half width of the bootstrap 95 % CI of the
+                     difference (postprocess.dip.dip_difference).
   apex_force_N, apex_force_smoothed_N (the apex bin alone, and the mean of the 5 bins around
-                     it), dip_ratio_mean_smoothed, height_m, angle_of_repose_deg
+                     it), dip_ratio_mean_smoothed, height_m, angle_of_repose_deg,
+                     weight_balance
                      relative difference of the ensemble means, (mean - mean_ref) / |mean_ref|.
+  lost_fraction      the particles lost (n_lost) over those released, an absolute difference of
+                     the ensemble means (the reference may lose none).
 Noise floor: the 95 % CI half width of the difference of two independent ensemble means (Welch:
 t(0.975, nu) sqrt(s1^2/n1 + s2^2/n2), nu by Welch-Satterthwaite), in the same units as the
 error: divided by |mean_ref| for the scalars; for the profile the RMS over the window of the
@@ -20,14 +27,17 @@ import pandas as pd
 from scipy import stats
 from scipy.spatial import cKDTree
 
+from postprocess.dip import dip_difference, tidy_table
 from postprocess.ensemble import mean_profile
 from postprocess.metrics import pile_metrics
 from postprocess.profile import base_profile
 from rundir.contract import read_run
 
 SCALARS = ("apex_force_N", "apex_force_smoothed_N", "dip_ratio_mean_smoothed", "height_m",
-           "angle_of_repose_deg")
-QUANTITIES = ("profile_rms",) + SCALARS
+           "angle_of_repose_deg", "weight_balance", "lost_fraction")
+# reported as absolute differences of the means (relative ones are undefined near 0)
+ABSOLUTE = ("dip_index_D", "lost_fraction")
+QUANTITIES = ("profile_rms", "dip_index_D") + SCALARS
 LABELS = {
     "profile_rms": "mean base profile (RMS / peak)",
     "apex_force_N": "apex force (apex bin)",
@@ -35,6 +45,9 @@ LABELS = {
     "dip_ratio_mean_smoothed": "dip ratio (smoothed)",
     "height_m": "pile height",
     "angle_of_repose_deg": "angle of repose",
+    "dip_index_D": "dip index D (absolute)",
+    "weight_balance": "weight balance",
+    "lost_fraction": "lost particles (fraction, absolute)",
 }
 
 
@@ -72,15 +85,32 @@ class Ensemble:
     """The ok runs of one setting and engine: per-run metrics, profiles, costs."""
 
     def __init__(self, run_dirs, bin_width_m):
+        self.dirs = list(run_dirs)
         self.runs = [read_run(d) for d in run_dirs]
         self.w = bin_width_m
         self.metrics = pd.DataFrame([pile_metrics(r, bin_width_m) for r in self.runs])
         self.metrics["max_overlap_fraction_d"] = [max_overlap_fraction(r) for r in self.runs]
+        self.metrics["lost_fraction"] = [float(m) / r["scene"]["particles"]["count"]
+                                         for m, r in zip(self.metrics["n_lost"], self.runs)]
         self.profile = mean_profile([base_profile(r, bin_width_m) for r in self.runs],
                                     bin_width_m)
 
     def __len__(self):
         return len(self.runs)
+
+    @property
+    def dip_table(self):
+        """The tidy table of the dip index (seed, x_over_L, force_N), built on first use."""
+        if not hasattr(self, "_dip_table"):
+            self._dip_table = tidy_table(self.dirs)[0]
+        return self._dip_table
+
+
+def dip_index_error(table, ref_table):
+    """(|D - D_ref|, half width of the bootstrap 95 % CI of D - D_ref, D - D_ref) of two tidy
+    dip tables (module docstring)."""
+    d = dip_difference(table, ref_table)
+    return abs(d["D_difference"]), 0.5 * (d["ci_high"] - d["ci_low"]), d["D_difference"]
 
 
 def profile_error(ens, ref):
@@ -99,13 +129,14 @@ def profile_error(ens, ref):
 
 
 def scalar_error(ens, ref, name):
-    """(|relative difference|, relative noise floor, signed relative difference)."""
+    """(|relative difference|, relative noise floor, signed relative difference); for the
+    ABSOLUTE quantities the differences themselves."""
     a = ref.metrics[name].to_numpy(float)
     b = ens.metrics[name].to_numpy(float)
     a, b = a[np.isfinite(a)], b[np.isfinite(b)]
     if len(a) == 0 or len(b) == 0:
         return np.nan, np.nan, np.nan
-    scale = abs(a.mean())
+    scale = 1.0 if name in ABSOLUTE else abs(a.mean())
     diff = (b.mean() - a.mean()) / scale
     sd_a = a.std(ddof=1) if len(a) > 1 else np.nan
     sd_b = b.std(ddof=1) if len(b) > 1 else np.nan
@@ -114,7 +145,8 @@ def scalar_error(ens, ref, name):
 
 def errors(ens, ref):
     """{quantity: (error, noise floor, signed difference)} of ens against ref."""
-    out = {"profile_rms": profile_error(ens, ref)}
+    out = {"profile_rms": profile_error(ens, ref),
+           "dip_index_D": dip_index_error(ens.dip_table, ref.dip_table)}
     for q in SCALARS:
         out[q] = scalar_error(ens, ref, q)
     return out
