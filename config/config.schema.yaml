@@ -37,10 +37,12 @@ properties:
       type: object
       required: [kind]
       properties:
-        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains, dip_map, dip_profiles]}
+        kind: {enum: [profiles, profile_panels, apex_vs_height, snapshots, regions, velocity, force_chains, dip_map, dip_profiles, dip_chains]}
         groups: {type: array, items: {type: string}}
         labels: {type: array, items: {type: string}}
         series: {type: object}
+        # dip_chains: the dip map's series whose two extremes (smallest and largest mu_r) are drawn
+        map_series: {type: string}
         run: {type: array}
         engines: {type: array, items: {type: string}}
         caption: {type: string}

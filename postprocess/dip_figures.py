@@ -3,6 +3,7 @@
     python -m postprocess.dip_figures map --point 'LABEL|MU_R|dip.csv' [...] \
         [--left-out 'LABEL|MU_R|REASON' ...] --out-stem S --verdicts-out V.md
     python -m postprocess.dip_figures profiles --profile 'LABEL=dip_profile.csv' [...] --out-stem S
+    python -m postprocess.dip_figures chains --point 'LABEL|dip_profile.csv|RUNS_DIR' [...] --out-stem S
 
 map: D against the rolling-resistance coefficient mu_r, one line per series (construction x
 sizes), 95 % CI bars, the zero line (no dip) and the resolvable dip (0.05); S.csv holds the
@@ -11,6 +12,10 @@ left out and why.
 profiles: each ensemble's mean profile over seeds, force per bin divided by the ensemble's
 flank-window mean F (so every pile reads 1 on its shoulders), with the 95 % CI band of the
 mean, against x / L; the index's windows shaded.
+chains: the force chains of one pile per ensemble, side by side on one force scale; the pile is
+the ensemble's representative seed (representative_seed: its own D = 1 - A_i / F_i closest to
+the ensemble's D), chosen by rule so that the picture is not the most dramatic seed; RUNS_DIR
+holds the ensemble's seed<N> run directories.
 """
 import argparse
 import sys
@@ -24,7 +29,8 @@ import pandas as pd  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from postprocess.dip import APEX_WINDOW_L, FLANK_WINDOW_L, window_means  # noqa: E402
-from postprocess.figures import save_figure  # noqa: E402
+from postprocess.figures import draw_force_chains, largest_contact_force_N, save_figure  # noqa: E402
+from rundir.contract import read_run  # noqa: E402
 
 RESOLVABLE_DIP = 0.05
 
@@ -133,6 +139,48 @@ def dip_profiles_figure(groups, out_stem):
     return save_figure(fig, out_stem)
 
 
+def seed_dips(table):
+    """Per seed: D_i = 1 - A_i / F_i (its own apex and flank window means), as a Series by seed."""
+    w = window_means(table)
+    return pd.Series((1.0 - w["apex_N"] / w["flank_N"]).to_numpy(), index=w["seed"].to_numpy())
+
+
+def representative_seed(table):
+    """(seed, its D_i, the ensemble's D): the seed whose own D_i is closest to the ensemble's
+    D = 1 - mean A / mean F (ties: the smaller seed)."""
+    w = window_means(table)
+    d_ens = float(1.0 - w["apex_N"].mean() / w["flank_N"].mean())
+    d = seed_dips(table)
+    seed = min(d.index, key=lambda s: (abs(d[s] - d_ens), s))
+    return int(seed), float(d[seed]), d_ens
+
+
+def dip_chains_figure(points, out_stem):
+    """points: [(label, tidy table, runs dir)] -> one force-chain panel per point, stacked."""
+    chosen = []
+    for label, table, runs in points:
+        seed, d_seed, d_ens = representative_seed(table)
+        chosen.append((label, read_run(f"{runs}/seed{seed}"), seed, d_seed, d_ens))
+    fmax = max(largest_contact_force_N(run) for _, run, *_ in chosen)
+    fig, axes = plt.subplots(len(chosen), 1, figsize=(9, 0.6 + 2.5 * len(chosen)), squeeze=False)
+    for ax, (label, run, seed, d_seed, d_ens) in zip(axes[:, 0], chosen):
+        draw_force_chains(ax, run, fmax)
+        ax.set_title(f"{label}: seed {seed}, its D = {d_seed:+.2f} (ensemble D = {d_ens:+.3f})",
+                     fontsize=10)
+    # one length scale: every panel spans the widest and tallest pile
+    x0 = min(ax.get_xlim()[0] for ax in axes[:, 0])
+    x1 = max(ax.get_xlim()[1] for ax in axes[:, 0])
+    z0 = min(ax.get_ylim()[0] for ax in axes[:, 0])
+    z1 = max(ax.get_ylim()[1] for ax in axes[:, 0])
+    for ax in axes[:, 0]:
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(z0, z1)
+    fig.suptitle(f"Force chains of the final piles: line width proportional to the contact "
+                 f"normal force (widest {fmax * 1e3:.3g} mN, one scale)", fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, out_stem)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -144,6 +192,9 @@ def main(argv=None):
     sp = sub.add_parser("profiles")
     sp.add_argument("--profile", action="append", required=True, metavar="LABEL=CSV")
     sp.add_argument("--out-stem", required=True)
+    sc = sub.add_parser("chains")
+    sc.add_argument("--point", action="append", required=True, metavar="LABEL|CSV|RUNS_DIR")
+    sc.add_argument("--out-stem", required=True)
     a = ap.parse_args(argv)
     try:
         if a.cmd == "map":
@@ -157,6 +208,12 @@ def main(argv=None):
             with open(a.verdicts_out, "w") as fh:
                 fh.write(md)
             print(md)
+        elif a.cmd == "chains":
+            points = []
+            for item in a.point:
+                label, path, runs = item.rsplit("|", 2)
+                points.append((label, pd.read_csv(path), runs))
+            dip_chains_figure(points, a.out_stem)
         else:
             groups = {}
             for item in a.profile:

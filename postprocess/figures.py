@@ -465,19 +465,24 @@ def velocity_figure(run_dir, out_stem, times_s=None, cap_percentile=75.0):
     return save_figure(fig, out_stem)
 
 
-def force_chain_figure(run_dir, out_stem, max_line_width=3.0):
-    """Force chains of the final pile: a line between the centres of every touching pair (from
-    pair_contacts.csv) and from a centre to its base contact, width proportional to fn_N."""
-    run = read_run(run_dir)
+def largest_contact_force_N(run):
+    """The largest normal force of the final state's pair and base contacts (0 with none)."""
+    pc, bc = run["pair_contacts"], run["base_contacts"]
+    return float(max(pc["fn_N"].max() if pc is not None and len(pc) else 0.0,
+                     bc["fn_N"].max() if len(bc) else 0.0))
+
+
+def draw_force_chains(ax, run, fmax_N, max_line_width=3.0):
+    """A line between the centres of every touching pair (pair_contacts.csv) and from a centre
+    to its base contact, width proportional to fn_N (max_line_width at fmax_N)."""
     pc = run["pair_contacts"]
     if pc is None:
         raise RunDirError(f"run {run['dir']} has no pair_contacts.csv: no force chains to draw")
+    if not fmax_N > 0:
+        raise ValueError(f"run {run['dir']}: no positive contact force to draw")
     p = present(run["particles"]).set_index("id")
     pc = pc[pc["id_i"].isin(p.index) & pc["id_j"].isin(p.index)]
     bc = run["base_contacts"]
-    fmax = float(max(pc["fn_N"].max() if len(pc) else 0.0, bc["fn_N"].max() if len(bc) else 0.0))
-    if not fmax > 0:
-        raise ValueError(f"run {run['dir']}: no positive contact force to draw")
     seg_pairs = np.stack([
         np.column_stack([p.loc[pc["id_i"], "x_m"], p.loc[pc["id_i"], "z_m"]]),
         np.column_stack([p.loc[pc["id_j"], "x_m"], p.loc[pc["id_j"], "z_m"]])], axis=1) * MM
@@ -485,16 +490,22 @@ def force_chain_figure(run_dir, out_stem, max_line_width=3.0):
     seg_base = np.stack([
         np.column_stack([p.loc[bcp["particle_id"], "x_m"], p.loc[bcp["particle_id"], "z_m"]]),
         np.column_stack([bcp["x_m"], np.zeros(len(bcp))])], axis=1) * MM
-    fig, ax = plt.subplots(figsize=(9, 4))
     draw_discs(ax, p.reset_index(), colors="0.93", alpha=1.0)
     fn = np.concatenate([pc["fn_N"].to_numpy(), bcp["fn_N"].to_numpy()])
-    lines = LineCollection(np.concatenate([seg_pairs, seg_base]),
-                           linewidths=max_line_width * np.clip(fn, 0, None) / fmax,
-                           colors="tab:red", capstyle="round")
-    ax.add_collection(lines)
+    ax.add_collection(LineCollection(np.concatenate([seg_pairs, seg_base]),
+                                     linewidths=max_line_width * np.clip(fn, 0, None) / fmax_N,
+                                     colors="tab:red", capstyle="round"))
     scene = resolve_unchecked(run["scene"])
     draw_walls(ax, scene, float(run["info"].get("simulated_time_s") or 0.0))
     frame(ax, [p], pile_x_range_m(run, include_funnel=False), 2 * scene.mean_diameter_m)
+
+
+def force_chain_figure(run_dir, out_stem, max_line_width=3.0):
+    """Force chains of the final pile (draw_force_chains)."""
+    run = read_run(run_dir)
+    fmax = largest_contact_force_N(run)
+    fig, ax = plt.subplots(figsize=(9, 4))
+    draw_force_chains(ax, run, fmax, max_line_width)
     ax.set_title(f"force chains, line width proportional to fn (max {fmax * 1e3:.3g} mN)")
     fig.tight_layout()
     return save_figure(fig, out_stem)

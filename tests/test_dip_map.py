@@ -52,3 +52,33 @@ def test_map_figure_and_verdicts_from_dip_tables(tmp_path):
     assert "| funnel | 0 | 20 | +0.100 [+0.040, +0.160] | dip | 3 of 20 (3-38 %) |" in text
     assert "| rain | 0.3 | 0 | not run | needs rolling_friction |" in text
     assert len(pd.read_csv(tmp_path / "map.csv")) == 3
+
+
+def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(project_copy):
+    """config/dip_key_points.yaml: 10 seeds of the map's mu_r = 0.3 multi piles on ours and on
+    LIGGGHTS, sphere inertia on both, ours at the fast setting, and a D comparison per variant."""
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
+                  "config/dip_key_points.yaml")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    for v in ("key_funnel_multi_mur0p3", "key_rain_multi_mur0p3"):
+        for engine in ("ours", "liggghts"):
+            assert f"runs/{engine}/{v}/seed10" in out
+        assert f"results/engines/{v}/dip_engines.csv" in out
+    piles = [ln for ln in out.splitlines() if "python -m rundir.launch" in ln]
+    assert len(piles) == 40
+    assert all("particles.inertia=sphere" in ln for ln in piles)
+    assert all("rolling_friction=0.3" in ln for ln in piles)
+    ours = [ln for ln in piles if "--engine ours" in ln]
+    assert len(ours) == 20 and all("numerics.dashpot=implicit" in ln for ln in ours)
+    assert not any("numerics.dashpot=implicit" in ln for ln in piles if "--engine liggghts" in ln)
+
+
+def test_dip_map_draws_force_chains_at_the_funnel_series_extremes(project_copy):
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
+                  "--", "results/figures/ours/dip_chains.png")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    line = next(ln for ln in out.splitlines() if "postprocess.dip_figures chains" in ln)
+    assert "'funnel, multi, mu_r = 0|results/tables/ours/map_funnel_multi_mur0/dip_profile.csv|runs/ours/map_funnel_multi_mur0'" in line
+    assert "'funnel, multi, mu_r = 0.3|results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv|runs/ours/map_funnel_multi_mur0p3'" in line

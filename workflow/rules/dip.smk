@@ -41,15 +41,27 @@ def dip_map_points():
     return run, left
 
 
+def series_extremes(label):
+    """[(mu_r, variant)] of one map series at its smallest and largest mu_r that can run."""
+    run, _ = dip_map_points()
+    pts = sorted((mu, v) for lab, mu, v in run if lab == label)
+    if not pts:
+        raise ValueError(f"config dip_map: series '{label}' has no point that runs "
+                         f"(series: {', '.join(config['dip_map']['series'])})")
+    return list(dict.fromkeys([pts[0], pts[-1]]))
+
+
 def dip_extremes():
     """Per series, the variants at its smallest and largest mu_r that can run."""
     run, _ = dip_map_points()
-    out = []
-    for label in dict.fromkeys(p[0] for p in run):
-        pts = sorted((mu, v) for lab, mu, v in run if lab == label)
-        for mu, v in dict.fromkeys([pts[0], pts[-1]]):
-            out.append((f"{label}, mu_r = {mu:g}", v))
-    return out
+    return [(f"{label}, mu_r = {mu:g}", v) for label in dict.fromkeys(p[0] for p in run)
+            for mu, v in series_extremes(label)]
+
+
+def chain_points(w):
+    """The dip_chains figure's piles: its map series' two extremes (label, variant)."""
+    label = fig(w)["map_series"]
+    return [(f"{label}, mu_r = {mu:g}", v) for mu, v in series_extremes(label)]
 
 
 def dip_targets():
@@ -127,6 +139,31 @@ rule figure_dip_profiles:
         "logs/figures/{engine}/{fig}.log",
     shell:
         "python -m postprocess.dip_figures profiles {params.profiles} --out-stem {params.stem} "
+        "> {log} 2>&1"
+
+
+rule figure_dip_chains:
+    """Force chains of one representative pile (its own D closest to the ensemble's) at each
+    extreme of a map series, on one force and length scale."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv" for _, v in chain_points(w)],
+        runs=lambda w: [r for _, v in chain_points(w) for r in seed_runs(w.engine, v)],
+        code=POSTPROCESS_CODE,
+    output:
+        png=report_png("results/figures/{engine}/{fig}.png"),
+        pdf="results/figures/{engine}/{fig}.pdf",
+    params:
+        points=lambda w: " ".join(
+            "--point " + shlex.quote(f"{lab}|results/tables/{w.engine}/{v}/dip_profile.csv|"
+                                     f"runs/{w.engine}/{runs_name(v)}")
+            for lab, v in chain_points(w)),
+        stem=lambda w: f"results/figures/{w.engine}/{w.fig}",
+    wildcard_constraints:
+        fig=figures_of_kind("dip_chains"),
+    log:
+        "logs/figures/{engine}/{fig}.log",
+    shell:
+        "python -m postprocess.dip_figures chains {params.points} --out-stem {params.stem} "
         "> {log} 2>&1"
 
 

@@ -1,0 +1,83 @@
+"""The dip index side by side (postprocess.dip_compare) and the force-chain picture's choice of
+pile (postprocess.dip_figures): hand-computed answers."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from postprocess.dip_compare import compare_dips, main as compare_main
+from postprocess.dip_figures import main as figures_main, representative_seed, seed_dips
+from postprocess.dip_power import bin_centres
+from postprocess.dip import tidy_table
+from postprocess.synthetic import synthetic_pile_run
+
+
+def table_of(profiles):
+    x = bin_centres()
+    return pd.DataFrame([{"seed": s, "x_over_L": xi, "force_N": fi}
+                         for s, f in profiles.items() for xi, fi in zip(x, f)])
+
+
+def notched(depth, scale=1.0):
+    """A flat profile whose apex window (|x| < 0.1 L) is `depth` low: D = depth exactly."""
+    x = bin_centres()
+    return scale * np.where(np.abs(x) < 0.1, 1.0 - depth, 1.0)
+
+
+def test_each_seed_has_its_own_index_and_the_representative_is_closest_to_the_ensemble():
+    t = table_of({1: notched(0.1), 2: notched(0.0), 3: notched(0.2), 4: notched(0.05, 2.0)})
+    d = seed_dips(t)
+    assert d.to_dict() == pytest.approx({1: 0.1, 2: 0.0, 3: 0.2, 4: 0.05}, abs=1e-12)
+    # ensemble: A = (0.9 + 1 + 0.8 + 1.9) / 4 = 1.15, F = (1 + 1 + 1 + 2) / 4 = 1.25
+    seed, d_seed, d_ens = representative_seed(t)
+    assert d_ens == pytest.approx(1 - 1.15 / 1.25, abs=1e-12)     # 0.08
+    assert (seed, d_seed) == (1, pytest.approx(0.1))              # |0.1 - 0.08| < |0.05 - 0.08|
+
+
+def test_same_ensembles_agree_and_a_dip_against_none_differs():
+    rng = np.random.default_rng(3)
+    flat = table_of({s: notched(0.0) * (1 + 0.05 * rng.standard_normal(len(bin_centres())))
+                     for s in range(1, 11)})
+    dipped = table_of({s: notched(0.3) * (1 + 0.05 * rng.standard_normal(len(bin_centres())))
+                       for s in range(1, 11)})
+    df = compare_dips({"ours": flat, "other": flat})
+    assert list(df["kind"]) == ["ensemble", "ensemble", "difference"]
+    diff = df.iloc[2]
+    assert diff["label"] == "other - ours" and diff["D"] == 0.0 and bool(diff["agree"])
+    df = compare_dips({"flat": flat, "dipped": dipped})
+    diff = df.iloc[2]
+    assert diff["D"] == pytest.approx(df.iloc[1]["D"] - df.iloc[0]["D"])
+    assert diff["D"] > 0.25 and not diff["agree"] and diff["ci_low"] > 0.2
+    assert df.iloc[1]["verdict"] == "dip"
+    with pytest.raises(ValueError, match="at least 2"):
+        compare_dips({"flat": flat})
+
+
+def test_compare_command_writes_csv_and_markdown_and_refuses_bad_input(tmp_path, capsys):
+    t = table_of({1: notched(0.1), 2: notched(0.1, 1.5), 3: notched(0.12)})
+    t.to_csv(tmp_path / "a.csv", index=False)
+    out, md = tmp_path / "d.csv", tmp_path / "d.md"
+    assert compare_main(["--profile", f"ours={tmp_path / 'a.csv'}", "--profile",
+                         f"liggghts={tmp_path / 'a.csv'}", "--out", str(out),
+                         "--out-md", str(md)]) == 0
+    assert pd.read_csv(out)["kind"].tolist() == ["ensemble", "ensemble", "difference"]
+    assert "liggghts - ours" in md.read_text()
+    assert compare_main(["--profile", f"ours={tmp_path / 'a.csv'}", "--profile",
+                         f"ours={tmp_path / 'a.csv'}", "--out", str(tmp_path / "x.csv")]) == 2
+    assert "labels repeat" in capsys.readouterr().err
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_force_chain_figure_of_two_ensembles(tmp_path):
+    """Lattice piles with and without a dip: one panel each, the representative seed drawn."""
+    points = []
+    for name, dip in (("flat", 0.0), ("dipped", 0.4)):
+        runs = tmp_path / name
+        for s in (1, 2, 3):
+            synthetic_pile_run(runs / f"seed{s}", n_rows=10, dip=dip, seed=s, noise=0.05)
+        table, _ = tidy_table([runs / f"seed{s}" for s in (1, 2, 3)])
+        table.to_csv(tmp_path / f"{name}.csv", index=False)
+        points += ["--point", f"{name}, mu_r = 0|{tmp_path / (name + '.csv')}|{runs}"]
+    stem = tmp_path / "chains"
+    assert figures_main(["chains", *points, "--out-stem", str(stem)]) == 0
+    assert (tmp_path / "chains.png").stat().st_size > 10_000
+    assert (tmp_path / "chains.pdf").stat().st_size > 0
