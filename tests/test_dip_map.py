@@ -2,7 +2,6 @@
 workflow would run, and the figure and verdict table from hand-made dip tables."""
 import re
 
-import numpy as np
 import pandas as pd
 import yaml
 
