@@ -61,6 +61,18 @@ properties:
         properties:
           series: {type: array, items: {type: string}}
           mu_r: {type: array, items: {type: number, minimum: 0}}
+  # beside the map: D of a map point against the same point with one condition changed
+  dip_conditions:
+    type: object
+    description: "named comparisons of the dip index: the first variant is the reference, each other one's D difference from it with its CI (postprocess.dip_compare)"
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [title, variants, labels]
+      properties:
+        title: {type: string}
+        variants: {type: array, minItems: 2, items: {type: string}}
+        labels: {type: array, minItems: 2, items: {type: string}}
   liggghts_mpi_ranks: {type: integer, minimum: 1, default: 1,
                        description: "MPI ranks of each LIGGGHTS pile"}
   # dotted scene overrides applied to every variant, after its own set

@@ -66,6 +66,23 @@ variants:
   map_rain_multi_mur0p2: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.121, construction.rain_width_m: 0.155, particles.count: 2200, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
   map_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 
+  # beside the map (dip_conditions): the funnel point with the largest D, with one condition
+  # changed.  Base friction: the scene has one wall law, so particle_wall.friction 0 makes the
+  # base and the funnel's walls frictionless.
+  cond_funnel_multi_mur0p3_mu0p5: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_particle.friction: 0.5}}
+  cond_funnel_multi_mur0p3_wallmu0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
+
+# D of a map point against the same point with one condition changed (issue 12, item 4)
+dip_conditions:
+  grain_friction:
+    title: "grain friction: funnel, multi, mu_r = 0.3, particle-particle mu 1.0 (the map) against 0.5"
+    variants: [map_funnel_multi_mur0p3, cond_funnel_multi_mur0p3_mu0p5]
+    labels: ["mu_pp = 1.0", "mu_pp = 0.5"]
+  base_friction:
+    title: "base friction: funnel, multi, mu_r = 0.3, particle-wall mu 1.0 (the map) against 0 (base and funnel walls)"
+    variants: [map_funnel_multi_mur0p3, cond_funnel_multi_mur0p3_wallmu0]
+    labels: ["mu_pw = 1.0", "mu_pw = 0"]
+
 figures:
   dip_map: {kind: dip_map,
     caption: "Where the stress dip comes from: the dip index D = 1 - (mean base force within 0.1 L of the apex) / (mean within 0.2-0.4 L), L the pile's half base width, over the seeds of each point with its 95 % confidence interval (Fieller), against the rolling-resistance coefficient mu_r, for the rising funnel (20 mm outlet) and the rain control, mono- and multi-sized; our engine at the fast setting. D > 0 is a dip; the rain control has none by construction (Vanel et al. 1999)."}

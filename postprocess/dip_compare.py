@@ -1,7 +1,8 @@
 """The dip index of one pile built on several engines (or in several ways), side by side.
 
     python -m postprocess.dip_compare --profile ours=A/dip_profile.csv \
-        --profile liggghts=B/dip_profile.csv --out dip_engines.csv [--out-md dip_engines.md]
+        --profile liggghts=B/dip_profile.csv --out dip_engines.csv [--out-md dip_engines.md] \
+        [--title TEXT]
 
 Reads the tidy tables that `postprocess.dip` writes (seed, x_over_L, force_N) and gives one row
 per ensemble (D with its Fieller 95 % CI and verdict, postprocess.dip.dip_index) and one row per
@@ -40,8 +41,9 @@ def compare_dips(tables):
     return pd.DataFrame(rows)
 
 
-def markdown(df):
-    lines = ["| | D | 95 % CI | seeds | verdict / agree |", "|---|---|---|---|---|"]
+def markdown(df, title=None):
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| | D | 95 % CI | seeds | verdict / agree |", "|---|---|---|---|---|"]
     for r in df.itertuples():
         tail = r.verdict if r.kind == "ensemble" else ("agree" if r.agree else "differ")
         seeds = int(r.n_seeds) if r.kind == "ensemble" else ""
@@ -50,7 +52,7 @@ def markdown(df):
 
 
 def parse_profile(item):
-    label, sep, path = item.partition("=")
+    label, sep, path = item.rpartition("=")      # labels may hold "mu = 0.5"; paths do not
     if not sep or not label or not path:
         raise ValueError(f"--profile wants LABEL=PATH, got '{item}'")
     return label, path
@@ -62,6 +64,7 @@ def main(argv=None):
                     help="a tidy dip table (postprocess.dip --profile-out); the first is the reference")
     ap.add_argument("--out", required=True, help="CSV: one row per ensemble and per difference")
     ap.add_argument("--out-md", default=None, help="the same as a Markdown table")
+    ap.add_argument("--title", default=None, help="a heading above the Markdown table")
     args = ap.parse_args(argv)
     try:
         pairs = [parse_profile(p) for p in args.profile]
@@ -75,8 +78,8 @@ def main(argv=None):
     df.to_csv(args.out, index=False)
     if args.out_md:
         with open(args.out_md, "w") as fh:
-            fh.write(markdown(df))
-    print(markdown(df), end="")
+            fh.write(markdown(df, args.title))
+    print(markdown(df, args.title), end="")
     return 0
 
 

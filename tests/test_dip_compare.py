@@ -61,6 +61,12 @@ def test_compare_command_writes_csv_and_markdown_and_refuses_bad_input(tmp_path,
                          "--out-md", str(md)]) == 0
     assert pd.read_csv(out)["kind"].tolist() == ["ensemble", "ensemble", "difference"]
     assert "liggghts - ours" in md.read_text()
+    assert compare_main(["--profile", f"a={tmp_path / 'a.csv'}", "--profile", f"b={tmp_path / 'a.csv'}",
+                         "--out", str(out), "--out-md", str(md), "--title", "same twice"]) == 0
+    assert md.read_text().startswith("**same twice**")
+    assert compare_main(["--profile", f"mu = 1={tmp_path / 'a.csv'}", "--profile", f"mu = 0.5={tmp_path / 'a.csv'}",
+                         "--out", str(out)]) == 0
+    assert pd.read_csv(out)["label"].tolist() == ["mu = 1", "mu = 0.5", "mu = 0.5 - mu = 1"]
     assert compare_main(["--profile", f"ours={tmp_path / 'a.csv'}", "--profile",
                          f"ours={tmp_path / 'a.csv'}", "--out", str(tmp_path / "x.csv")]) == 2
     assert "labels repeat" in capsys.readouterr().err

@@ -81,3 +81,14 @@ def test_dip_map_draws_force_chains_at_the_funnel_series_extremes(project_copy):
     line = next(ln for ln in out.splitlines() if "postprocess.dip_figures chains" in ln)
     assert "'funnel, multi, mu_r = 0|results/tables/ours/map_funnel_multi_mur0/dip_profile.csv|runs/ours/map_funnel_multi_mur0'" in line
     assert "'funnel, multi, mu_r = 0.3|results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv|runs/ours/map_funnel_multi_mur0p3'" in line
+
+
+def test_dip_conditions_compare_the_map_point_with_one_condition_changed(project_copy):
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
+                  "--", "results/ours/dip_conditions/grain_friction.csv")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    assert "contact.particle_particle.friction=0.5" in out
+    line = next(ln for ln in out.splitlines() if "postprocess.dip_compare" in ln)
+    assert ("--profile 'mu_pp = 1.0=results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv' "
+            "--profile 'mu_pp = 0.5=results/tables/ours/cond_funnel_multi_mur0p3_mu0p5/dip_profile.csv'") in line

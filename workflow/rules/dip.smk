@@ -68,6 +68,8 @@ def dip_targets():
     targets = []
     if "dip_map" in config:
         targets.append(f"results/{ENGINE}/dip_power/power.csv")
+    # the map's point against itself with one condition changed (dip_conditions)
+    targets += [f"results/{ENGINE}/dip_conditions/{name}.csv" for name in config.get("dip_conditions", {})]
     # a study on several engines (compare_engines): each variant's D on each, and the difference
     if config.get("compare_engines"):
         targets += [f"results/engines/{v}/dip_engines.csv" for v in config["variants"]]
@@ -206,3 +208,33 @@ rule dip_engines:
     shell:
         "python -m postprocess.dip_compare {params.profiles} --out {output.csv} --out-md {output.md} "
         "> {log} 2>&1"
+
+
+def condition(name):
+    spec = config["dip_conditions"][name]
+    if len(spec["labels"]) != len(spec["variants"]):
+        raise ValueError(f"config dip_conditions.{name}: {len(spec['labels'])} labels for "
+                         f"{len(spec['variants'])} variants")
+    return spec
+
+
+rule dip_condition:
+    """One named comparison of dip_conditions: D of each variant on this engine with its CI,
+    and each one's difference from the first (postprocess.dip_compare)."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv"
+                            for v in condition(w.name)["variants"]],
+        code=POSTPROCESS_CODE,
+    output:
+        csv="results/{engine}/dip_conditions/{name}.csv",
+        md="results/{engine}/dip_conditions/{name}.md",
+    params:
+        profiles=lambda w, input: " ".join(
+            "--profile " + shlex.quote(f"{lab}={p}")
+            for lab, p in zip(condition(w.name)["labels"], input.profiles)),
+        title=lambda w: shlex.quote(condition(w.name)["title"]),
+    log:
+        "logs/dip/conditions/{engine}/{name}.log",
+    shell:
+        "python -m postprocess.dip_compare {params.profiles} --title {params.title} "
+        "--out {output.csv} --out-md {output.md} > {log} 2>&1"
