@@ -54,18 +54,22 @@ def test_map_figure_and_verdicts_from_dip_tables(tmp_path):
 
 
 def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(project_copy):
-    """config/dip_key_points.yaml: 10 seeds of the map's mu_r = 0.3 multi piles on ours and on
-    LIGGGHTS, sphere inertia on both, ours at the fast setting, and a D comparison per variant."""
+    """config/dip_key_points.yaml: the map's mu_r = 0.3 multi funnel pile on ours and on LIGGGHTS
+    (10 seeds, sphere inertia on both, ours at the fast setting) with a D comparison, and its
+    rain control on ours only (the LIGGGHTS deck builds funnel piles only)."""
     r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
                   "config/dip_key_points.yaml")
     out = r.stdout + r.stderr
     assert r.returncode == 0, out[-3000:]
-    for v in ("key_funnel_multi_mur0p3", "key_rain_multi_mur0p3"):
-        for engine in ("ours", "liggghts"):
-            assert f"runs/{engine}/{v}/seed10" in out
-        assert f"results/engines/{v}/dip_engines.csv" in out
+    for engine in ("ours", "liggghts"):
+        assert f"runs/{engine}/key_funnel_multi_mur0p3/seed11" in out
+        assert f"runs/{engine}/key_funnel_multi_mur0p3/seed2 " not in out
+    assert "results/engines/key_funnel_multi_mur0p3/dip_engines.csv" in out
+    assert "runs/ours/key_rain_multi_mur0p3/seed10" in out
+    assert "runs/liggghts/key_rain" not in out and "engines/key_rain" not in out
+    assert "results/ours/dip_conditions/key_sphere.csv" in out
     piles = [ln for ln in out.splitlines() if "python -m rundir.launch" in ln]
-    assert len(piles) == 40
+    assert len(piles) == 30
     assert all("particles.inertia=sphere" in ln for ln in piles)
     assert all("rolling_friction=0.3" in ln for ln in piles)
     ours = [ln for ln in piles if "--engine ours" in ln]
