@@ -141,8 +141,6 @@ def test_deck_reads_only_variables_it_is_given(tmp_path):
 def test_check_refuses_what_the_deck_cannot_run():
     with pytest.raises(SceneError, match="particles.inertia"):
         adapter.check(load_scene(SMOKE, {"particles.inertia": "disc"}))
-    with pytest.raises(SceneError, match="construction.method"):
-        adapter.check(load_scene(SMOKE, {"construction.method": "rain"}))
     with pytest.raises(SceneError, match="end.check_interval_s"):
         adapter.check(load_scene(SMOKE, {"end.check_interval_s": 1.0e-6}))
     adapter.check(load_scene(SMOKE))
@@ -418,3 +416,43 @@ def test_dimension2_granular_runs_but_not_with_mesh_walls(tmp_path):
     # (its crash message may end in bytes of garbage memory: decoded with replacement)
     assert mesh.returncode != 0
     assert "assertion failed" in adapter.liggghts_error(mesh.stdout + mesh.stderr)
+
+
+# The rain control of tests/test_rain_control.py (250 mono 1.4 mm spheres released over 50 mm
+# onto a 40 mm base, the paper's overdamped law of the smoke scene): ~12 s of LIGGGHTS.
+RAIN = {"construction.method": "rain", "geometry.base_length_m": 0.04,
+        "construction.rain_width_m": 0.05, "particles.count": 250,
+        "end.kinetic_energy_per_particle_J": 1e-11, "numerics.snapshots": False}
+
+
+def test_rain_pile_runs_on_liggghts_as_on_ours(tmp_path):
+    """The deck's rain (funnel = 0): base mesh only, no gate, no lift, the particles falling from
+    their release rows from t = 0.  Until the rows reach the base and the grains start to collide
+    chaotically, LIGGGHTS' kinetic energy and lost count follow ours to 1 % (the same release,
+    gravity, walls and removal); the pile then comes to rest under the rain with what is left on
+    the base."""
+    require_binary("liggghts")
+    scene = load_scene(ROOT / "config/scenes/smoke_mono.yaml", RAIN)
+    text = (render.render(adapter.check(scene), 1, tmp_path / "work") / "vars.liggghts").read_text()
+    assert re.search(r"^variable funnel +index 0$", text, re.M)
+    assert sorted(p.name for p in (tmp_path / "work" / "meshes").iterdir()) == ["base.stl"]
+    runs = {}
+    for engine in ("liggghts", "ours"):
+        launch(engine, scene, tmp_path / engine, quiet=True)
+        runs[engine] = read_run(tmp_path / engine)
+    lig, ours = runs["liggghts"], runs["ours"]
+    assert lig["info"]["status"] == "ok"
+    ts = {e: r["timeseries"].assign(t=lambda d: d["t_s"].round(6)).set_index("t") for e, r in runs.items()}
+    for t in (0.04, 0.06, 0.08, 0.1):
+        assert ts["liggghts"].loc[t, "kinetic_energy_J"] == pytest.approx(
+            ts["ours"].loc[t, "kinetic_energy_J"], rel=0.01)
+        assert ts["liggghts"].loc[t, "n_lost"] == ts["ours"].loc[t, "n_lost"]
+    assert (lig["timeseries"]["n_in_funnel"] == 0).all()
+    sites = initial_particles(scene, 1)["x_m"]
+    bx = lig["base_contacts"]["x_m"]
+    assert bx.min() > sites.min() and bx.max() < sites.max()
+    p = lig["particles"]
+    assert lig["info"]["n_lost"] > 0 and len(p) + lig["info"]["n_lost"] == 250
+    assert (np.abs(p["x_m"]) <= 0.02 + p["radius_m"]).all()
+    weight = (p["mass_kg"] * scene["gravity_m_s2"]).sum()
+    assert lig["base_contacts"]["fn_N"].sum() == pytest.approx(weight, rel=0.03)

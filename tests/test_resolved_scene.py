@@ -4,7 +4,9 @@ were before the scene was resolved once.
 
 The references in tests/data/engine_inputs_reference/sha256.json were written by the code
 before scene.resolved (main at cb9bb56): the sha256 of every file of the rendered LIGGGHTS
-work directory and of the YADE run input, for the scenes of ENGINE_INPUT_CASES."""
+work directory and of the YADE run input, for the scenes of ENGINE_INPUT_CASES.  Variables
+added to vars.liggghts since (RENDER_VARIABLES_SINCE) are left out of its hash, so the test
+still says that everything the old deck read is byte for byte what it was."""
 import dataclasses
 import hashlib
 import json
@@ -166,8 +168,20 @@ def test_engines_resolve_a_scene_once(monkeypatch, tmp_path):
     assert len(calls) == 3                   # load_scene's validation, then render's one resolve
 
 
+# vars.liggghts lines added after the references were written: the rain deck's switch and the
+# top of the release rows (decks/liggghts/render.py; a funnel deck reads funnel = 1)
+RENDER_VARIABLES_SINCE = ("funnel", "release_top_m")
+
+
 def sha256(data):
     return hashlib.sha256(data).hexdigest()
+
+
+def vars_as_before(text):
+    """vars.liggghts without the lines of RENDER_VARIABLES_SINCE."""
+    keep = [ln for ln in text.splitlines(keepends=True)
+            if not (ln.startswith("variable ") and ln.split()[1] in RENDER_VARIABLES_SINCE)]
+    return "".join(keep)
 
 
 @pytest.mark.parametrize("case", sorted(ENGINE_INPUT_CASES))
@@ -180,6 +194,9 @@ def test_engine_inputs_are_byte_identical_to_before_the_resolved_scene(case, tmp
         render.render(render.check(scene), scene["seed"], tmp_path)
         got.update({f"liggghts/{f.relative_to(tmp_path)}": sha256(f.read_bytes())
                     for f in sorted(Path(tmp_path).rglob("*")) if f.is_file()})
+        text = (Path(tmp_path) / "vars.liggghts").read_text()
+        assert re.search(r"^variable funnel +index 1$", text, re.M)
+        got["liggghts/vars.liggghts"] = sha256(vars_as_before(text).encode())
     if "yade" in engines:
         got["yade/input.json"] = sha256(json.dumps(run_input(scene), indent=1).encode())
     assert got == want

@@ -61,9 +61,6 @@ def check(scene):
             "(fix nve/sphere uses I = 2/5 m r^2 in 3D; its disc inertia needs dimension 2, which "
             "fails with mesh walls in LIGGGHTS 3.8, see decks/liggghts/README.md); got "
             f"'{scene['particles']['inertia']}'")
-    if not scene.funnel:
-        raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel "
-                         f"piles only, got '{scene['construction']['method']}'")
     # the deck advances in chunks of round(check_interval_s / dt_s) steps (the schedule's
     # check_every_steps is at least 1, so the unclipped count decides)
     if step_count(scene["end"]["check_interval_s"], scene["numerics"]["dt_s"]) < 1:
@@ -109,7 +106,10 @@ def scene_variables(scene, seed, particles=None):
         "funnel_wall_angle_deg": number(g["funnel_wall_angle_deg"]),
         "mesh_half_depth_m": number(STL_DEPTH_MARGIN * g["slab_thickness_m"]),
         # protocol (scene/protocol.py)
+        "funnel": "1" if scene.funnel else "0",     # 0: a rain (base only, no gate, no lift)
         "funnel_rise_speed_m_s": number(con["funnel_rise_speed_m_s"]),
+        # the highest initial centre: the box holds the release rows of a rain
+        "release_top_m": number(float(max(particles["z_m"]))),
         "lost_below_z_m": number(LOST_BELOW_Z_M),
         "ke_per_particle_limit_J": number(end["kinetic_energy_per_particle_J"]),
         # every step number from scene.protocol.step_schedule, as in the other engines
@@ -154,7 +154,7 @@ def particles_data_text(scene, seed, particles=None):
     half_x = 0.5 * g["base_length_m"] + 4 * d_max
     half_y = STL_DEPTH_MARGIN * g["slab_thickness_m"] + d_max
     z_lo = LOST_BELOW_Z_M - 4 * d_max
-    z_hi = g["outlet_gap_m"] + g["funnel_height_m"] + 4 * d_max
+    z_hi = max(g["outlet_gap_m"] + g["funnel_height_m"], float(max(p["z_m"]))) + 4 * d_max
     lines = [
         f"LIGGGHTS data: scene {scene['name']}, seed {seed}, initial particles of "
         f"geometry.pile.initial_particles",
@@ -178,9 +178,6 @@ def particles_data_text(scene, seed, particles=None):
 def render(scene, seed, out_dir):
     """Write vars.liggghts, particles.data, meshes/*.stl and an empty post/ into out_dir."""
     scene = resolve(scene)
-    if not scene.funnel:
-        raise SceneError("scene field construction.method: the LIGGGHTS deck builds funnel piles "
-                         f"only, got '{scene['construction']['method']}'")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     particles = initial_particles(scene, seed)          # drawn once, for both files
@@ -188,7 +185,7 @@ def render(scene, seed, out_dir):
     copy_contact_law(out)
     (out / "particles.data").write_text(particles_data_text(scene, seed, particles))
     meshes = write_stl_meshes(scene, out / "meshes")
-    missing = [m for m in MESH_ORDER if m not in meshes]
+    missing = [m for m in (MESH_ORDER if scene.funnel else MESH_ORDER[:1]) if m not in meshes]
     if missing:
         raise SceneError(f"geometry has no {missing} wall for the LIGGGHTS deck")
     (out / "post").mkdir(exist_ok=True)
