@@ -30,8 +30,6 @@ properties:
                 description: "this variant's seeds (default: the study's)"}
         # seeds tried and replaced: rerun into runs/failed/ and listed in seeds.csv with why
         failed_seeds: {type: array, items: {type: integer, minimum: 0}}
-        compare_engines: {type: boolean, default: true,
-                          description: "false: this variant runs on the study's engine only, not on every engine of compare_engines (a rain pile: the LIGGGHTS deck builds funnel piles only)"}
   figures:
     description: "figures to build, each of a kind (served by workflow/rules/figures.smk), with its caption in the report"
     type: object

@@ -2,16 +2,15 @@
 # largest rolling resistance, mu_r = 0.3 (no point of the map dips: README "The stress dip"),
 # about 1000 particles, 10 seeds, sphere inertia (LIGGGHTS has no disc inertia here).  The
 # scenes are the map's map_{funnel,rain}_multi_mur0p3 (config/dip_map.yaml) with
-# particles.inertia = sphere.  The rising funnel runs on both engines; the rain control on ours
-# only (compare_engines: false), since the LIGGGHTS deck builds funnel piles only
-# (decks/liggghts/render.py), and dip_conditions gives ours' funnel - rain at sphere inertia.
+# particles.inertia = sphere.  Both piles run on both engines (the LIGGGHTS deck builds the rain
+# since 2026-12-20), and dip_conditions gives ours' funnel - rain at sphere inertia.
 # Seed 2 of the funnel clogged on ours (sphere inertia, 1.37 s: 564 grains held in the funnel),
 # so seed 11 replaces it on both engines (as config/paper_engines.yaml does; failed_seeds would
 # rerun seed 2 on LIGGGHTS to record a clog it may not have).
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/dip_key_points.yaml
 #
-# -> results/engines/key_funnel_multi_mur0p3/dip_engines.{csv,md} (D on each engine with its
+# -> results/engines/<variant>/dip_engines.{csv,md} (D on each engine with its
 # 95 % CI, and LIGGGHTS - ours with its bootstrap CI), results/figures/engines/<variant>.{png,csv}
 # (mean profiles with bands, and every pile metric side by side), results/ours/dip_conditions/
 # key_sphere.{csv,md}, results/tables/<engine>/<variant>/.
@@ -27,7 +26,7 @@ engine_numerics:
   ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 variants:
   key_funnel_multi_mur0p3: {seeds: [1, 3, 4, 5, 6, 7, 8, 9, 10, 11], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-  key_rain_multi_mur0p3: {compare_engines: false, scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  key_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 dip_conditions:
   key_sphere:
     title: "sphere inertia, multi, mu_r = 0.3, ours: rain control against the rising funnel"

@@ -54,9 +54,9 @@ def test_map_figure_and_verdicts_from_dip_tables(tmp_path):
 
 
 def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(project_copy):
-    """config/dip_key_points.yaml: the map's mu_r = 0.3 multi funnel pile on ours and on LIGGGHTS
-    (10 seeds, sphere inertia on both, ours at the fast setting) with a D comparison, and its
-    rain control on ours only (the LIGGGHTS deck builds funnel piles only)."""
+    """config/dip_key_points.yaml: the map's mu_r = 0.3 multi funnel pile and its rain control on
+    ours and on LIGGGHTS (10 seeds, sphere inertia on both, ours at the fast setting), with a D
+    comparison of each and ours' funnel - rain."""
     r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
                   "config/dip_key_points.yaml")
     out = r.stdout + r.stderr
@@ -64,12 +64,12 @@ def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(
     for engine in ("ours", "liggghts"):
         assert f"runs/{engine}/key_funnel_multi_mur0p3/seed11" in out
         assert f"runs/{engine}/key_funnel_multi_mur0p3/seed2 " not in out
-    assert "results/engines/key_funnel_multi_mur0p3/dip_engines.csv" in out
-    assert "runs/ours/key_rain_multi_mur0p3/seed10" in out
-    assert "runs/liggghts/key_rain" not in out and "engines/key_rain" not in out
+        assert f"runs/{engine}/key_rain_multi_mur0p3/seed10" in out
+    for v in ("key_funnel_multi_mur0p3", "key_rain_multi_mur0p3"):
+        assert f"results/engines/{v}/dip_engines.csv" in out
     assert "results/ours/dip_conditions/key_sphere.csv" in out
     piles = [ln for ln in out.splitlines() if "python -m rundir.launch" in ln]
-    assert len(piles) == 30
+    assert len(piles) == 40
     assert all("particles.inertia=sphere" in ln for ln in piles)
     assert all("rolling_friction=0.3" in ln for ln in piles)
     ours = [ln for ln in piles if "--engine ours" in ln]

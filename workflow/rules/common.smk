@@ -132,12 +132,6 @@ def failed_seed_runs(engine, name):
             for s in variant(name).get("failed_seeds", [])]
 
 
-def engine_compared_variants():
-    """The variants drawn on every engine of compare_engines (not those marked
-    compare_engines: false, which run on the study's engine only)."""
-    return [v for v, spec in config["variants"].items() if spec.get("compare_engines", True)]
-
-
 def figure_targets():
     targets = expand("results/figures/{engine}/{fig}.png", engine=ENGINE, fig=list(config["figures"]))
     # every variant with replaced seeds: the table of its seeds (seed, status, reason)
@@ -146,5 +140,5 @@ def figure_targets():
     if "fig8_apex_vs_height" in config["figures"]:
         targets.append(f"results/{ENGINE}/paper_comparison.md")
     if config.get("compare_engines"):
-        targets += expand("results/figures/engines/{variant}.png", variant=engine_compared_variants())
+        targets += expand("results/figures/engines/{variant}.png", variant=list(config["variants"]))
     return targets

@@ -72,7 +72,7 @@ def dip_targets():
     targets += [f"results/{ENGINE}/dip_conditions/{name}.csv" for name in config.get("dip_conditions", {})]
     # a study on several engines (compare_engines): each variant's D on each, and the difference
     if config.get("compare_engines"):
-        targets += [f"results/engines/{v}/dip_engines.csv" for v in engine_compared_variants()]
+        targets += [f"results/engines/{v}/dip_engines.csv" for v in config["variants"]]
     return targets
 
 
