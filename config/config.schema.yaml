@@ -54,6 +54,10 @@ properties:
     properties:
       mu_r: {type: array, minItems: 1, items: {type: number, minimum: 0}}
       series: {type: object, additionalProperties: {type: array, items: {type: string}}}
+      contrasts:
+        type: object
+        description: "label -> [series A, series B]: D(A) - D(B) at every mu_r where both ran (e.g. funnel - rain)"
+        additionalProperties: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
       run_only:
         type: object
         additionalProperties: false

@@ -43,6 +43,10 @@ dip_map:
     "funnel, multi": [map_funnel_multi_mur0, map_funnel_multi_mur0p05, map_funnel_multi_mur0p1, map_funnel_multi_mur0p2, map_funnel_multi_mur0p3]
     "rain, mono": [map_rain_mono_mur0, map_rain_mono_mur0p05, map_rain_mono_mur0p1, map_rain_mono_mur0p2, map_rain_mono_mur0p3]
     "rain, multi": [map_rain_multi_mur0, map_rain_multi_mur0p05, map_rain_multi_mur0p1, map_rain_multi_mur0p2, map_rain_multi_mur0p3]
+  # Vanel's test at each mu_r: a dip for the funnel, none for the rain, so D(funnel) - D(rain) > 0
+  contrasts:
+    "funnel - rain, multi": ["funnel, multi", "rain, multi"]
+    "funnel - rain, mono": ["funnel, mono", "rain, mono"]
 
 variants:
   map_funnel_mono_mur0: {scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020}}

@@ -3,6 +3,11 @@
     python -m postprocess.dip_compare --profile ours=A/dip_profile.csv \
         --profile liggghts=B/dip_profile.csv --out dip_engines.csv [--out-md dip_engines.md] \
         [--title TEXT]
+    python -m postprocess.dip_compare --pair 'LABEL|MU_R|A/dip_profile.csv|B/dip_profile.csv' \
+        [...] --out contrasts.csv [--out-md contrasts.md] [--title TEXT]
+
+--pair (the dip map's contrasts, e.g. funnel - rain at each mu_r): one row per pair, D(A) - D(B)
+with its bootstrap CI and whether they differ.
 
 Reads the tidy tables that `postprocess.dip` writes (seed, x_over_L, force_N) and gives one row
 per ensemble (D with its Fieller 95 % CI and verdict, postprocess.dip.dip_index) and one row per
@@ -41,6 +46,31 @@ def compare_dips(tables):
     return pd.DataFrame(rows)
 
 
+def contrast_table(pairs):
+    """pairs: [(label, mu_r, table A, table B)] -> one row each: D of both, D(A) - D(B) with its
+    bootstrap 95 % CI (postprocess.dip.dip_difference), differ = the CI excludes 0."""
+    rows = []
+    for label, mu, a, b in pairs:
+        check_tidy(a)
+        check_tidy(b)
+        d = dip_difference(a, b)
+        rows.append({"contrast": label, "mu_r": float(mu), "D_a": dip_index(a)["D"],
+                     "D_b": dip_index(b)["D"], "D_difference": d["D_difference"],
+                     "ci_low": d["ci_low"], "ci_high": d["ci_high"],
+                     "differ": bool(d["ci_low"] > 0.0 or d["ci_high"] < 0.0)})
+    return pd.DataFrame(rows)
+
+
+def contrast_markdown(df, title=None):
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| contrast | mu_r | D(a) | D(b) | D(a) - D(b) [95 % CI] | |", "|---|---|---|---|---|---|"]
+    for r in df.itertuples():
+        lines.append(f"| {r.contrast} | {r.mu_r:g} | {r.D_a:+.3f} | {r.D_b:+.3f} | "
+                     f"{r.D_difference:+.3f} [{r.ci_low:+.3f}, {r.ci_high:+.3f}] | "
+                     f"{'differ' if r.differ else 'no difference resolved'} |")
+    return "\n".join(lines) + "\n"
+
+
 def markdown(df, title=None):
     lines = [f"**{title}**", ""] if title else []
     lines += ["| | D | 95 % CI | seeds | verdict / agree |", "|---|---|---|---|---|"]
@@ -60,26 +90,42 @@ def parse_profile(item):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--profile", action="append", required=True, metavar="LABEL=CSV",
+    ap.add_argument("--profile", action="append", default=[], metavar="LABEL=CSV",
                     help="a tidy dip table (postprocess.dip --profile-out); the first is the reference")
+    ap.add_argument("--pair", action="append", default=[], metavar="LABEL|MU_R|CSV_A|CSV_B",
+                    help="a contrast D(A) - D(B) (instead of --profile)")
     ap.add_argument("--out", required=True, help="CSV: one row per ensemble and per difference")
     ap.add_argument("--out-md", default=None, help="the same as a Markdown table")
     ap.add_argument("--title", default=None, help="a heading above the Markdown table")
     args = ap.parse_args(argv)
     try:
-        pairs = [parse_profile(p) for p in args.profile]
-        labels = [lab for lab, _ in pairs]
-        if len(set(labels)) != len(labels):
-            raise ValueError(f"--profile labels repeat: {labels}")
-        df = compare_dips({lab: pd.read_csv(path) for lab, path in pairs})
+        if bool(args.profile) == bool(args.pair):
+            raise ValueError("give either --profile (at least 2) or --pair, not both or neither")
+        if args.pair:
+            pairs = []
+            for item in args.pair:
+                parts = item.split("|")
+                if len(parts) != 4:
+                    raise ValueError(f"--pair wants LABEL|MU_R|CSV_A|CSV_B, got '{item}'")
+                label, mu, a, b = parts
+                pairs.append((label, float(mu), pd.read_csv(a), pd.read_csv(b)))
+            df = contrast_table(pairs)
+            md = contrast_markdown(df, args.title)
+        else:
+            pairs = [parse_profile(p) for p in args.profile]
+            labels = [lab for lab, _ in pairs]
+            if len(set(labels)) != len(labels):
+                raise ValueError(f"--profile labels repeat: {labels}")
+            df = compare_dips({lab: pd.read_csv(path) for lab, path in pairs})
+            md = markdown(df, args.title)
     except (OSError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     df.to_csv(args.out, index=False)
     if args.out_md:
         with open(args.out_md, "w") as fh:
-            fh.write(markdown(df, args.title))
-    print(markdown(df, args.title), end="")
+            fh.write(md)
+    print(md, end="")
     return 0
 
 

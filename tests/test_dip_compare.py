@@ -87,3 +87,29 @@ def test_force_chain_figure_of_two_ensembles(tmp_path):
     assert figures_main(["chains", *points, "--out-stem", str(stem)]) == 0
     assert (tmp_path / "chains.png").stat().st_size > 10_000
     assert (tmp_path / "chains.pdf").stat().st_size > 0
+
+
+def test_contrasts_give_each_pairs_difference_and_whether_it_is_resolved(tmp_path):
+    rng = np.random.default_rng(5)
+    noisy = lambda depth: table_of({s: notched(depth) * (1 + 0.05 * rng.standard_normal(len(bin_centres())))
+                                    for s in range(1, 11)})
+    # the same shape on both sides (seeds proportional to each other): a difference of exactly 0
+    same = table_of({s: notched(0.05, 1 + 0.1 * s) for s in range(1, 11)})
+    funnel0, rain0, funnel3, rain3 = same, same, noisy(0.3), noisy(0.0)
+    paths = {}
+    for name, t in (("f0", funnel0), ("r0", rain0), ("f3", funnel3), ("r3", rain3)):
+        paths[name] = tmp_path / f"{name}.csv"
+        t.to_csv(paths[name], index=False)
+    out, md = tmp_path / "c.csv", tmp_path / "c.md"
+    assert compare_main(["--pair", f"funnel - rain|0|{paths['f0']}|{paths['r0']}",
+                         "--pair", f"funnel - rain|0.3|{paths['f3']}|{paths['r3']}",
+                         "--out", str(out), "--out-md", str(md)]) == 0
+    df = pd.read_csv(out)
+    assert df["mu_r"].tolist() == [0.0, 0.3]
+    assert df["D_difference"].to_numpy() == pytest.approx((df["D_a"] - df["D_b"]).to_numpy(), abs=1e-12)
+    assert df["D_difference"].iloc[0] == pytest.approx(0.0, abs=1e-12)
+    assert df["differ"].tolist() == [False, True]
+    assert df["D_difference"].iloc[1] > 0.25
+    assert "no difference resolved" in md.read_text() and "| differ |" in md.read_text()
+    assert compare_main(["--pair", "a|0|x.csv", "--out", str(out)]) == 2
+    assert compare_main(["--out", str(out)]) == 2

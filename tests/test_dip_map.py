@@ -96,3 +96,15 @@ def test_dip_conditions_compare_the_map_point_with_one_condition_changed(project
     line = next(ln for ln in out.splitlines() if "postprocess.dip_compare" in ln)
     assert ("--profile 'mu_pp = 1.0=results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv' "
             "--profile 'mu_pp = 0.5=results/tables/ours/cond_funnel_multi_mur0p3_mu0p5/dip_profile.csv'") in line
+
+
+def test_the_map_contrasts_funnel_and_rain_at_each_mu_r_both_ran(project_copy):
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
+                  "config/dip_map_quick.yaml", "--", "results/ours/dip_map_contrasts.csv")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    line = next(ln for ln in out.splitlines() if "postprocess.dip_compare --pair" in ln)
+    # the quick overlay runs multi at mu_r 0 and 0.3: two multi contrasts, no mono one
+    assert line.count("--pair") == 2 and "mono" not in line
+    assert ("'funnel - rain, multi|0.3|results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv|"
+            "results/tables/ours/map_rain_multi_mur0p3/dip_profile.csv'") in line

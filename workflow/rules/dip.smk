@@ -41,6 +41,21 @@ def dip_map_points():
     return run, left
 
 
+def map_contrasts():
+    """[(contrast label, mu_r, variant A, variant B)] of dip_map.contrasts at every mu_r where
+    both series ran."""
+    run, _ = dip_map_points()
+    at = {(lab, mu): v for lab, mu, v in run}
+    out = []
+    for label, (a, b) in config["dip_map"].get("contrasts", {}).items():
+        for lab in (a, b):
+            if lab not in config["dip_map"]["series"]:
+                raise ValueError(f"config dip_map.contrasts '{label}': no series '{lab}'")
+        out += [(label, mu, at[(a, mu)], at[(b, mu)]) for mu in config["dip_map"]["mu_r"]
+                if (a, mu) in at and (b, mu) in at]
+    return out
+
+
 def series_extremes(label):
     """[(mu_r, variant)] of one map series at its smallest and largest mu_r that can run."""
     run, _ = dip_map_points()
@@ -68,6 +83,8 @@ def dip_targets():
     targets = []
     if "dip_map" in config:
         targets.append(f"results/{ENGINE}/dip_power/power.csv")
+        if config["dip_map"].get("contrasts") and map_contrasts():
+            targets.append(f"results/{ENGINE}/dip_map_contrasts.csv")
     # the map's point against itself with one condition changed (dip_conditions)
     targets += [f"results/{ENGINE}/dip_conditions/{name}.csv" for name in config.get("dip_conditions", {})]
     # a study on several engines (compare_engines): each variant's D on each, and the difference
@@ -167,6 +184,28 @@ rule figure_dip_chains:
     shell:
         "python -m postprocess.dip_figures chains {params.points} --out-stem {params.stem} "
         "> {log} 2>&1"
+
+
+rule dip_map_contrasts:
+    """D(A) - D(B) of the map's contrasts (dip_map.contrasts, e.g. funnel - rain) at every mu_r
+    where both ran, with bootstrap CIs (postprocess.dip_compare --pair)."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv"
+                            for _, _, a, b in map_contrasts() for v in (a, b)],
+        code=POSTPROCESS_CODE,
+    output:
+        csv="results/{engine}/dip_map_contrasts.csv",
+        md="results/{engine}/dip_map_contrasts.md",
+    params:
+        pairs=lambda w: " ".join(
+            "--pair " + shlex.quote(f"{lab}|{mu}|results/tables/{w.engine}/{a}/dip_profile.csv|"
+                                    f"results/tables/{w.engine}/{b}/dip_profile.csv")
+            for lab, mu, a, b in map_contrasts()),
+    log:
+        "logs/dip/contrasts/{engine}.log",
+    shell:
+        "python -m postprocess.dip_compare {params.pairs} --title 'D(a) - D(b) at each mu_r' "
+        "--out {output.csv} --out-md {output.md} > {log} 2>&1"
 
 
 rule dip_power:
