@@ -76,14 +76,14 @@ variants:
   cond_funnel_multi_mur0p3_mu0p5: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_particle.friction: 0.5}}
   cond_funnel_multi_mur0p3_wallmu0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
   # larger piles (issue 12, item 4): N = 5000, the map's multi grains at mu_r = 0 and 0.3.  The
-  # funnel: 20 mm outlet as the map, its height doubled to 0.15 m (0.075 m holds at most 1715 of
-  # these grains: scene.load), the base 0.6 m (the footprint grows as sqrt(N): ~360 mm at mu_r 0),
-  # end.max_time_s 16 s (the 20 mm outlet passes ~570 grains/s: 5000 take ~9 s; seed 1 at mu_r 0.3
-  # had 4251 left in the funnel at 1.36 s).
+  # funnel: its height doubled to 0.15 m (0.075 m holds at most 1715 of these grains:
+  # scene.load), the base 0.6 m (the footprint grows as sqrt(N): ~360 mm at mu_r 0), the outlet
+  # 30 mm (with the map's 20 mm, seed 1 at mu_r 0.3 clogged at 4.8 s with 2708 grains in the
+  # funnel, 2026-12-20), end.max_time_s 16 s (20 mm passed ~570 grains/s: 5000 need ~9 s).
   # The rain: the map's rain widths scaled by sqrt(5) (bases 0.35 / 0.25 m; scaled, not measured
   # on a large funnel pile), 34 mm wider rain, 11000 released (the map's 2200 x 5).
-  large_funnel_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 5000, geometry.funnel_outlet_width_m: 0.020, geometry.funnel_height_m: 0.15, geometry.base_length_m: 0.6, end.max_time_s: 16.0}}
-  large_funnel_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 5000, geometry.funnel_outlet_width_m: 0.020, geometry.funnel_height_m: 0.15, geometry.base_length_m: 0.6, end.max_time_s: 16.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  large_funnel_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 5000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.15, geometry.base_length_m: 0.6, end.max_time_s: 16.0}}
+  large_funnel_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 5000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.15, geometry.base_length_m: 0.6, end.max_time_s: 16.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
   large_rain_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 11000, geometry.base_length_m: 0.35, construction.rain_width_m: 0.384}}
   large_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 11000, geometry.base_length_m: 0.25, construction.rain_width_m: 0.284, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 
