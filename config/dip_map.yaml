@@ -80,12 +80,14 @@ variants:
   # scene.load), the base 0.6 m (the footprint grows as sqrt(N): ~360 mm at mu_r 0), the outlet
   # 30 mm (with the map's 20 mm, seed 1 at mu_r 0.3 clogged at 4.8 s with 2708 grains in the
   # funnel, 2026-12-20), end.max_time_s 16 s (20 mm passed ~570 grains/s: 5000 need ~9 s).
-  # The rain: the map's rain widths scaled by sqrt(5) (bases 0.35 / 0.25 m; scaled, not measured
-  # on a large funnel pile), 34 mm wider rain, 11000 released (the map's 2200 x 5).
+  # The rain: 11000 released (the map's 2200 x 5), 34 mm wider than its base; the base 4 mm less
+  # than the funnel pile's footprint as in the map: 0.275 m at mu_r 0.3 (measured: the 30 mm
+  # funnel pile of seed 1 is 279 mm wide, 78.3 mm high, 28.2 deg, 6.68 s to rest, 413 s of CPU),
+  # 0.35 m at mu_r 0 (the map's 156 mm scaled by sqrt(5); not measured).
   large_funnel_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 5000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.15, geometry.base_length_m: 0.6, end.max_time_s: 16.0}}
   large_funnel_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 5000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.15, geometry.base_length_m: 0.6, end.max_time_s: 16.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
   large_rain_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 11000, geometry.base_length_m: 0.35, construction.rain_width_m: 0.384}}
-  large_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 11000, geometry.base_length_m: 0.25, construction.rain_width_m: 0.284, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  large_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 11000, geometry.base_length_m: 0.275, construction.rain_width_m: 0.309, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 
 # D of a map point against the same point with one condition changed (issue 12, item 4)
 dip_conditions:
