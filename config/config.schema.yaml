@@ -65,6 +65,8 @@ properties:
         properties:
           series: {type: array, items: {type: string}}
           mu_r: {type: array, items: {type: number, minimum: 0}}
+          # explicit [series, mu_r] points instead of the product of series and mu_r
+          points: {type: array, items: {type: array, minItems: 2, maxItems: 2}}
   # beside the map: D of a map point against the same point with one condition changed
   dip_conditions:
     type: object

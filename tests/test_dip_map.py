@@ -108,3 +108,15 @@ def test_the_map_contrasts_funnel_and_rain_at_each_mu_r_both_ran(project_copy):
     assert line.count("--pair") == 2 and "mono" not in line
     assert ("'funnel - rain, multi|0.3|results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv|"
             "results/tables/ours/map_rain_multi_mur0p3/dip_profile.csv'") in line
+
+
+def test_run_only_points_name_the_points_that_run(project_copy):
+    (project_copy / "config/points.yaml").write_text(
+        'dip_map:\n  run_only:\n    points: [["funnel, multi", 0.1], ["rain, mono", 0.3]]\n')
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
+                  "config/points.yaml", "--", "results/figures/ours/dip_map.png")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    line = next(ln for ln in out.splitlines() if "postprocess.dip_figures map" in ln)
+    assert re.findall(r"--point '([^|]*\|[^|]*)\|", line) == ["funnel, multi|0.1", "rain, mono|0.3"]
+    assert line.count("--left-out") == 18

@@ -27,13 +27,16 @@ def dip_map_points():
     the verdict table as not run."""
     spec = config["dip_map"]
     only = spec.get("run_only", {})
+    # run_only.points: [[series, mu_r], ...] explicitly, else the product of series x mu_r
+    listed = {(lab, float(mu)) for lab, mu in only.get("points", [])}
     run, left = [], []
     for label, names in spec["series"].items():
         if len(names) != len(spec["mu_r"]):
             raise ValueError(f"config dip_map.series '{label}': {len(names)} variants for "
                              f"{len(spec['mu_r'])} mu_r values")
         for mu, name in zip(spec["mu_r"], names):
-            if label not in only.get("series", [label]) or mu not in only.get("mu_r", [mu]):
+            if (label, float(mu)) not in listed if listed else \
+                    label not in only.get("series", [label]) or mu not in only.get("mu_r", [mu]):
                 left.append((label, mu, "not run in this configuration (dip_map.run_only)"))
                 continue
             reason = scene_refusal(name)
