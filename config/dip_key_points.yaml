@@ -4,8 +4,8 @@
 # scenes are the map's map_{funnel,rain}_multi_mur0p3 (config/dip_map.yaml) with
 # particles.inertia = sphere.  Both piles run on both engines (the LIGGGHTS deck builds the rain
 # since 2026-12-20), and dip_conditions gives ours' funnel - rain at sphere inertia.
-# Seed 2 of the funnel clogged on ours (sphere inertia, 1.37 s: 564 grains held in the funnel),
-# so seed 11 replaces it on both engines (as config/paper_engines.yaml does; failed_seeds would
+# Seed 2 of the funnel clogged on ours (sphere inertia, 1.37 s: 564 grains held in the funnel)
+# and seed 9 on LIGGGHTS (1.41 s), so seeds 11 and 12 replace them on both engines (as config/paper_engines.yaml does; failed_seeds would
 # rerun seed 2 on LIGGGHTS to record a clog it may not have).
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/dip_key_points.yaml
@@ -25,7 +25,7 @@ set_all: {particles.inertia: sphere, numerics.snapshots: false}
 engine_numerics:
   ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 variants:
-  key_funnel_multi_mur0p3: {seeds: [1, 3, 4, 5, 6, 7, 8, 9, 10, 11], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  key_funnel_multi_mur0p3: {seeds: [1, 3, 4, 5, 6, 7, 8, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
   key_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 dip_conditions:
   key_sphere:

@@ -62,8 +62,9 @@ def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(
     out = r.stdout + r.stderr
     assert r.returncode == 0, out[-3000:]
     for engine in ("ours", "liggghts"):
-        assert f"runs/{engine}/key_funnel_multi_mur0p3/seed11" in out
+        assert f"runs/{engine}/key_funnel_multi_mur0p3/seed12" in out
         assert f"runs/{engine}/key_funnel_multi_mur0p3/seed2 " not in out
+        assert f"runs/{engine}/key_funnel_multi_mur0p3/seed9 " not in out
         assert f"runs/{engine}/key_rain_multi_mur0p3/seed10" in out
     for v in ("key_funnel_multi_mur0p3", "key_rain_multi_mur0p3"):
         assert f"results/engines/{v}/dip_engines.csv" in out
