@@ -75,6 +75,11 @@ variants:
   # changed.  Base friction: the scene has one wall law, so particle_wall.friction 0 makes the
   # base and the funnel's walls frictionless.
   cond_funnel_multi_mur0p3_mu0p5: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_particle.friction: 0.5}}
+  # sphere inertia (the key points' LIGGGHTS-compatible grains, config/dip_key_points.yaml): 20
+  # seeds (13-32) that no earlier run has used, chosen after ours' seeds 1-12 at sphere inertia
+  # had given the funnel a dip and the rain none, to test that on piles not yet looked at
+  cond_funnel_multi_mur0p3_sphere: {seeds: [13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, particles.inertia: sphere}}
+  cond_rain_multi_mur0p3_sphere: {seeds: [13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, particles.inertia: sphere}}
   cond_funnel_multi_mur0p3_wallmu0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
   # larger piles (issue 12, item 4): N = 5000, the map's multi grains at mu_r = 0 and 0.3.  The
   # funnel: its height doubled to 0.15 m (0.075 m holds at most 1715 of these grains:
@@ -92,6 +97,18 @@ variants:
 
 # D of a map point against the same point with one condition changed (issue 12, item 4)
 dip_conditions:
+  sphere_funnel_rain:
+    title: "sphere inertia, multi, mu_r = 0.3, fresh seeds 13-32: rain control against the rising funnel"
+    variants: [cond_rain_multi_mur0p3_sphere, cond_funnel_multi_mur0p3_sphere]
+    labels: ["rain, sphere", "funnel, sphere"]
+  inertia_funnel:
+    title: "rotational inertia: funnel, multi, mu_r = 0.3, disc (the map) against sphere"
+    variants: [map_funnel_multi_mur0p3, cond_funnel_multi_mur0p3_sphere]
+    labels: ["funnel, disc", "funnel, sphere"]
+  inertia_rain:
+    title: "rotational inertia: rain, multi, mu_r = 0.3, disc (the map) against sphere"
+    variants: [map_rain_multi_mur0p3, cond_rain_multi_mur0p3_sphere]
+    labels: ["rain, disc", "rain, sphere"]
   large_mur0:
     title: "N = 5000, multi, mu_r = 0: rain control against the rising funnel"
     variants: [large_rain_multi_mur0, large_funnel_multi_mur0]
