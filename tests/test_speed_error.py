@@ -101,6 +101,16 @@ def test_welch_half_width_matches_the_pooled_t_interval_for_equal_samples():
     assert math.isnan(compare.welch_half_width(1.0, 1, 1.0, 5))
 
 
+def test_clog_rate_error_by_hand():
+    # 5 of 20 clogged against 0 of 20: 0.25, Wald half width 1.96 sqrt(0.25 0.75 / 20)
+    err, noise, signed = compare.clog_rate_error([None] * 20, [None] * 15 + ["clogged"] * 5)
+    assert (err, signed) == (0.25, -0.25)
+    assert noise == pytest.approx(1.959964 * math.sqrt(0.25 * 0.75 / 20))
+    assert err > noise                                  # the setting arches less: not equal
+    # other failures are not clogs; neither side clogging is exactly equal, no noise
+    assert compare.clog_rate_error(["did_not_settle", None], [None, None]) == (0.0, 0.0, 0.0)
+
+
 def test_max_overlap_fraction_of_a_known_state():
     run = {"particles": pd.DataFrame({"x_m": [0.0, 1.9e-3, 0.01], "z_m": [1.0e-3, 1.0e-3, 0.99e-3],
                                       "radius_m": [1e-3, 1e-3, 1e-3]}),
@@ -153,6 +163,9 @@ def test_analysis_tells_a_real_difference_from_noise(tmp_path):
     assert dip.loc["same", "below_noise"] and not dip.loc["dip", "below_noise"]
     assert dip.loc["dip", "signed_difference"] > 0.3
     assert dip.loc["reference", "error"] == 0.0
+    # no synthetic run clogs: every clog rate equal, below noise
+    clog = table[table["quantity"] == "clog_rate"].set_index("setting")
+    assert (clog["error"] == 0.0).all() and clog["below_noise"].all()
     assert cheapest_below_noise(table)[0] in ("reference", "same")
 
 

@@ -16,6 +16,11 @@ Quantities (postprocess conventions; one row per run from postprocess.metrics):
                      relative difference of the ensemble means, (mean - mean_ref) / |mean_ref|.
   lost_fraction      the particles lost (n_lost) over those released, an absolute difference of
                      the ensemble means (the reference may lose none).
+  clog_rate          the fraction of a setting's runs that clogged the funnel (every run tried,
+                     not only the settled ones), an absolute difference; its noise floor is the
+                     Wald 95 % half width of a difference of two proportions (0 when neither
+                     setting clogs).  A numerics that changes how often the outlet arches is
+                     not of equal error, even when its settled piles are.
 Noise floor: the 95 % CI half width of the difference of two independent ensemble means (Welch:
 t(0.975, nu) sqrt(s1^2/n1 + s2^2/n2), nu by Welch-Satterthwaite), in the same units as the
 error: divided by |mean_ref| for the scalars; for the profile the RMS over the window of the
@@ -36,8 +41,8 @@ from rundir.contract import read_run
 SCALARS = ("apex_force_N", "apex_force_smoothed_N", "dip_ratio_mean_smoothed", "height_m",
            "angle_of_repose_deg", "weight_balance", "lost_fraction")
 # reported as absolute differences of the means (relative ones are undefined near 0)
-ABSOLUTE = ("dip_index_D", "lost_fraction")
-QUANTITIES = ("profile_rms", "dip_index_D") + SCALARS
+ABSOLUTE = ("dip_index_D", "lost_fraction", "clog_rate")
+QUANTITIES = ("profile_rms", "dip_index_D") + SCALARS + ("clog_rate",)
 LABELS = {
     "profile_rms": "mean base profile (RMS / peak)",
     "apex_force_N": "apex force (apex bin)",
@@ -48,6 +53,7 @@ LABELS = {
     "dip_index_D": "dip index D (absolute)",
     "weight_balance": "weight balance",
     "lost_fraction": "lost particles (fraction, absolute)",
+    "clog_rate": "clog rate (fraction of runs, absolute)",
 }
 
 
@@ -104,6 +110,18 @@ class Ensemble:
         if not hasattr(self, "_dip_table"):
             self._dip_table = tidy_table(self.dirs)[0]
         return self._dip_table
+
+
+def clog_rate_error(reasons, ref_reasons, z=1.959964):
+    """(|p - p_ref|, Wald half width of p - p_ref, p - p_ref) of the clogged fractions of two
+    sets of runs, given each run's failure reason (None for a settled run)."""
+    n, n_ref = len(reasons), len(ref_reasons)
+    if n == 0 or n_ref == 0:
+        return np.nan, np.nan, np.nan
+    p = sum(r == "clogged" for r in reasons) / n
+    p_ref = sum(r == "clogged" for r in ref_reasons) / n_ref
+    half = z * np.sqrt(p * (1 - p) / n + p_ref * (1 - p_ref) / n_ref)
+    return abs(p - p_ref), float(half), p - p_ref
 
 
 def dip_index_error(table, ref_table):

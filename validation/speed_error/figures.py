@@ -78,7 +78,7 @@ def legend_panel(ax):
 
 
 def pareto_figure(table, ref_wall_s, out_stem, title):
-    fig, axes = plt.subplots(2, 5, figsize=(21, 8))
+    fig, axes = plt.subplots(3, 4, figsize=(17, 12))
     for ax, q in zip(axes.flat, QUANTITIES):
         panel(ax, table, q, ref_wall_s)
     legend_panel(axes.flat[len(QUANTITIES)])

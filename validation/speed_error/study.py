@@ -15,7 +15,7 @@ import yaml
 from rundir.contract import EngineFailure, read_run_info, write_failed_run
 from rundir.launch import adapter, launch
 from scene.load import SceneError, apply_overrides, load_scene
-from validation.speed_error.compare import QUANTITIES, Ensemble, errors
+from validation.speed_error.compare import QUANTITIES, Ensemble, clog_rate_error, errors
 from validation.speed_error.settings import full_knobs, setting_overrides
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -180,6 +180,7 @@ def analyse(study, runs_root, engines=ENGINES):
         raise ValueError(f"the reference needs at least 2 settled runs of ours, found "
                          f"{len(ref_recs)} under {runs_root}/{ref_name}/ours")
     ref = Ensemble(list(ref_recs["dir"]), w)
+    ref_reasons = list(recs[(recs["setting"] == ref_name) & (recs["engine"] == "ours")]["reason"])
     ref_wall = float(ref_recs["wall_time_s"].mean())
     ref_steps = float(ref_recs["steps"].mean()) * ref.runs[0]["scene"]["particles"]["count"]
     rows = []
@@ -201,6 +202,9 @@ def analyse(study, runs_root, engines=ENGINES):
             base["max_overlap_fraction_d"] = np.nan
             errs = {q: (np.nan, np.nan, np.nan) for q in QUANTITIES}
             means = None
+        # over every run tried (refused runs excluded: they never started)
+        tried = grp[~grp["reason"].astype(str).str.startswith("refused")]
+        errs["clog_rate"] = clog_rate_error(list(tried["reason"]), ref_reasons)
         for q in QUANTITIES:
             err, noise, signed = errs[q]
             if name == ref_name and engine == "ours":
@@ -216,13 +220,16 @@ def analyse(study, runs_root, engines=ENGINES):
 
 
 def cheapest_below_noise(table, engine="ours", max_overlap_fraction_d=0.01):
-    """Settings of an engine whose every quantity is below noise, no run failed, and overlaps
-    stay below the limit, cheapest first.  Cheapest: fewest particle-steps per settled pile
-    (wall times on a shared machine move with its load; particle-steps do not)."""
+    """Settings of an engine whose every quantity is below noise (the clog rate among them), no
+    run failed but by clogging, and overlaps stay below the limit, cheapest first.  Cheapest:
+    fewest particle-steps per settled pile (wall times on a shared machine move with its load;
+    particle-steps do not)."""
     t = table[(table["engine"] == engine)]
     good = []
     for name, grp in t.groupby("setting", sort=False):
-        if grp["n_failed"].iloc[0] == 0 and grp["below_noise"].fillna(False).astype(bool).all() \
+        fails = grp["failures"].iloc[0]
+        other = [] if pd.isna(fails) else [f for f in str(fails).split("; ") if f != "clogged"]
+        if not other and grp["below_noise"].fillna(False).astype(bool).all() \
                 and grp["max_overlap_fraction_d"].iloc[0] < max_overlap_fraction_d:
             good.append((-float(grp["step_ratio_vs_reference"].iloc[0]), name))
     return [name for _, name in sorted(good)]
