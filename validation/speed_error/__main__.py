@@ -115,7 +115,7 @@ def markdown(table, cheapest):
                      f"{100 * r0['max_overlap_fraction_d']:.2g} | " + " | ".join(cells) + " |")
     lines += ["", "Errors relative to the reference ensemble; noise floor = 95 % CI half width of "
               "the difference of the two ensemble means; **above**: error above its noise floor.",
-              "", "Cheapest settings of ours with every error below noise, no failed run and "
+              "", "Cheapest settings of ours with every error below noise (the clog rate among them), no failure but clogs, and "
               "overlaps below 1 % of d: " + (", ".join(cheapest) or "none")]
     return "\n".join(lines) + "\n"
 
