@@ -126,6 +126,24 @@ def test_particles_data_holds_the_initial_particles(tmp_path):
         "base.stl", "funnel_left.stl", "funnel_right.stl", "gate.stl"]
 
 
+def test_a_rain_wider_than_its_base_lies_inside_the_box(tmp_path):
+    """LIGGGHTS drops atoms outside the data file's box ("Did not assign all atoms correctly"),
+    so the box spans the outermost release site, and the deck's change_box does too."""
+    scene = load_scene(ROOT / "config/scenes/smoke_mono.yaml", {
+        "construction.method": "rain", "geometry.base_length_m": 0.03,
+        "construction.rain_width_m": 0.05, "particles.count": 250})
+    render.render(scene, 1, tmp_path)
+    atoms = read_atoms(tmp_path / "particles.data")
+    lines = (tmp_path / "particles.data").read_text().splitlines()
+    xlo, xhi = (float(v) for v in next(ln for ln in lines if ln.endswith("xlo xhi")).split()[:2])
+    zlo, zhi = (float(v) for v in next(ln for ln in lines if ln.endswith("zlo zhi")).split()[:2])
+    assert np.abs(atoms[:, 4]).max() > 0.015 + 4 * 1.4e-3          # beyond the base's margin
+    assert xlo < atoms[:, 4].min() and atoms[:, 4].max() < xhi
+    assert zlo < atoms[:, 6].min() and atoms[:, 6].max() < zhi
+    v = read_vars(tmp_path / "vars.liggghts")
+    assert float(v["release_half_width_m"]) == pytest.approx(np.abs(atoms[:, 4]).max(), rel=1e-12)
+
+
 def test_deck_reads_only_variables_it_is_given(tmp_path):
     """Every ${name} and v_name in the deck is defined by the rendered vars or by the deck."""
     render.render(load_scene(SMOKE), 1, tmp_path)
@@ -418,9 +436,10 @@ def test_dimension2_granular_runs_but_not_with_mesh_walls(tmp_path):
     assert "assertion failed" in adapter.liggghts_error(mesh.stdout + mesh.stderr)
 
 
-# The rain control of tests/test_rain_control.py (250 mono 1.4 mm spheres released over 50 mm
-# onto a 40 mm base, the paper's overdamped law of the smoke scene): ~12 s of LIGGGHTS.
-RAIN = {"construction.method": "rain", "geometry.base_length_m": 0.04,
+# A rain control like tests/test_rain_control.py's (250 mono 1.4 mm spheres released over 50 mm
+# onto a 30 mm base, the paper's overdamped law of the smoke scene): ~12 s of LIGGGHTS.  The
+# outermost release sites lie beyond the base ends by more than the box's 4 d margin.
+RAIN = {"construction.method": "rain", "geometry.base_length_m": 0.03,
         "construction.rain_width_m": 0.05, "particles.count": 250,
         "end.kinetic_energy_per_particle_J": 1e-11, "numerics.snapshots": False}
 
@@ -453,6 +472,6 @@ def test_rain_pile_runs_on_liggghts_as_on_ours(tmp_path):
     assert bx.min() > sites.min() and bx.max() < sites.max()
     p = lig["particles"]
     assert lig["info"]["n_lost"] > 0 and len(p) + lig["info"]["n_lost"] == 250
-    assert (np.abs(p["x_m"]) <= 0.02 + p["radius_m"]).all()
+    assert (np.abs(p["x_m"]) <= 0.015 + p["radius_m"]).all()
     weight = (p["mass_kg"] * scene["gravity_m_s2"]).sum()
     assert lig["base_contacts"]["fn_N"].sum() == pytest.approx(weight, rel=0.03)

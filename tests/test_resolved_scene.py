@@ -169,8 +169,9 @@ def test_engines_resolve_a_scene_once(monkeypatch, tmp_path):
 
 
 # vars.liggghts lines added after the references were written: the rain deck's switch and the
-# top of the release rows (decks/liggghts/render.py; a funnel deck reads funnel = 1)
-RENDER_VARIABLES_SINCE = ("funnel", "release_top_m")
+# top and half width of the release rows (decks/liggghts/render.py; a funnel deck reads
+# funnel = 1)
+RENDER_VARIABLES_SINCE = ("funnel", "release_top_m", "release_half_width_m")
 
 
 def sha256(data):

@@ -108,8 +108,10 @@ def scene_variables(scene, seed, particles=None):
         # protocol (scene/protocol.py)
         "funnel": "1" if scene.funnel else "0",     # 0: a rain (base only, no gate, no lift)
         "funnel_rise_speed_m_s": number(con["funnel_rise_speed_m_s"]),
-        # the highest initial centre: the box holds the release rows of a rain
+        # the highest and the outermost initial centres: the box holds a rain's release rows,
+        # which are wider than its base
         "release_top_m": number(float(max(particles["z_m"]))),
+        "release_half_width_m": number(float(max(abs(x) for x in particles["x_m"]))),
         "lost_below_z_m": number(LOST_BELOW_Z_M),
         "ke_per_particle_limit_J": number(end["kinetic_energy_per_particle_J"]),
         # every step number from scene.protocol.step_schedule, as in the other engines
@@ -151,7 +153,7 @@ def particles_data_text(scene, seed, particles=None):
     d_max = scene.diameter_max_m
     # a box that holds the particles and the walls at t = 0; the deck resets it with
     # change_box from its variables (so that overriding max_time_s grows it too)
-    half_x = 0.5 * g["base_length_m"] + 4 * d_max
+    half_x = max(0.5 * g["base_length_m"], float(max(abs(x) for x in p["x_m"]))) + 4 * d_max
     half_y = STL_DEPTH_MARGIN * g["slab_thickness_m"] + d_max
     z_lo = LOST_BELOW_Z_M - 4 * d_max
     z_hi = max(g["outlet_gap_m"] + g["funnel_height_m"], float(max(p["z_m"]))) + 4 * d_max
