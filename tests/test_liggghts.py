@@ -475,3 +475,20 @@ def test_rain_pile_runs_on_liggghts_as_on_ours(tmp_path):
     assert (np.abs(p["x_m"]) <= 0.015 + p["radius_m"]).all()
     weight = (p["mass_kg"] * scene["gravity_m_s2"]).sum()
     assert lig["base_contacts"]["fn_N"].sum() == pytest.approx(weight, rel=0.03)
+
+
+def test_a_multi_sized_rain_that_loses_its_largest_grain_runs_to_the_end(tmp_path):
+    """cluster/atom refuses a cutoff above twice the largest radius present; a rain loses most
+    of its grains, the largest among them, and the deck then relinks the heap to twice the
+    largest radius kept (before the next run) instead of stopping with that error."""
+    require_binary("liggghts")
+    scene = load_scene(ROOT / "config/scenes/paper_multi.yaml", {
+        "particles.inertia": "sphere", "construction.method": "rain", "particles.count": 300,
+        "geometry.base_length_m": 0.02, "construction.rain_width_m": 0.06,
+        "numerics.snapshots": False, "end.max_time_s": 2.0, "seed": 2})
+    launch("liggghts", scene, tmp_path / "run", quiet=True)
+    run = read_run(tmp_path / "run")
+    assert run["info"]["status"] == "ok"
+    drawn = initial_particles(scene, 2)["diameter_m"]
+    kept = 2 * run["particles"]["radius_m"]
+    assert kept.max() < max(drawn) and run["info"]["n_lost"] > 250

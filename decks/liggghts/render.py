@@ -153,7 +153,8 @@ def particles_data_text(scene, seed, particles=None):
     d_max = scene.diameter_max_m
     # a box that holds the particles and the walls at t = 0; the deck resets it with
     # change_box from its variables (so that overriding max_time_s grows it too)
-    half_x = max(0.5 * g["base_length_m"], float(max(abs(x) for x in p["x_m"]))) + 4 * d_max
+    half_x = max(0.5 * g["base_length_m"], float(max(abs(x) for x in p["x_m"]))) + 4 * d_max \
+        + (0.0 if scene.funnel else 0.1)
     half_y = STL_DEPTH_MARGIN * g["slab_thickness_m"] + d_max
     z_lo = LOST_BELOW_Z_M - 4 * d_max
     z_hi = max(g["outlet_gap_m"] + g["funnel_height_m"], float(max(p["z_m"]))) + 4 * d_max
