@@ -74,14 +74,18 @@ variants:
   # beside the map (dip_conditions): the funnel point with the largest D, with one condition
   # changed.  Base friction: the scene has one wall law, so particle_wall.friction 0 makes the
   # base and the funnel's walls frictionless.
-  cond_funnel_multi_mur0p3_mu0p5: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_particle.friction: 0.5}}
+  # grain friction 0.5: seeds 6 and 14 clogged; 17 settled seeds ran before the session closed
+  cond_funnel_multi_mur0p3_mu0p5: {seeds: [1, 2, 3, 4, 5, 7, 8, 9, 10, 11, 12, 13, 15, 16, 17, 18, 19], failed_seeds: [6, 14], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_particle.friction: 0.5}}
   # sphere inertia (the key points' LIGGGHTS-compatible grains, config/dip_key_points.yaml): 20
   # seeds (13-32) that no earlier run has used, chosen after ours' seeds 1-12 at sphere inertia
   # had given the funnel a dip and the rain none, to test that on piles not yet looked at.  Funnel
   # seeds 26 and 31 clogged (1.45 s, 539 grains held; 2.27 s, 7 held): 33 and 34 replace them
   cond_funnel_multi_mur0p3_sphere: {seeds: [13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 27, 28, 29, 30, 32, 33, 34], failed_seeds: [26, 31], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, particles.inertia: sphere}}
   cond_rain_multi_mur0p3_sphere: {seeds: [13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, particles.inertia: sphere}}
-  cond_funnel_multi_mur0p3_wallmu0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
+  # wall friction 0: at the default 8 s, 13 of 17 seeds tried "did not settle" (2026-12-20: on a
+  # frictionless base the pile keeps spreading; only seeds 4, 11, 17, 18 came to rest), so this
+  # point has end.max_time_s 30 s (not run at it yet)
+  cond_funnel_multi_mur0p3_wallmu0: {scene: config/scenes/paper_multi.yaml, set: {end.max_time_s: 30.0, numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
   # larger piles (issue 12, item 4): N = 5000, the map's multi grains at mu_r = 0 and 0.3.  The
   # funnel: its height doubled to 0.15 m (0.075 m holds at most 1715 of these grains:
   # scene.load), the base 0.6 m (the footprint grows as sqrt(N): ~360 mm at mu_r 0), the outlet
