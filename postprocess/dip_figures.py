@@ -139,9 +139,10 @@ def dip_profiles_figure(groups, out_stem):
     return save_figure(fig, out_stem)
 
 
-def seed_dips(table):
-    """Per seed: D_i = 1 - A_i / F_i (its own apex and flank window means), as a Series by seed."""
-    w = window_means(table)
+def seed_dips(table, windows=None):
+    """Per seed: D_i = 1 - A_i / F_i (its own apex and flank window means), as a Series by seed
+    (windows: window_means(table), when already at hand)."""
+    w = window_means(table) if windows is None else windows
     return pd.Series((1.0 - w["apex_N"] / w["flank_N"]).to_numpy(), index=w["seed"].to_numpy())
 
 
@@ -150,7 +151,7 @@ def representative_seed(table):
     D = 1 - mean A / mean F (ties: the smaller seed)."""
     w = window_means(table)
     d_ens = float(1.0 - w["apex_N"].mean() / w["flank_N"].mean())
-    d = seed_dips(table)
+    d = seed_dips(table, w)
     seed = min(d.index, key=lambda s: (abs(d[s] - d_ens), s))
     return int(seed), float(d[seed]), d_ens
 
