@@ -519,7 +519,7 @@ def _labelled(specs, what):
     for s in specs or []:
         if "=" not in s:
             raise ValueError(f"{what} '{s}' must look like LABEL=PATH[,PATH...]")
-        lab, paths = s.split("=", 1)
+        lab, paths = s.rsplit("=", 1)      # labels may hold "mu_r = 0.3"; paths do not
         out[lab] = [p for p in paths.split(",") if p]
     return out
 

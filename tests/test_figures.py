@@ -95,3 +95,9 @@ def test_pouring_window_and_snapshot_choice(runs):
     width = x.max() - x.min() + 2 * run["particles"]["radius_m"].max()
     assert lo == pytest.approx(x.min() - 0.0007 - 0.1 * width)
     assert hi == pytest.approx(x.max() + 0.0007 + 0.1 * width)
+
+
+def test_figure_labels_may_hold_an_equals_sign():
+    from postprocess.figures import _labelled
+    assert _labelled(["rain, mu_r = 0.3=a.csv,b.csv"], "--profile") == {
+        "rain, mu_r = 0.3": ["a.csv", "b.csv"]}

@@ -15,7 +15,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     frames = []
     for item in args.tables:
-        label, path = item.split("=", 1)
+        label, path = item.rsplit("=", 1)      # labels may hold "mu_r = 0.3"
         df = pd.read_csv(path)
         if "label" in df.columns:          # ensemble tables carry their variant as "label"
             df = df.rename(columns={"label": "variant"})
