@@ -26,6 +26,7 @@ properties:
         scene: {type: string, description: "scene file (config/scenes/*.yaml)"}
         set: {type: object, description: "dotted scene overrides, e.g. particles.count: 244"}
         runs_as: {type: string, description: "the variant whose scene, set and runs it shares"}
+        title: {type: string, description: "the figure title in physical words (default: the scene's description and the overrides)"}
         seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0},
                 description: "this variant's seeds (default: the study's)"}
         # seeds tried and replaced: rerun into runs/failed/ and listed in seeds.csv with why

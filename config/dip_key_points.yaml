@@ -25,8 +25,8 @@ set_all: {particles.inertia: sphere, numerics.snapshots: false}
 engine_numerics:
   ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 variants:
-  key_funnel_multi_mur0p3: {seeds: [1, 3, 4, 5, 6, 7, 8, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-  key_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  key_funnel_multi_mur0p3: {title: "multi-sized pile, 1.35-1.65 mm spheres, rising funnel (20 mm outlet), rolling resistance mu_r = 0.3", seeds: [1, 3, 4, 5, 6, 7, 8, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  key_rain_multi_mur0p3: {title: "multi-sized pile, 1.35-1.65 mm spheres, rain control (145 mm rain onto a 111 mm base), rolling resistance mu_r = 0.3", scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 dip_conditions:
   key_sphere:
     title: "sphere inertia, multi, mu_r = 0.3, ours: rain control against the rising funnel"

@@ -16,6 +16,7 @@ Lengths are drawn in mm and forces per bin in mN (labels say so); the CSVs stay 
 import argparse
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -174,7 +175,8 @@ def profile_figure(groups, out_stem, quantity="force_N", layout="overlay", title
         if layout == "panels":
             ax.label_outer()
     if title:
-        fig.suptitle(title)
+        # a variant's title lists its overrides: wrapped to the figure's width
+        fig.suptitle(textwrap.fill(title, 110), fontsize=9)
     fig.tight_layout()
     return save_figure(fig, out_stem)
 

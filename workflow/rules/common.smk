@@ -89,11 +89,14 @@ def pile_settings(name, engine):
 
 
 def variant_title(name):
-    """A figure title in physical words: the scene file's description, then the variant's and
+    """A figure title in physical words: the variant's own `title`, else the scene file's
+    description, then the variant's and
     the study's physical overrides (not the variant's internal name; numerics.* left out: each
     engine may run its own, `engine_numerics`)."""
     import yaml
     v = variant(name)
+    if v.get("title"):
+        return v["title"]
     title = yaml.safe_load(Path(v["scene"]).read_text()).get("description") or name
     sets = {**v.get("set", {}), **config.get("set_all", {})}
     return title + "".join(f"; {k} = {val}" for k, val in sets.items()
