@@ -76,6 +76,12 @@ def number(value):
     return repr(float(value)) if isinstance(value, float) else str(value)
 
 
+def release_extent_m(particles):
+    """(half width, top) of the initial particle centres: the box must hold a rain's release
+    rows, which are wider than its base (the deck's box_x_m and box_zhi_m, and the data file)."""
+    return (float(max(abs(x) for x in particles["x_m"])), float(max(particles["z_m"])))
+
+
 def scene_variables(scene, seed, particles=None):
     """{name: value string} of every variable the deck reads, translated from the scene
     (particles: its initial_particles for seed, when already drawn)."""
@@ -110,8 +116,8 @@ def scene_variables(scene, seed, particles=None):
         "funnel_rise_speed_m_s": number(con["funnel_rise_speed_m_s"]),
         # the highest and the outermost initial centres: the box holds a rain's release rows,
         # which are wider than its base
-        "release_top_m": number(float(max(particles["z_m"]))),
-        "release_half_width_m": number(float(max(abs(x) for x in particles["x_m"]))),
+        "release_top_m": number(release_extent_m(particles)[1]),
+        "release_half_width_m": number(release_extent_m(particles)[0]),
         "lost_below_z_m": number(LOST_BELOW_Z_M),
         "ke_per_particle_limit_J": number(end["kinetic_energy_per_particle_J"]),
         # every step number from scene.protocol.step_schedule, as in the other engines
@@ -153,11 +159,12 @@ def particles_data_text(scene, seed, particles=None):
     d_max = scene.diameter_max_m
     # a box that holds the particles and the walls at t = 0; the deck resets it with
     # change_box from its variables (so that overriding max_time_s grows it too)
-    half_x = max(0.5 * g["base_length_m"], float(max(abs(x) for x in p["x_m"]))) + 4 * d_max \
+    release_half_m, release_top_m = release_extent_m(p)
+    half_x = max(0.5 * g["base_length_m"], release_half_m) + 4 * d_max \
         + (0.0 if scene.funnel else 0.1)
     half_y = STL_DEPTH_MARGIN * g["slab_thickness_m"] + d_max
     z_lo = LOST_BELOW_Z_M - 4 * d_max
-    z_hi = max(g["outlet_gap_m"] + g["funnel_height_m"], float(max(p["z_m"]))) + 4 * d_max
+    z_hi = max(g["outlet_gap_m"] + g["funnel_height_m"], release_top_m) + 4 * d_max
     lines = [
         f"LIGGGHTS data: scene {scene['name']}, seed {seed}, initial particles of "
         f"geometry.pile.initial_particles",
