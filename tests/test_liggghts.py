@@ -460,7 +460,7 @@ def test_rain_pile_runs_on_liggghts_as_on_ours(tmp_path):
         launch(engine, scene, tmp_path / engine, quiet=True)
         runs[engine] = read_run(tmp_path / engine)
     lig, ours = runs["liggghts"], runs["ours"]
-    assert lig["info"]["status"] == "ok"
+    assert lig["info"]["status"] == "ok" and ours["info"]["status"] == "ok"
     ts = {e: r["timeseries"].assign(t=lambda d: d["t_s"].round(6)).set_index("t") for e, r in runs.items()}
     for t in (0.04, 0.06, 0.08, 0.1):
         assert ts["liggghts"].loc[t, "kinetic_energy_J"] == pytest.approx(
