@@ -124,14 +124,36 @@ def rest_checks(scene):
     return int(setting(scene, "end.rest_checks"))
 
 
+def contact_components(n, pair_i, pair_j):
+    """Connected-component labels of n particles joined by the contacts pair_i[k]-pair_j[k]
+    (int64 arrays of indices): every particle gets the smallest index of its cluster.  Each
+    round hooks every cluster's root onto the smallest root it touches, then follows the
+    pointers to the roots (label = label[label]); in numpy, exact, a few rounds, and no
+    scipy.sparse import (0.2 s of every pile's start-up)."""
+    import numpy as np
+    label = np.arange(n, dtype=np.int64)
+    while len(pair_i):
+        ri, rj = label[pair_i], label[pair_j]
+        hooked = label.copy()
+        np.minimum.at(hooked, ri, rj)
+        np.minimum.at(hooked, rj, ri)
+        if np.array_equal(hooked, label):
+            break
+        while True:                   # a root hooked onto a root that itself hooked: follow
+            jumped = hooked[hooked]
+            if np.array_equal(jumped, hooked):
+                break
+            hooked = jumped
+        label = hooked
+    return label
+
+
 def heap_cluster(pair_i, pair_j, x_m, z_m):
     """The heap of the end test: a mask of the particles in the contact cluster (connected
     through particle-particle contacts pair_i[k]-pair_j[k], indices into x_m) that holds the
     particle nearest to the base centre (x = 0, z = 0) among those with a contact (a rattler
     caged without contacts under the apex is no seed; with no contact at all, the nearest)."""
     import numpy as np
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
     x = np.asarray(x_m, dtype=float)
     z = np.asarray(z_m, dtype=float)
     n = len(x)
@@ -139,8 +161,7 @@ def heap_cluster(pair_i, pair_j, x_m, z_m):
         return np.zeros(0, dtype=bool)
     i = np.asarray(pair_i, dtype=np.int64)
     j = np.asarray(pair_j, dtype=np.int64)
-    graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
-    _, label = connected_components(graph, directed=False)
+    label = contact_components(n, i, j)
     touching = (np.bincount(i, minlength=n) + np.bincount(j, minlength=n)) > 0
     dist_sq = x * x + z * z
     if touching.any():

@@ -151,6 +151,36 @@ def test_heap_cluster_is_the_contact_cluster_under_the_outlet():
     assert list(heap_cluster([], [], [3.0, 0.2], [0.5, 0.5])) == [False, True]
 
 
+def test_contact_components_labels_each_cluster_by_its_smallest_index():
+    import numpy as np
+    from scene.protocol import contact_components
+    # 4-2-0 a chain, 1-3 a pair, 5 alone: labels are the smallest index of each cluster
+    lab = contact_components(6, np.array([4, 1, 2]), np.array([2, 3, 0]))
+    assert lab.tolist() == [0, 1, 0, 1, 0, 5]
+    assert contact_components(3, np.array([], dtype=np.int64), np.array([], dtype=np.int64)).tolist() == [0, 1, 2]
+    # random graphs and shuffled paths (the slowest case of label propagation) against a
+    # plain union-find
+    rng = np.random.default_rng(3)
+    for trial in range(60):
+        n = int(rng.integers(1, 300))
+        if trial % 2:
+            p = rng.permutation(n)
+            i, j = p[:-1], p[1:]
+        else:
+            i, j = rng.integers(0, n, n), rng.integers(0, n, n)
+        parent = list(range(n))
+
+        def root(a):
+            while parent[a] != a:
+                a = parent[a]
+            return a
+        for a, b in zip(i.tolist(), j.tolist()):
+            ra, rb = root(a), root(b)
+            parent[max(ra, rb)] = min(ra, rb)
+        want = [root(a) for a in range(n)]
+        assert contact_components(n, i.astype(np.int64), j.astype(np.int64)).tolist() == want
+
+
 def test_heap_at_rest_leaves_debris_out_and_waits_for_airborne_particles():
     from scene.protocol import heap_at_rest
     ke = [1e-13, 1e-13, 5e-9, 0.0]
