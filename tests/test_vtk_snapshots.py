@@ -80,3 +80,20 @@ def test_vtk_snapshot_reads_back_as_the_csv_snapshot(tmp_path, engine):
         assert c.shape == (len(df),) and (c >= 0).all() and (c == np.round(c)).all()
     # at the end the heap rests on contacts: most particles have one
     assert np.count_nonzero(c) > len(c) / 2
+
+
+def test_our_vtu_writer_writes_pyevtks_bytes(tmp_path):
+    """engine.vtk_output writes with numpy the file pyevtk's pointsToVTK writes value by value
+    (the reference it replaced, kept in requirements.txt for this test): the same bytes, for
+    scalars, vectors and integer arrays."""
+    from pyevtk.hl import pointsToVTK
+    from engine.vtk_output import write_snapshot_vtu
+    rng = np.random.default_rng(5)
+    n = 37
+    x, z = rng.normal(size=n), rng.normal(size=n)
+    data = {"id": np.arange(n, dtype=np.int64), "radius_m": rng.random(n),
+            "velocity_m_s": (rng.normal(size=n), np.zeros(n), rng.normal(size=n)),
+            "n_contacts": rng.integers(0, 5, n).astype(np.int32)}
+    ours = write_snapshot_vtu(tmp_path / "ours", {"x_m": x, "z_m": z, "data": data})
+    ref = pointsToVTK(str(tmp_path / "ref"), x, np.zeros(n), z, data=data)
+    assert open(ours, "rb").read() == open(ref, "rb").read()
