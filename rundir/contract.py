@@ -148,6 +148,22 @@ def commit_dir(tmp_dir, final_dir):
     os.replace(tmp_dir, final_dir)
 
 
+def write_csv(df, path):
+    """df.to_csv(path, index=False), twice as fast for a table of plain numbers (the 90
+    snapshots of a 1000-grain pile: 0.65 s less): Python's shortest repr of each float, as
+    pandas writes it.  A table with text, NaN or None goes through pandas (it writes those
+    its own way: quoting, empty fields)."""
+    plain = all(df[c].dtype.kind in "iub" or (df[c].dtype.kind == "f" and not df[c].isna().any())
+                for c in df.columns)
+    if not plain:
+        df.to_csv(path, index=False)
+        return
+    columns = [df[c].tolist() for c in df.columns]
+    with open(path, "w") as f:
+        f.write(",".join(map(str, df.columns)) + "\n")
+        f.writelines(",".join(map(str, row)) + "\n" for row in zip(*columns))
+
+
 def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=None,
               snapshots=None, pair_contacts=None, extra_files=None, snapshot_files=None):
     """Write a complete run directory atomically.
@@ -165,21 +181,21 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
     tmp = staging_dir(out_dir)
     try:
         (tmp / "scene.yaml").write_text(yaml.safe_dump(scene, sort_keys=False))
-        particles[list(PARTICLE_COLUMNS)].to_csv(tmp / "particles.csv", index=False)
-        base_contacts[list(BASE_CONTACT_COLUMNS)].to_csv(tmp / "base_contacts.csv", index=False)
+        write_csv(particles[list(PARTICLE_COLUMNS)], tmp / "particles.csv")
+        write_csv(base_contacts[list(BASE_CONTACT_COLUMNS)], tmp / "base_contacts.csv")
         if timeseries is not None:
             _check_columns(timeseries, TIMESERIES_COLUMNS, "time series")
-            timeseries[list(TIMESERIES_COLUMNS)].to_csv(tmp / "timeseries.csv", index=False)
+            write_csv(timeseries[list(TIMESERIES_COLUMNS)], tmp / "timeseries.csv")
         if pair_contacts is not None:
             _check_columns(pair_contacts, PAIR_CONTACT_COLUMNS, "pair contacts table")
-            pair_contacts[list(PAIR_CONTACT_COLUMNS)].to_csv(tmp / "pair_contacts.csv", index=False)
+            write_csv(pair_contacts[list(PAIR_CONTACT_COLUMNS)], tmp / "pair_contacts.csv")
         if snapshots:
             snap_dir = tmp / "snapshots"
             snap_dir.mkdir()
             rows = []
             for k, (t, df) in enumerate(snapshots):
                 _check_columns(df, SNAPSHOT_COLUMNS, "snapshot")
-                df[list(SNAPSHOT_COLUMNS)].to_csv(snap_dir / f"{k:05d}.csv", index=False)
+                write_csv(df[list(SNAPSHOT_COLUMNS)], snap_dir / f"{k:05d}.csv")
                 rows.append({"snapshot": k, "t_s": t})
             pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
         for folder, files in ((tmp, extra_files), (tmp / "snapshots", snapshot_files)):

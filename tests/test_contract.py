@@ -55,3 +55,21 @@ def test_failed_run_is_recorded_and_refused(scene, tmp_path):
     assert info["status"] == "failed" and info["diagnostics"]["step"] == 12
     with pytest.raises(RunDirError, match="blow-up at step 12"):
         read_run(out)
+
+
+def test_write_csv_writes_pandas_bytes(tmp_path):
+    """rundir.contract.write_csv's fast path writes what df.to_csv(index=False) writes: floats
+    of every size and sign (-0.0, inf, 1e-300), integers, booleans; text and NaN go through
+    pandas."""
+    import numpy as np
+    import pandas as pd
+    from rundir.contract import write_csv
+    rng = np.random.default_rng(7)
+    plain = pd.DataFrame({"id": np.arange(50, dtype=np.int64),
+                          "x_m": rng.normal(size=50) * 10.0 ** rng.integers(-300, 300, 50),
+                          "flag": rng.random(50) > 0.5, "n": rng.integers(0, 9, 50).astype(np.uint32)})
+    plain.loc[0, "x_m"], plain.loc[1, "x_m"], plain.loc[2, "x_m"] = -0.0, np.inf, 0.1 + 0.2
+    mixed = pd.DataFrame({"name": ["a,b", 'say "x"', "c"], "v": [1.5, np.nan, 2.0]})
+    for k, df in enumerate((plain, mixed, plain.iloc[:0])):
+        write_csv(df, tmp_path / f"{k}.csv")
+        assert (tmp_path / f"{k}.csv").read_text() == df.to_csv(index=False)
