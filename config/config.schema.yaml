@@ -82,6 +82,8 @@ properties:
         labels: {type: array, minItems: 2, items: {type: string}}
   liggghts_mpi_ranks: {type: integer, minimum: 1, default: 1,
                        description: "MPI ranks of each LIGGGHTS pile"}
+  pile_worker: {type: boolean, default: true,
+                description: "run the piles through one rundir.worker process started for this snakemake run (local runs; it saves each pile's ~1.6 s of start-up): workflow/rules/run.smk"}
   # dotted scene overrides applied to every variant, after its own set
   set_all: {type: object, description: "dotted scene overrides of every variant, after its own set"}
   engine_set: {type: object, additionalProperties: {type: object},

@@ -32,6 +32,8 @@ def test_tiny_study_runs_end_to_end(project_copy):
     # each pile's log has the engine's progress and the launcher's last word
     log = (root / "logs/run/ours/tiny_n80/seed1.log").read_text()
     assert "run written to runs/ours/tiny_n80/seed1" in log
+    # every pile went through the pile worker (workflow/rules/run.smk, rundir/worker.py)
+    assert "[worker] the pile's process:" in log
     from PIL import Image
     with Image.open(root / gif) as film:
         assert film.n_frames >= 10

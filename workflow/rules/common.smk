@@ -14,11 +14,16 @@ for _name in [ENGINE, *config.get("compare_engines", [])]:
         raise ValueError(f"config: unknown engine '{_name}' (known: {', '.join(ENGINES)})")
 
 
+# workflow plumbing that changes how a pile is started, never what it computes: editing these
+# reruns nothing (the fingerprints, and the pile worker with its client: a pile through the
+# worker writes the bytes it writes as its own process, tests/test_worker.py)
+NOT_PILE_CODE = {"rundir/fingerprint.py", "rundir/worker.py", "rundir/submit.py"}
+
+
 def python_files(*folders):
-    """The .py files of these folders, sorted; rundir/fingerprint.py is workflow bookkeeping
-    that no engine or postprocessing step runs, so editing it reruns nothing."""
+    """The .py files of these folders, sorted, without NOT_PILE_CODE."""
     return sorted(str(p) for d in folders for p in Path(d).glob("*.py")
-                  if str(p) != "rundir/fingerprint.py")
+                  if str(p) not in NOT_PILE_CODE)
 
 
 # Files whose change must rerun an engine's piles (code and deck templates).

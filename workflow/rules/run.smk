@@ -1,3 +1,57 @@
+# The pile worker (rundir/worker.py): one process per snakemake run on this machine that has
+# loaded the engines' Python side and our compiled kernels, and forks each pile from there;
+# run_pile's command (rundir.submit) hands its pile to it, or runs it as its own process when
+# no worker answers (config pile_worker: false, a cluster node, a dry run).  Started when the
+# jobs start, stopped when snakemake exits (and it stops by itself when its parent is gone).
+import atexit
+import os
+import subprocess
+import tempfile
+import time
+
+PILE_WORKER = {}
+
+
+def start_pile_worker():
+    if not config.get("pile_worker", True) or not workflow.local_exec or workflow.touch:
+        return
+    folder = tempfile.mkdtemp(prefix="stressdip-worker-")
+    sock = os.path.join(folder, "socket")
+    proc = subprocess.Popen([sys.executable, "-m", "rundir.worker", "--socket", sock],
+                            cwd=workflow.basedir, stdin=subprocess.DEVNULL)
+    PILE_WORKER.update(proc=proc, folder=folder)
+    atexit.register(stop_pile_worker)
+    # wait for it (about 2 s: every pile then goes through it); without it, piles run alone
+    for _ in range(240):
+        if os.path.exists(sock):
+            os.environ["STRESSDIP_WORKER"] = sock
+            return
+        if proc.poll() is not None:
+            break
+        time.sleep(0.25)
+    print("warning: the pile worker did not start; each pile runs as its own process",
+          file=sys.stderr)
+
+
+def stop_pile_worker():
+    proc = PILE_WORKER.pop("proc", None)
+    os.environ.pop("STRESSDIP_WORKER", None)
+    if proc is not None and proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    folder = PILE_WORKER.pop("folder", None)
+    if folder:
+        import shutil
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+onstart:
+    start_pile_worker()
+
+
 rule run_pile:
     """One pile: a variant's scene on one engine with one seed -> a run directory.
     Its log gets the engine's progress as it runs (ours every 10 s, LIGGGHTS' thermo lines,
@@ -28,7 +82,7 @@ rule run_pile:
         engine="|".join(ENGINES),
         seed=r"\d+",
     shell:
-        "STRESSDIP_MPI_RANKS={resources.tasks} python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "
+        "STRESSDIP_MPI_RANKS={resources.tasks} python -m rundir.submit --engine {wildcards.engine} --scene {input.scene} "
         "--seed {wildcards.seed} --out {output} {params.overrides} > {log} 2>&1"
 
 
@@ -51,7 +105,7 @@ rule record_failed_seed:
         variant=r"[^/]+",
         seed=r"\d+",
     shell:
-        "(STRESSDIP_MPI_RANKS=1 python -m rundir.launch --engine {wildcards.engine} --scene {input.scene} "
+        "(STRESSDIP_MPI_RANKS=1 python -m rundir.submit --engine {wildcards.engine} --scene {input.scene} "
         "--seed {wildcards.seed} --out {output} --quiet {params.overrides} || "
         "(test -f {output}.failed/run.json && rm -rf {output} && mv {output}.failed {output})) "
         "> {log} 2>&1"
