@@ -112,7 +112,12 @@ def serve(sock_path):
             for key, _ in sel.select(timeout=1.0):
                 if key.data == "accept":
                     conn, _ = server.accept()
-                    request, fds = read_request(conn)
+                    conn.settimeout(10.0)       # a client sends its request at once
+                    try:
+                        request, fds = read_request(conn)
+                    except (OSError, ValueError):
+                        request, fds = None, []
+                    conn.settimeout(None)
                     if request is None:
                         conn.close()
                         continue
