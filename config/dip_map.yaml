@@ -56,7 +56,8 @@ variants:
   # seed 16 clogged (1.2 s, 964 grains held in the funnel, 2026-12-20): seed 21 replaces it
   map_funnel_mono_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 17, 18, 19, 20, 21], failed_seeds: [16], scene: config/scenes/paper_mono.yaml, set: {numerics.dt_s: 1.0e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
   map_funnel_multi_mur0: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020}}
-  map_funnel_multi_mur0p05: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
+  # seed 12 clogged (1.42 s, 4 grains held in the funnel, 2026-12-20): seed 21 replaces it
+  map_funnel_multi_mur0p05: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 14, 15, 16, 17, 18, 19, 20, 21], failed_seeds: [12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.05, contact.particle_wall.rolling_friction: 0.05}}
   map_funnel_multi_mur0p1: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.1, contact.particle_wall.rolling_friction: 0.1}}
   map_funnel_multi_mur0p2: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.2, contact.particle_wall.rolling_friction: 0.2}}
   map_funnel_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
