@@ -153,8 +153,8 @@ def write_csv(df, path):
     snapshots of a 1000-grain pile: 0.65 s less): Python's shortest repr of each float, as
     pandas writes it.  A table with text, NaN or None goes through pandas (it writes those
     its own way: quoting, empty fields)."""
-    plain = all(df[c].dtype.kind in "iub" or (df[c].dtype.kind == "f" and not df[c].isna().any())
-                for c in df.columns)
+    plain = (all(df[c].dtype.kind in "iubf" for c in df.columns)
+             and not df.isna().to_numpy().any())
     if not plain:
         df.to_csv(path, index=False)
         return

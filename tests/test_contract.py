@@ -70,6 +70,7 @@ def test_write_csv_writes_pandas_bytes(tmp_path):
                           "flag": rng.random(50) > 0.5, "n": rng.integers(0, 9, 50).astype(np.uint32)})
     plain.loc[0, "x_m"], plain.loc[1, "x_m"], plain.loc[2, "x_m"] = -0.0, np.inf, 0.1 + 0.2
     mixed = pd.DataFrame({"name": ["a,b", 'say "x"', "c"], "v": [1.5, np.nan, 2.0]})
-    for k, df in enumerate((plain, mixed, plain.iloc[:0])):
+    nullable = pd.DataFrame({"n": pd.array([1, None, 3], dtype="Int64"), "v": [1.0, 2.0, 3.0]})
+    for k, df in enumerate((plain, mixed, nullable, plain.iloc[:0])):
         write_csv(df, tmp_path / f"{k}.csv")
         assert (tmp_path / f"{k}.csv").read_text() == df.to_csv(index=False)
