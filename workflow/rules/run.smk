@@ -12,8 +12,20 @@ import time
 PILE_WORKER = {}
 
 
+PILE_RULES = ("run_pile", "record_failed_seed")
+
+
+def piles_to_run():
+    """True when this run's jobs include piles (a run of tables and figures needs no worker)."""
+    try:
+        return any(job.rule.name in PILE_RULES for job in workflow.dag.needrun_jobs())
+    except AttributeError:                  # another Snakemake's DAG: assume piles
+        return True
+
+
 def start_pile_worker():
-    if not config.get("pile_worker", True) or not workflow.local_exec or workflow.touch:
+    if (not config.get("pile_worker", True) or not workflow.local_exec or workflow.touch
+            or not piles_to_run()):
         return
     folder = tempfile.mkdtemp(prefix="stressdip-worker-")
     sock = os.path.join(folder, "socket")
