@@ -69,7 +69,7 @@ def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(
     for v in ("key_funnel_multi_mur0p3", "key_rain_multi_mur0p3"):
         assert f"results/engines/{v}/dip_engines.csv" in out
     assert "results/ours/dip_conditions/key_sphere.csv" in out
-    piles = [ln for ln in out.splitlines() if "python -m rundir.launch" in ln]
+    piles = [ln for ln in out.splitlines() if "python -m rundir.submit" in ln]
     assert len(piles) == 40
     assert all("particles.inertia=sphere" in ln for ln in piles)
     assert all("rolling_friction=0.3" in ln for ln in piles)
