@@ -88,6 +88,7 @@ def scene_variables(scene, seed, particles=None):
     scene = resolve(scene)
     if particles is None:
         particles = initial_particles(scene, seed)
+    release_half_m, release_top_m = release_extent_m(particles)
     c = scene["contact"]
     g, con, end, num = scene["geometry"], scene["construction"], scene["end"], scene["numerics"]
     sched = scene.schedule
@@ -116,8 +117,8 @@ def scene_variables(scene, seed, particles=None):
         "funnel_rise_speed_m_s": number(con["funnel_rise_speed_m_s"]),
         # the highest and the outermost initial centres: the box holds a rain's release rows,
         # which are wider than its base
-        "release_top_m": number(release_extent_m(particles)[1]),
-        "release_half_width_m": number(release_extent_m(particles)[0]),
+        "release_top_m": number(release_top_m),
+        "release_half_width_m": number(release_half_m),
         "lost_below_z_m": number(LOST_BELOW_Z_M),
         "ke_per_particle_limit_J": number(end["kinetic_energy_per_particle_J"]),
         # every step number from scene.protocol.step_schedule, as in the other engines
