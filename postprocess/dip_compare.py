@@ -82,6 +82,8 @@ def markdown(df, title=None):
 
 
 def parse_profile(item):
+    """'LABEL=PATH' -> (LABEL, PATH), split at the last '=' (dip_compare's and dip_figures'
+    --profile; workflow/scripts/figure_table.py, run as a plain script, splits its own)."""
     label, sep, path = item.rpartition("=")      # labels may hold "mu = 0.5"; paths do not
     if not sep or not label or not path:
         raise ValueError(f"--profile wants LABEL=PATH, got '{item}'")

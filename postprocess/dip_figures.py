@@ -29,6 +29,7 @@ import pandas as pd  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from postprocess.dip import APEX_WINDOW_L, FLANK_WINDOW_L, window_means  # noqa: E402
+from postprocess.dip_compare import parse_profile  # noqa: E402
 from postprocess.figures import draw_force_chains, largest_contact_force_N, save_figure  # noqa: E402
 from rundir.contract import read_run  # noqa: E402
 
@@ -218,7 +219,7 @@ def main(argv=None):
         else:
             groups = {}
             for item in a.profile:
-                label, path = item.rsplit("=", 1)      # labels may hold "mu_r = 0"
+                label, path = parse_profile(item)       # labels may hold "mu_r = 0"
                 groups[label] = pd.read_csv(path)
             dip_profiles_figure(groups, a.out_stem)
     except (OSError, ValueError, KeyError) as exc:
