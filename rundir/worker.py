@@ -38,14 +38,19 @@ def read_request(conn):
         for fd in fds:
             os.close(fd)
         return None, []
-    (size,) = HEADER.unpack(msg[:HEADER.size])
-    body = msg[HEADER.size:]
-    while len(body) < size:
-        more = conn.recv(size - len(body))
-        if not more:
-            break
-        body += more
-    return json.loads(body), fds
+    try:
+        (size,) = HEADER.unpack(msg[:HEADER.size])
+        body = msg[HEADER.size:]
+        while len(body) < size:
+            more = conn.recv(size - len(body))
+            if not more:
+                break
+            body += more
+        return json.loads(body), fds
+    except (OSError, ValueError):
+        for fd in fds:
+            os.close(fd)
+        raise
 
 
 def run_child(request, fds):
@@ -132,7 +137,11 @@ def serve(sock_path):
                 elif key.data == "signal":
                     os.read(wake_r, 512)
                 else:                           # the client went away: stop its pile
-                    if not key.fileobj.recv(1):
+                    try:
+                        gone = not key.fileobj.recv(1)
+                    except OSError:
+                        gone = True
+                    if gone:
                         sel.unregister(key.fileobj)
                         try:
                             os.kill(key.data, signal.SIGTERM)
