@@ -32,7 +32,7 @@ gravity between a base and two side walls, through engine.api.run_particles; the
 from the block settled for 0.05 s (contacts closed): explicit and implicit at the scene's dt
 (the implicit dashpot's cost per step on the same state) and implicit at --implicit-dt,
 alternating, medians of --repeat; ns from wall time (compare cpu_time_s on a loaded machine).
---threads 1 2: each of those rows at each thread count (engine.parallel), alternating; the
+--threads 1 2: each of those rows at each thread count (engine.team), alternating; the
 note gives the speed against the first count.  Threads need idle cores: on a loaded machine a
 thread that waits for the CPU stalls every step's synchronisation (wall time, not CPU time,
 is what to read; run it at normal priority with the load below 1).  The piles run at the
@@ -217,7 +217,7 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
                 threads=1):
     """ns/particle-step of the settling block (time-stepping only, after warmup steps);
     start: (particles, walls) to start from instead of the fresh block; threads: the step's
-    (engine.parallel; 1 the serial kernels)."""
+    (engine.team; 1 the serial kernels)."""
     p, walls = settling_block(n) if start is None else (dict(start[0]), start[1])
     dt = scene["numerics"]["dt_s"] if dt_s is None else dt_s
     args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)

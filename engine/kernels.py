@@ -640,6 +640,16 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
     Cells of size 2 r_max + skin; a counting sort puts particles in cells, each particle scans
     the 3x3 block of cells around it.  O(N).  Returns (pair_i, pair_j, pair_h, n_pairs).
     """
+    return build_pair_list_range(0, n, n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old,
+                                 capacity)
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def build_pair_list_range(i0, i1, n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity):
+    """build_pair_list restricted to the pairs whose first particle is in [i0, i1) (the
+    partners j > i among all n); old_i, old_j, old_h: the old list of those pairs (a list
+    sorted by (i, j) that may hold others too: the merge skips them).  engine.team's members
+    build their own slices of the list with it."""
     xmin, zmin, cell, ncx, ncz = cell_grid(n, P, 2.0 * r_max_m + skin_m)
     n_cells = ncx * ncz
     cell_of = np.empty(n, np.int64)
@@ -659,12 +669,12 @@ def build_pair_list(n, P, skin_m, r_max_m, old_i, old_j, old_h, n_old, capacity)
         members[fill[c]] = i
         fill[c] += 1
 
-    capacity = max(capacity, 4 * n + 16)
+    capacity = max(capacity, 4 * (i1 - i0) + 16)
     new_i = np.empty(capacity, np.uint32)
     new_j = np.empty(capacity, np.uint32)
     found = np.empty(64, np.int64)
     n_new = 0
-    for i in range(n):
+    for i in range(i0, i1):
         c = cell_of[i]
         cz0 = c // ncx
         cx0 = c - cz0 * ncx

@@ -12,11 +12,10 @@ import math
 import os
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from engine import kernels as K
-from engine import parallel
+from engine import team
 # normal dashpot schemes: explicit (LIGGGHTS', force with the half-step velocity) or implicit
 # (the kernels' implicit damping sub-model: backward-Euler impulses)
 from scene.derived import DASHPOTS, DEFAULT_SKIN_DIAMETERS, rolling_friction
@@ -146,8 +145,8 @@ class System:
             raise ValueError(f"dashpot_sweeps must be >= 1, got {dashpot_sweeps!r}")
         self.dashpot = dashpot
         self.dashpot_sweeps = int(dashpot_sweeps)
-        # 1: engine.kernels.advance (serial); more: engine.parallel.advance_threaded on that
-        # many static chunks, whose results depend on the count, not on the cores that run it
+        # 1: engine.kernels.advance (serial); more: engine.team.advance_team, a team of that
+        # many threads on static slabs, whose results depend on the count, not on the cores
         self.threads = resolved_threads(threads)
         implicit = dashpot == "implicit"
         self.law_pp = pp.packed(self.clip, implicit)
@@ -272,13 +271,7 @@ class System:
         if self.threads == 1:
             out = K.advance(*args)
         else:
-            # numba runs at most NUMBA_NUM_THREADS threads; the chunks stay self.threads
-            before = numba.get_num_threads()
-            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-            try:
-                out = parallel.advance_threaded(self.threads, *args)
-            finally:
-                numba.set_num_threads(before)
+            out = team.advance_team(self.threads, *args)
         (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k, self.touch_inv,
          self.cand, self.n_cand, self.wall_touch, self.wall_geom, self.lift_ref) = out
         self.step += done

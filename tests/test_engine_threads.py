@@ -1,4 +1,4 @@
-"""Threaded stepping (numerics.threads, engine.parallel): reruns at a fixed thread count are
+"""Threaded stepping (numerics.threads, engine.team): reruns at a fixed thread count are
 bit-identical, two threads agree with the serial kernels to round-off, momentum is conserved,
 failures are found as serially, bad input is refused before any work."""
 import math
@@ -57,22 +57,25 @@ def test_reruns_at_two_threads_are_bit_identical(dashpot):
         assert np.array_equal(a[key], b[key]), key
 
 
-def system(threads, dashpot, contact=ROLLING, dt=EXPLICIT_DT_S):
+def system(threads, dashpot, contact=ROLLING, dt=EXPLICIT_DT_S, sweeps=1):
     p, walls = heap_block()
     pp, pw = (ContactLaw.from_scene(contact[k]) for k in ("particle_particle", "particle_wall"))
     return System(p["x_m"], p["z_m"], p["vx_m_s"], p["vz_m_s"], p["omega_y_rad_s"],
                   p["radius_m"], p["mass_kg"], np.arange(1, len(p["x_m"]) + 1), 0.4, walls,
                   WallSchedule.static(len(walls)), pp, pw, False, (0.0, -G), dt,
-                  dashpot=dashpot, threads=threads)
+                  dashpot=dashpot, dashpot_sweeps=sweeps, threads=threads)
 
 
 # The block is chaotic: a change of one velocity by 2e-16 (relative) grows to 1e-13 in 0.2 ms
 # and 1e-10 in 1 ms (measured, either dashpot, dt 1e-6 to 2e-5 s); so the schemes are compared
 # over 0.3 ms (300 steps of 1e-6 s), where the two thread counts were measured 1e-16..4e-14
-# apart in force (of the largest force) and 1e-15..3e-14 in position and velocity.
+# apart in force (of the largest force) and 1e-15..3e-14 in position and velocity.  The
+# implicit dashpot's team sweep visits the contacts in another order than the serial sweep
+# (engine/team.py), so it is compared where that order cannot matter: sweeps converged.
 @pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
 def test_two_threads_agree_with_the_serial_kernels_to_round_off(dashpot):
-    one, two = system(1, dashpot), system(2, dashpot)
+    sweeps = 1 if dashpot == "explicit" else 40
+    one, two = system(1, dashpot, sweeps=sweeps), system(2, dashpot, sweeps=sweeps)
     for s in (one, two):
         for _ in range(3):
             s.advance(100)
@@ -86,6 +89,21 @@ def test_two_threads_agree_with_the_serial_kernels_to_round_off(dashpot):
     h = slice(0, one.n_pairs)
     assert np.abs(two.pair_h[h] - one.pair_h[h]).max() <= 1e-11 * np.abs(one.pair_h[h]).max()
     assert one.stats[1] == pytest.approx(two.stats[1], rel=1e-11, abs=1e-30)
+
+
+def test_one_team_sweep_is_as_close_to_the_implicit_solution_as_one_serial_sweep():
+    """With one sweep per step (the default), the team's contact order changes the step by
+    less than what one sweep leaves of the backward-Euler solution (40 sweeps) in either
+    order: a different Gauss-Seidel order, not a different scheme."""
+    def one_step(threads, sweeps):
+        s = system(threads, "implicit", dt=IMPLICIT_DT_S, sweeps=sweeps)
+        s.advance(1)
+        return s.P[:, [K.VX, K.VZ]].copy()
+    exact = one_step(1, 40)
+    assert np.abs(one_step(2, 40) - exact).max() < 1e-9 * np.abs(exact).max()
+    serial, team = one_step(1, 1), one_step(2, 1)
+    apart = np.abs(team - serial).max()
+    assert 0 < apart < max(np.abs(serial - exact).max(), np.abs(team - exact).max())
 
 
 @pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
@@ -161,3 +179,37 @@ def test_zero_threads_means_the_cores_the_process_may_use():
     assert resolved_threads(3) == 3
     with pytest.raises(ValueError):
         resolved_threads(-2)
+
+
+def test_a_member_that_raises_stops_the_team_instead_of_hanging_it(monkeypatch):
+    """Member 1 fails in Python before its first barrier: member 0, spinning there, sees the
+    abort flag and leaves; the call raises the member's error."""
+    from engine import team
+    real = team.member_advance
+
+    def member_1_fails(tid, *args):
+        if tid == 1:
+            raise MemoryError("member 1 could not start")
+        return real(tid, *args)
+    monkeypatch.setattr(team, "member_advance", member_1_fails)
+    s = system(2, "implicit", dt=IMPLICIT_DT_S)
+    with pytest.raises(MemoryError, match="member 1"):
+        s.advance(10)
+
+
+def test_member_slabs_split_particles_plus_pairs_evenly():
+    from engine.team import member_bounds
+    # particle 0 starts 5 pairs, the 5 others none: weights 6, 1, 1, 1, 1, 1 (total 11)
+    pair_i = np.zeros(5, np.uint32)
+    assert member_bounds(2, 6, pair_i, 5).tolist() == [0, 1, 6]
+    # no pairs: equal particle counts; more members than a split allows: one particle each
+    assert member_bounds(2, 6, pair_i, 0).tolist() == [0, 3, 6]
+    assert member_bounds(3, 3, pair_i, 5).tolist() == [0, 1, 2, 3]
+
+
+def test_pair_capacity_bounds_the_partners_a_particle_can_have():
+    from engine.team import pair_capacity
+    # r = 1, skin 0.4, no overlap: cores of radius 1 within 2 + 0.4 + 1 = 3.4: 3.4^2 -> 12 each
+    assert pair_capacity(10, np.ones(3), 0.4, 0.0) == 10 * 12 // 2 + 16
+    # a hexagonal packing with its skin has 6 partners each: 3 pairs per particle, below it
+    assert pair_capacity(1, np.ones(1), 0.4, 0.1) >= 6

@@ -1,0 +1,557 @@
+"""Both cores in one pile (numerics.threads > 1): a team of persistent threads, each running
+the step loop on its own slab of particles, meeting at spin barriers (engine/README.md,
+"Threads").
+
+Why not numba's prange: a parallel region per pass costs tens of microseconds to start, a
+step of a 1000-grain pile is about 50, and the implicit dashpot's Gauss-Seidel sweep stayed
+serial; the team starts its threads once per call of advance (thousands of steps) and syncs
+with a barrier of about 0.1 us (two stores and a spin on a flag per thread).
+
+Scheme, team of K threads (member t owns the particles [b_t, b_t+1), contiguous in the
+spatially sorted order, cut at equal shares of particles + list pairs):
+  - member t evaluates the pairs of the list whose first particle it owns (a contiguous slice
+    of the list, sorted by i) and the wall contacts of its particles, adding into its own
+    force buffer Fb[t] (the partner of a pair may belong to a later member); the kick of
+    particle i sums Fb[0..K-1][i] in that fixed order and clears them;
+  - implicit dashpot, the symmetric Gauss-Seidel sweep in this order: every member's wall
+    contacts and its interior pairs (both particles its own) forward, all at once (they share
+    no particle); then the pairs across slabs forward and back in reverse order, by member 0
+    alone; then the interior pairs and the walls back, all at once.  Symmetric, so the
+    properties of engine.kernels.implicit_damping_sweeps hold (momentum, energy, stability);
+    a different contact order than the serial sweep's, so implicit runs at K threads differ
+    from serial ones by what the order of one sweep changes (tests/test_engine_threads.py);
+  - list builds: member 0 builds the pair list (engine.kernels.build_pair_list) into the
+    shared buffer while every member rebuilds its own wall candidates and reference positions;
+  - every member places the walls into its own copy (the same numbers), takes the same
+    rebuild and failure decisions from the same shared values, so all pass the same barriers.
+What a member computes depends on K and the state only, never on timing: reruns at a fixed
+K are bit-identical.  The explicit dashpot at K threads differs from serial by the order of
+the force sums only (round-off).
+"""
+import math
+import os
+import threading
+
+import numpy as np
+from numba import njit, types
+from numba.core import cgutils
+from llvmlite import ir
+from numba.extending import intrinsic
+
+from engine import kernels as K
+from engine.kernels import FAIL_NONE, FX, FZ, INV_I, INV_M, LAW_IMPLICIT, R, TY, VX, VZ, W, X, Z
+
+# int64 slots of the shared control array (one cache line each for the barrier flags)
+SLOT = 8
+C_ABORT = 0                  # set by the caller when a member raised: the others leave
+C_OVERFLOW = 1               # a member's build needed more than its region of the list
+C_FLAGS = SLOT               # member t's barrier count at C_FLAGS + t * SLOT
+# per-member float64 results (rows of out_f): largest overlap, wall work [J], list builds,
+# largest squared displacement since the build (shared within a step), lift at the last build
+O_OVERLAP, O_WORK, O_BUILDS, O_D2, O_LIFT_REF = 0, 1, 2, 3, 4
+O_SIZE = 8
+# per-member counts (rows of out_i): interior touching pairs, cross-slab touching pairs, its
+# pairs in the list (its region of the list buffers starts at rstart[t])
+N_INTERIOR, N_CROSS, N_PAIRS = 0, 1, 2
+N_SIZE = 8
+# rows of a member's failure records fails[t]: its wall pass's and its pair pass's
+FAIL_WALLS, FAIL_PAIRS = 0, 1
+
+
+@intrinsic
+def atomic_load_acquire(typingctx, arr, idx):
+    """arr[idx] read with acquire ordering (int64 array): a spin loop sees other threads'
+    stores and is not hoisted by the compiler."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64):
+        return None
+    sig = types.int64(arr, types.intp)
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        return builder.load_atomic(ptr, "acquire", 8)
+    return sig, codegen
+
+
+@intrinsic
+def atomic_store_release(typingctx, arr, idx, val):
+    """arr[idx] = val with release ordering (int64 array): every store before it is visible to
+    a thread that reads it with acquire."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64):
+        return None
+    sig = types.void(arr, types.intp, types.int64)
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]])
+        builder.store_atomic(args[2], ptr, "release", 8)
+        return context.get_dummy_value()
+    return sig, codegen
+
+
+@intrinsic
+def sched_yield(typingctx):
+    """libc's sched_yield(): give the core to another runnable thread (by symbol name, so
+    that the compiled kernel stays cacheable)."""
+    sig = types.int32()
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.IntType(32), [])
+        return builder.call(cgutils.get_or_insert_function(builder.module, fnty, "sched_yield"),
+                            [])
+    return sig, codegen
+
+
+# spins of a barrier before it yields its core at every further check: a member waits about
+# 0.1 us at a barrier on idle cores; on busy ones (another pile beside it) the member it waits
+# for may not be running at all, and spinning would take that member's core
+SPINS_BEFORE_YIELD = 20000
+
+
+@njit(nogil=True, cache=True)
+def barrier(ctl, tid, n_team, count):
+    """Member tid's barrier number count: publish it, wait until every member has.  Returns
+    True when the team is aborted (a member failed in Python): the caller leaves."""
+    atomic_store_release(ctl, C_FLAGS + tid * SLOT, count)
+    for u in range(n_team):
+        if u != tid:
+            spins = 0
+            while atomic_load_acquire(ctl, C_FLAGS + u * SLOT) < count:
+                if atomic_load_acquire(ctl, C_ABORT) != 0:
+                    return True
+                spins += 1
+                if spins > SPINS_BEFORE_YIELD:
+                    sched_yield()
+    return False
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def pick_failure(n_team, fails, P, overlap_limit_fraction, fail):
+    """The failure the serial passes would report, from the members' records (fails[t, 0]: its wall pass, fails[t, 1]: its pairs): the wall pass
+    writes every failing contact (the last one stays), the pair pass after it keeps its
+    deepest contact (pair_forces' rule across members: first of equals, NaN counted deepest)."""
+    for t in range(n_team):
+        if fails[t, FAIL_WALLS, 0] != FAIL_NONE:
+            for k in range(3):
+                fail[k] = fails[t, FAIL_WALLS, k]
+            fails[t, FAIL_WALLS, 0] = FAIL_NONE
+    worst = 0.0
+    for t in range(n_team):
+        if fails[t, FAIL_PAIRS, 0] != FAIL_NONE:
+            i = fails[t, FAIL_PAIRS, 1]
+            j = fails[t, FAIL_PAIRS, 2]
+            dx = P[i, X] - P[j, X]
+            dz = P[i, Z] - P[j, Z]
+            delta = P[i, R] + P[j, R] - math.sqrt(dx * dx + dz * dz)
+            excess = delta - overlap_limit_fraction * min(P[i, R], P[j, R])
+            if not excess <= worst:
+                worst = excess if excess > worst else math.inf
+                for k in range(3):
+                    fail[k] = fails[t, FAIL_PAIRS, k]
+            fails[t, FAIL_PAIRS, 0] = FAIL_NONE
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def first_pair_of(pair_i, n_pairs, i):
+    """Index of the first pair of the (i-sorted) list whose first particle is >= i."""
+    lo = 0
+    hi = n_pairs
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if np.int64(pair_i[mid]) < i:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv):
+    """Stable partition of a member's touching pairs: those whose partner is its own (j < h1)
+    stay, compacted, in touch_k/touch_inv; the others go, in order, to cross_k/cross_inv.
+    Returns (interior count, cross-slab count)."""
+    m = 0
+    c = 0
+    for q in range(n_touch):
+        k = touch_k[q]
+        inv = touch_inv[q]
+        if np.int64(pair_j[k]) < h1:
+            touch_k[m] = k
+            touch_inv[m] = inv
+            m += 1
+        else:
+            cross_k[c] = k
+            cross_inv[c] = inv
+            c += 1
+    return m, c
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def kick_own(h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F):
+    """v += kick a, w += kick tau/I for the member's particles; the force is F (from_F: the
+    call's first kick, F holding the last step's) or the sum of the members' buffers in member
+    order, which are cleared (and written to F, the forces of the step, for the next call)."""
+    n_team = Fb.shape[0]
+    for i in range(h0, h1):
+        if from_F:
+            fx = F[i, FX]
+            fz = F[i, FZ]
+            ty = F[i, TY]
+        else:
+            fx = Fb[0, i, FX]
+            fz = Fb[0, i, FZ]
+            ty = Fb[0, i, TY]
+            for t in range(1, n_team):
+                fx += Fb[t, i, FX]
+                fz += Fb[t, i, FZ]
+                ty += Fb[t, i, TY]
+            for t in range(n_team):
+                Fb[t, i, FX] = 0.0
+                Fb[t, i, FZ] = 0.0
+                Fb[t, i, TY] = 0.0
+            F[i, FX] = fx
+            F[i, FZ] = fz
+            F[i, TY] = ty
+        P[i, VX] += kick * (fx * P[i, INV_M] + gx_m_s2)
+        P[i, VZ] += kick * (fz * P[i, INV_M] + gz_m_s2)
+        P[i, W] += kick * ty * P[i, INV_I]
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def drift_own(h0, h1, dt_s, P, REF):
+    """x += dt v for the member's particles; their largest squared displacement since the
+    last build."""
+    d2max = 0.0
+    for i in range(h0, h1):
+        x = P[i, X] + dt_s * P[i, VX]
+        z = P[i, Z] + dt_s * P[i, VZ]
+        P[i, X] = x
+        P[i, Z] = z
+        ddx = x - REF[i, 0]
+        ddz = z - REF[i, 1]
+        d2max = max(d2max, ddx * ddx + ddz * ddz)
+    return d2max
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, rstart, P, Pw, walls_now,
+                n_wtouch, wall_touch, wall_geom, cand, lam_w, pair_i, pair_j, touch_k,
+                touch_inv, lam_p, cross_k, cross_inv, lam_c, out_i, law_pp, law_pw):
+    """The implicit dashpot over kick, the team's symmetric sweep (module docstring).  Pw: the
+    member's rows of P (its wall contacts use local indices).  Returns (barrier count, work of
+    the moving walls [J], aborted)."""
+    work = 0.0
+    p0 = rstart[tid]
+    p1 = p0 + out_i[tid, N_PAIRS]
+    n_int = out_i[tid, N_INTERIOR]
+    for s in range(n_sweeps):
+        work += K.implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, Pw, walls_now,
+                                         law_pw, kick, lam_w, s == 0, False)
+        K.implicit_damping_pairs(n_int, touch_k[p0:p1], touch_inv[p0:p1], pair_i[p0:p1],
+                                 pair_j[p0:p1], P, law_pp, kick, lam_p[p0:p1], s == 0, False)
+        count += 1
+        if barrier(ctl, tid, n_team, count):
+            return count, work, True
+        if tid == 0:
+            for t in range(n_team - 1):
+                a = rstart[t]
+                b = a + out_i[t, N_PAIRS]
+                K.implicit_damping_pairs(out_i[t, N_CROSS], cross_k[a:b], cross_inv[a:b],
+                                         pair_i[a:b], pair_j[a:b], P, law_pp, kick, lam_c[a:b],
+                                         s == 0, False)
+            for tt in range(n_team - 1):
+                t = n_team - 2 - tt
+                a = rstart[t]
+                b = a + out_i[t, N_PAIRS]
+                K.implicit_damping_pairs(out_i[t, N_CROSS], cross_k[a:b], cross_inv[a:b],
+                                         pair_i[a:b], pair_j[a:b], P, law_pp, kick, lam_c[a:b],
+                                         False, True)
+        count += 1
+        if barrier(ctl, tid, n_team, count):
+            return count, work, True
+        K.implicit_damping_pairs(n_int, touch_k[p0:p1], touch_inv[p0:p1], pair_i[p0:p1],
+                                 pair_j[p0:p1], P, law_pp, kick, lam_p[p0:p1], False, True)
+        work += K.implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, Pw, walls_now,
+                                         law_pw, kick, lam_w, False, True)
+    return count, work, False
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def member_forces(tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, touch_inv,
+                  cross_k, cross_inv, out_i, n_cand, cand, wall_touch, wall_geom, wall_h,
+                  wall_f, walls_now, law_pp, law_pw, dt_s, overlap_limit_fraction, fails,
+                  implicit, roll):
+    """The member's force pass into Fb[tid]: its wall contacts, then its slice of the pair
+    list (and the rolling torques), then the split of its touching pairs into interior and
+    cross-slab ones.  Returns (largest overlap, power of the moving walls [W], touching wall
+    contacts)."""
+    h0 = bounds[tid]
+    h1 = bounds[tid + 1]
+    p0 = rstart[tid]
+    p1 = p0 + out_i[tid, N_PAIRS]
+    Pw = P[h0:h1]
+    Fw = Fb[tid, h0:h1]
+    walls_failed_before = fails[tid, 0, 0] != FAIL_NONE
+    if implicit:
+        ov_w, power, n_wtouch = K.wall_forces_implicit_dashpot(
+            n_cand, cand, Pw, Fw, wall_h[h0:h1], wall_f[h0:h1], walls_now, law_pw, dt_s, True,
+            overlap_limit_fraction, fails[tid, 0], wall_touch, wall_geom)
+        ov_p, n_touch = K.pair_forces_implicit_dashpot(
+            p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P, Fb[tid], law_pp, dt_s,
+            True, overlap_limit_fraction, fails[tid, 1], touch_k[p0:p1], touch_inv[p0:p1])
+    else:
+        ov_w, power, n_wtouch = K.wall_forces(
+            n_cand, cand, Pw, Fw, wall_h[h0:h1], wall_f[h0:h1], walls_now, law_pw, dt_s, True,
+            overlap_limit_fraction, fails[tid, 0], wall_touch, wall_geom)
+        ov_p, n_touch = K.pair_forces(
+            p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P, Fb[tid], law_pp, dt_s,
+            True, overlap_limit_fraction, fails[tid, 1], touch_k[p0:p1], touch_inv[p0:p1])
+    if fails[tid, 0, 0] != FAIL_NONE and not walls_failed_before:
+        fails[tid, 0, 1] += h0                      # a wall failure's particle: global index
+    if roll:
+        K.pair_rolling_torques(p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P,
+                               Fb[tid], law_pp, dt_s, True)
+    if implicit:
+        m, c = split_cross_slab(n_touch, touch_k[p0:p1], touch_inv[p0:p1], pair_j[p0:p1], h1,
+                                cross_k[p0:p1], cross_inv[p0:p1])
+        out_i[tid, N_INTERIOR] = m
+        out_i[tid, N_CROSS] = c
+    return max(ov_w, ov_p), power, n_wtouch
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, Fb, REF,
+                   lift_ref, skin_m, r_max_m, pair_i, pair_j, pair_h, touch_k, touch_inv,
+                   lam_p, cross_k, cross_inv, lam_c, bounds, rstart, wall_mask, wall_h,
+                   wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_all,
+                   law_pp, law_pw, overlap_limit_fraction, dashpot_sweeps, fails, out_f,
+                   out_i):
+    """Member tid's part of n_steps steps of engine.kernels.advance (the same scheme: kick,
+    the implicit dashpot's sweep, drift, rebuild when the skin is used up, forces; the call
+    ends with the closing half kick and its damping).  Shared: P, F, Fb (n_team, n, 4), REF,
+    the pair list buffers and their scratch (member t's pairs in [rstart[t], rstart[t + 1]),
+    out_i[t, N_PAIRS] of them), bounds (the slabs), ctl (control and barrier flags), fails
+    (n_team, 2, 4), out_f, out_i; walls_all[tid] is the member's copy of the walls.  Returns
+    the steps done (-1: aborted)."""
+    n = P.shape[0]
+    n_walls = walls0.shape[0]
+    half = 0.5 * dt_s
+    half_skin = 0.5 * skin_m
+    implicit = law_pp[LAW_IMPLICIT] != 0.0
+    roll = K.rolling_on(law_pp)
+    h0 = bounds[tid]
+    h1 = bounds[tid + 1]
+    r0 = rstart[tid]
+    r1 = rstart[tid + 1]
+    Pw = P[h0:h1]
+    walls_now = walls_all[tid]
+    # the member's wall candidates (local indices) and their scratch
+    cand, n_cand, wall_touch, wall_geom = K.wall_candidate_list(h1 - h0, wall_mask[h0:h1],
+                                                                n_walls)
+    lam_w = np.empty(wall_touch.shape[0], np.float64)
+    count = 0
+    n_wtouch = 0
+    if implicit:
+        # the touching contacts of the state the call starts from (the last force evaluation)
+        p1 = r0 + out_i[tid, N_PAIRS]
+        n_touch = K.touching_pairs(p1 - r0, pair_i[r0:p1], pair_j[r0:p1], pair_h[r0:p1], P,
+                                   touch_k[r0:p1], touch_inv[r0:p1], roll)
+        m, c = split_cross_slab(n_touch, touch_k[r0:p1], touch_inv[r0:p1], pair_j[r0:p1], h1,
+                                cross_k[r0:p1], cross_inv[r0:p1])
+        out_i[tid, N_INTERIOR] = m
+        out_i[tid, N_CROSS] = c
+        n_wtouch = K.touching_walls(n_cand, cand, Pw, wall_h[h0:h1], wall_f[h0:h1], walls_now,
+                                    wall_touch, wall_geom)
+        count += 1                                  # every member's cross-slab list is ready
+        if barrier(ctl, tid, n_team, count):
+            return -1
+    done = 0
+    kick = half
+    for s in range(n_steps + 1):
+        closing = s == n_steps
+        kick_own(h0, h1, half if closing else kick, gx_m_s2, gz_m_s2, P, F, Fb, s == 0)
+        if implicit:
+            count, work, aborted = team_sweeps(
+                tid, n_team, ctl, count, dashpot_sweeps, half if closing else kick, rstart, P,
+                Pw, walls_now, n_wtouch, wall_touch, wall_geom, cand, lam_w, pair_i, pair_j,
+                touch_k, touch_inv, lam_p, cross_k, cross_inv, lam_c, out_i, law_pp, law_pw)
+            if aborted:
+                return -1
+            out_f[tid, O_WORK] += work
+        if closing:
+            break
+        d2 = drift_own(h0, h1, dt_s, P, REF)
+        out_f[tid, O_D2] = d2
+        kick = dt_s
+        step = step0 + s + 1
+        lift = K.place_walls(step * dt_s, walls0, wall_moves, wall_off_s, gate_open_s,
+                             rise_m_s, walls_now)
+        count += 1                                  # every particle has drifted
+        if barrier(ctl, tid, n_team, count):
+            return -1
+        d2max = 0.0
+        for t in range(n_team):
+            d2max = max(d2max, out_f[t, O_D2])
+        if math.sqrt(d2max) + (lift - lift_ref) > half_skin:
+            # every member its own pairs (of all partners j > i), walls and reference positions
+            n_old = out_i[tid, N_PAIRS]
+            new_i, new_j, new_h, n_new = K.build_pair_list_range(
+                h0, h1, n, P, skin_m, r_max_m, pair_i[r0:r1], pair_j[r0:r1], pair_h[r0:r1],
+                n_old, 0)
+            if n_new > r1 - r0:
+                ctl[C_OVERFLOW] = n_new
+                n_new = 0
+            pair_i[r0:r0 + n_new] = new_i[:n_new]
+            pair_j[r0:r0 + n_new] = new_j[:n_new]
+            pair_h[r0:r0 + n_new] = new_h[:n_new]
+            out_i[tid, N_PAIRS] = n_new
+            out_f[tid, O_BUILDS] += 1.0
+            K.build_wall_candidates(h1 - h0, Pw, skin_m, walls_now, wall_mask[h0:h1],
+                                    wall_h[h0:h1], wall_f[h0:h1])
+            cand, n_cand, wall_touch, wall_geom = K.wall_candidate_list(
+                h1 - h0, wall_mask[h0:h1], n_walls)
+            if lam_w.shape[0] < wall_touch.shape[0]:
+                lam_w = np.empty(wall_touch.shape[0], np.float64)
+            for i in range(h0, h1):
+                REF[i, 0] = P[i, X]
+                REF[i, 1] = P[i, Z]
+            lift_ref = lift
+        ov, power, n_wtouch = member_forces(
+            tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, touch_inv, cross_k,
+            cross_inv, out_i, n_cand, cand, wall_touch, wall_geom, wall_h, wall_f, walls_now,
+            law_pp, law_pw, dt_s, overlap_limit_fraction, fails, implicit, roll)
+        out_f[tid, O_OVERLAP] = max(out_f[tid, O_OVERLAP], ov)
+        out_f[tid, O_WORK] += power * dt_s
+        done += 1
+        count += 1                                  # every force is in
+        if barrier(ctl, tid, n_team, count):
+            return -1
+        failed = ctl[C_OVERFLOW] != 0
+        for t in range(n_team):
+            failed = failed or fails[t, 0, 0] != FAIL_NONE or fails[t, 1, 0] != FAIL_NONE
+        if failed:
+            kick_own(h0, h1, 0.0, gx_m_s2, gz_m_s2, P, F, Fb, False)   # F: this step's forces
+            break
+    out_f[tid, O_LIFT_REF] = lift_ref
+    return done
+
+
+# -- the caller ----------------------------------------------------------------------------------
+
+def pair_capacity(n, radius_m, skin_m, overlap_limit_fraction):
+    """Pairs of n particles a list build can find, at most: the partners of a particle have
+    their centres within 2 r_max + skin of it, and cores of radius r_min (1 - f/2) never
+    overlap (a deeper contact fails the run); so at most ((2 r_max + skin + r_core) / r_core)^2
+    of them."""
+    r_core = float(radius_m.min()) * (1.0 - 0.5 * overlap_limit_fraction)
+    if not r_core > 0:
+        return 64 * n + 16
+    reach = 2.0 * float(radius_m.max()) + skin_m + r_core
+    return n * int(math.ceil((reach / r_core) ** 2)) // 2 + 16
+
+
+def member_bounds(n_team, n, pair_i, n_pairs):
+    """Slab boundaries b_0 = 0 < b_1 < ... < b_K = n, at equal shares of particles plus the
+    list pairs whose first particle they are (the work of a step, roughly)."""
+    weight = 1.0 + np.bincount(pair_i[:n_pairs].astype(np.int64), minlength=n)[:n]
+    cum = np.cumsum(weight)
+    cuts = np.searchsorted(cum, cum[-1] * np.arange(1, n_team) / n_team, side="right")
+    bounds = np.concatenate([[0], cuts, [n]]).astype(np.int64)
+    for t in range(1, n_team):                  # every member at least one particle
+        bounds[t] = min(max(bounds[t], bounds[t - 1] + 1), n - (n_team - t))
+    return bounds
+
+
+def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
+                 r_max_m, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, wall_mask, cand,
+                 n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s,
+                 gate_open_s, rise_m_s, walls_now, law_pp, law_pw, overlap_limit_fraction,
+                 dashpot_sweeps, fail, stats):
+    """engine.kernels.advance on a team of n_team threads (module docstring): the same
+    arguments and return value.  The calling thread is member 0."""
+    n = P.shape[0]
+    n_team = max(1, min(int(n_team), n))
+    bounds = member_bounds(n_team, n, pair_i, n_pairs)
+    # member t's region of the list buffers, its pairs copied in
+    cut = np.searchsorted(pair_i[:n_pairs], bounds)
+    caps = [max(pair_capacity(bounds[t + 1] - bounds[t], P[:, K.R], skin_m,
+                              overlap_limit_fraction), cut[t + 1] - cut[t])
+            for t in range(n_team)]
+    rstart = np.concatenate([[0], np.cumsum(caps)]).astype(np.int64)
+    cap = int(rstart[-1])
+    PI = np.zeros(cap, np.uint32)
+    PJ = np.zeros(cap, np.uint32)
+    PH = np.zeros((cap, K.H_SIZE))
+    out_i = np.zeros((n_team, N_SIZE), np.int64)
+    for t in range(n_team):
+        a, b, r = cut[t], cut[t + 1], rstart[t]
+        PI[r:r + b - a], PJ[r:r + b - a], PH[r:r + b - a] = pair_i[a:b], pair_j[a:b], pair_h[a:b]
+        out_i[t, N_PAIRS] = b - a
+    scratch_k = [np.empty(cap, np.uint32) for _ in range(2)]
+    scratch_f = [np.empty(cap) for _ in range(4)]
+    ctl = np.zeros(SLOT * (n_team + 1), np.int64)
+    Fb = np.zeros((n_team, n, 4))
+    fails = np.zeros((n_team, 2, 4), np.int64)
+    out_f = np.zeros((n_team, O_SIZE))
+    walls_all = np.repeat(walls_now[None], n_team, axis=0)
+    done = [None] * n_team
+    errors = []
+
+    # member t on the t-th core this process may use, when there are enough: a spin barrier
+    # waits for the slowest member, and the scheduler moving a member costs a step or more
+    # (measured: 32-37 us per step pinned, 33-45 unpinned, 1054 grains)
+    allowed = sorted(os.sched_getaffinity(0))
+    pin = len(allowed) >= n_team
+
+    def member(tid):
+        try:
+            if pin:
+                os.sched_setaffinity(0, {allowed[tid]})
+            done[tid] = member_advance(
+                tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, Fb, REF,
+                lift_ref, skin_m, r_max_m, PI, PJ, PH, scratch_k[0], scratch_f[0], scratch_f[1],
+                scratch_k[1], scratch_f[2], scratch_f[3], bounds, rstart, wall_mask, wall_h,
+                wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_all, law_pp,
+                law_pw, overlap_limit_fraction, dashpot_sweeps, fails, out_f, out_i)
+        except BaseException as e:          # the others must not wait for this one forever
+            ctl[C_ABORT] = 1
+            errors.append(e)
+
+    others = [threading.Thread(target=member, args=(t,), daemon=True) for t in range(1, n_team)]
+    for th in others:
+        th.start()
+    try:
+        member(0)
+        for th in others:
+            th.join()
+    finally:
+        if pin:
+            os.sched_setaffinity(0, allowed)
+    if errors:
+        raise errors[0]
+    if ctl[C_OVERFLOW] != 0:
+        raise RuntimeError(f"a member's pair list of {ctl[C_OVERFLOW]} pairs is above its "
+                           "capacity (engine.team.pair_capacity): a bug")
+    steps = done[0]
+    stats[0] = max(stats[0], out_f[:, O_OVERLAP].max())
+    for t in range(n_team):
+        stats[1] += out_f[t, O_WORK]
+        stats[2] += out_f[t, O_BUILDS] if t == 0 else 0.0
+    pick_failure(n_team, fails, P, overlap_limit_fraction, fail)
+    if fail[0] != FAIL_NONE:
+        fail[3] = step0 + steps
+    walls_now[:] = walls_all[0]
+    # the members' regions back into one list, in member order: sorted by (i, j)
+    parts = [slice(rstart[t], rstart[t] + out_i[t, N_PAIRS]) for t in range(n_team)]
+    pair_i = np.concatenate([PI[p] for p in parts])
+    pair_j = np.concatenate([PJ[p] for p in parts])
+    pair_h = np.concatenate([PH[p] for p in parts])
+    n_pairs = len(pair_i)
+    m = max(n_pairs, 1)
+    if n_pairs == 0:
+        pair_i, pair_j, pair_h = np.zeros(1, np.uint32), np.zeros(1, np.uint32), np.zeros((1, K.H_SIZE))
+    cand, n_cand, wall_touch, wall_geom = K.wall_candidate_list(n, wall_mask, walls0.shape[0])
+    return (steps, pair_i, pair_j, pair_h, n_pairs, np.empty(m, np.uint32), np.empty(m), cand,
+            n_cand, wall_touch, wall_geom, float(out_f[0, O_LIFT_REF]))
