@@ -681,6 +681,15 @@ def build_pair_list_range(i0, i1, n, P, skin_m, r_max_m, old_i, old_j, old_h, n_
         xi = P[i, X]
         zi = P[i, Z]
         reach = P[i, R] + skin_m
+        # room for every particle of the 3x3 block, grown here and not in the scan: an array
+        # reassigned inside the innermost loop cost numba 40 ns per pair found (measured:
+        # 300 against 70 us per build of 1054 grains)
+        block = 0
+        for cz in range(max(cz0 - 1, 0), min(cz0 + 2, ncz)):
+            c0 = cz * ncx
+            block += (start[c0 + min(cx0 + 2, ncx)] - start[c0 + max(cx0 - 1, 0)])
+        if block > found.shape[0]:
+            found = np.empty(2 * block, np.int64)
         n_found = 0
         for cz in range(max(cz0 - 1, 0), min(cz0 + 2, ncz)):
             for cx in range(max(cx0 - 1, 0), min(cx0 + 2, ncx)):
@@ -693,10 +702,6 @@ def build_pair_list_range(i0, i1, n, P, skin_m, r_max_m, old_i, old_j, old_h, n_
                     dz = zi - P[j, Z]
                     lim = reach + P[j, R]
                     if dx * dx + dz * dz < lim * lim:
-                        if n_found == found.shape[0]:
-                            bigger = np.empty(2 * n_found, np.int64)
-                            bigger[:n_found] = found[:n_found]
-                            found = bigger
                         found[n_found] = j
                         n_found += 1
         # insertion sort: each particle has a handful of neighbours

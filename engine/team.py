@@ -11,8 +11,8 @@ Scheme, team of K threads (member t owns the particles [b_t, b_t+1), contiguous 
 spatially sorted order, cut at equal shares of particles + list pairs):
   - member t evaluates the pairs of the list whose first particle it owns (a contiguous slice
     of the list, sorted by i) and the wall contacts of its particles, adding into its own
-    force buffer Fb[t] (the partner of a pair may belong to a later member); the kick of
-    particle i sums Fb[0..K-1][i] in that fixed order and clears them;
+    force buffer Fb[t] (the partner of a pair may belong to a later member); the kick of a
+    particle of member u sums Fb[0..u][i] in that fixed order and clears them;
   - implicit dashpot, the symmetric Gauss-Seidel sweep in this order: every member's wall
     contacts and its interior pairs (both particles its own) forward, all at once (they share
     no particle); then the pairs across slabs forward and back in reverse order, by member 0
@@ -189,11 +189,12 @@ def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
-def kick_own(h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F):
-    """v += kick a, w += kick tau/I for the member's particles; the force is F (from_F: the
-    call's first kick, F holding the last step's) or the sum of the members' buffers in member
-    order, which are cleared (and written to F, the forces of the step, for the next call)."""
-    n_team = Fb.shape[0]
+def kick_own(tid, h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F, to_F):
+    """v += kick a, w += kick tau/I for member tid's particles; the force is F (from_F: the
+    call's first kick, F holding the last step's) or the sum of the buffers of members 0..tid
+    in member order (a later member never adds to these rows: its pairs' partners come after
+    it), which are cleared, and written to F when to_F (the call's last kick: F then holds
+    the step's forces for the next call)."""
     for i in range(h0, h1):
         if from_F:
             fx = F[i, FX]
@@ -203,17 +204,18 @@ def kick_own(h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F):
             fx = Fb[0, i, FX]
             fz = Fb[0, i, FZ]
             ty = Fb[0, i, TY]
-            for t in range(1, n_team):
+            for t in range(1, tid + 1):
                 fx += Fb[t, i, FX]
                 fz += Fb[t, i, FZ]
                 ty += Fb[t, i, TY]
-            for t in range(n_team):
+            for t in range(tid + 1):
                 Fb[t, i, FX] = 0.0
                 Fb[t, i, FZ] = 0.0
                 Fb[t, i, TY] = 0.0
-            F[i, FX] = fx
-            F[i, FZ] = fz
-            F[i, TY] = ty
+            if to_F:
+                F[i, FX] = fx
+                F[i, FZ] = fz
+                F[i, TY] = ty
         P[i, VX] += kick * (fx * P[i, INV_M] + gx_m_s2)
         P[i, VZ] += kick * (fz * P[i, INV_M] + gz_m_s2)
         P[i, W] += kick * ty * P[i, INV_I]
@@ -371,7 +373,8 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
     kick = half
     for s in range(n_steps + 1):
         closing = s == n_steps
-        kick_own(h0, h1, half if closing else kick, gx_m_s2, gz_m_s2, P, F, Fb, s == 0)
+        kick_own(tid, h0, h1, half if closing else kick, gx_m_s2, gz_m_s2, P, F, Fb, s == 0,
+                 closing)
         if implicit:
             count, work, aborted = team_sweeps(
                 tid, n_team, ctl, count, dashpot_sweeps, half if closing else kick, rstart, P,
@@ -432,7 +435,7 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
         for t in range(n_team):
             failed = failed or fails[t, 0, 0] != FAIL_NONE or fails[t, 1, 0] != FAIL_NONE
         if failed:
-            kick_own(h0, h1, 0.0, gx_m_s2, gz_m_s2, P, F, Fb, False)   # F: this step's forces
+            kick_own(tid, h0, h1, 0.0, gx_m_s2, gz_m_s2, P, F, Fb, False, True)  # F: the step's
             break
     out_f[tid, O_LIFT_REF] = lift_ref
     return done
