@@ -455,10 +455,24 @@ def pair_capacity(n, radius_m, skin_m, overlap_limit_fraction):
     return n * int(math.ceil((reach / r_core) ** 2)) // 2 + 16
 
 
-def member_bounds(n_team, n, pair_i, n_pairs):
-    """Slab boundaries b_0 = 0 < b_1 < ... < b_K = n, at equal shares of particles plus the
-    list pairs whose first particle they are (the work of a step, roughly)."""
-    weight = 1.0 + np.bincount(pair_i[:n_pairs].astype(np.int64), minlength=n)[:n]
+# cost of a step's work in ns, timed at 1054 grains (2026-12-20): per particle (the team's kick
+# of up to K buffers, drift, its share of the list builds: 10-14 ns measured per member; 14
+# balanced the members' waits best of 4, 8, 14, 20), per pair of the list (the touching
+# test), per touching pair (force 8 ns, two sweep visits 11 ns), per touching wall contact
+COST_PARTICLE_NS, COST_LIST_PAIR_NS, COST_TOUCHING_PAIR_NS, COST_TOUCHING_WALL_NS = 14.0, 1.3, 19.0, 27.0
+
+
+def member_bounds(n_team, n, pair_i, n_pairs, touching=None, wall_touching=None):
+    """Slab boundaries b_0 = 0 < b_1 < ... < b_K = n at equal shares of a step's work: each
+    particle weighs its cost, its pairs' (those whose first particle it is; touching: a bool
+    per pair of the list) and its touching wall contacts' (wall_touching: a count per
+    particle); the COST_* constants above."""
+    first = pair_i[:n_pairs].astype(np.int64)
+    weight = COST_PARTICLE_NS + COST_LIST_PAIR_NS * np.bincount(first, minlength=n)[:n]
+    if touching is not None:
+        weight = weight + COST_TOUCHING_PAIR_NS * np.bincount(first[touching], minlength=n)[:n]
+    if wall_touching is not None:
+        weight = weight + COST_TOUCHING_WALL_NS * wall_touching
     cum = np.cumsum(weight)
     cuts = np.searchsorted(cum, cum[-1] * np.arange(1, n_team) / n_team, side="right")
     bounds = np.concatenate([[0], cuts, [n]]).astype(np.int64)
@@ -476,7 +490,11 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
     arguments and return value.  The calling thread is member 0."""
     n = P.shape[0]
     n_team = max(1, min(int(n_team), n))
-    bounds = member_bounds(n_team, n, pair_i, n_pairs)
+    pi, pj = pair_i[:n_pairs].astype(np.int64), pair_j[:n_pairs].astype(np.int64)
+    gap_sq = (P[pi, K.X] - P[pj, K.X]) ** 2 + (P[pi, K.Z] - P[pj, K.Z]) ** 2
+    touching = gap_sq < (P[pi, K.R] + P[pj, K.R]) ** 2
+    bounds = member_bounds(n_team, n, pair_i, n_pairs, touching,
+                           np.count_nonzero(wall_f[:, :, 0], axis=1))
     # member t's region of the list buffers, its pairs copied in
     cut = np.searchsorted(pair_i[:n_pairs], bounds)
     caps = [max(pair_capacity(bounds[t + 1] - bounds[t], P[:, K.R], skin_m,

@@ -86,11 +86,12 @@ def run_child(request, fds):
 
 def prepare():
     """What every pile would load on its own: the launcher, the adapters' modules and our
-    compiled kernels."""
+    compiled kernels (serial and team: the worker is single-threaded again when it forks)."""
     import importlib
     importlib.import_module("rundir.launch")    # scene, contract, preflight, pandas, numpy
     from engine.adapter import warm_up
     warm_up(1)
+    warm_up(2)          # the team's kernels too (numerics.threads > 1); its threads are joined
 
 
 def serve(sock_path):

@@ -197,11 +197,18 @@ def test_a_member_that_raises_stops_the_team_instead_of_hanging_it(monkeypatch):
         s.advance(10)
 
 
-def test_member_slabs_split_particles_plus_pairs_evenly():
+def test_member_slabs_split_a_step_s_cost_evenly():
+    """Hand-computed with the cost model's weights (engine.team.COST_*: 14 ns a particle, 1.3
+    a pair of the list, 19 more a touching pair, 27 a touching wall contact)."""
     from engine.team import member_bounds
-    # particle 0 starts 5 pairs, the 5 others none: weights 6, 1, 1, 1, 1, 1 (total 11)
-    pair_i = np.zeros(5, np.uint32)
-    assert member_bounds(2, 6, pair_i, 5).tolist() == [0, 1, 6]
+    pair_i = np.zeros(5, np.uint32)             # particle 0 starts 5 pairs
+    # weights 20.5, 14, 14, 14, 14, 14 (total 90.5): cumulative 20.5, 34.5 <= 45.25 < 48.5
+    assert member_bounds(2, 6, pair_i, 5).tolist() == [0, 2, 6]
+    # the 5 pairs touching: 115.5, 14, ... (total 185.5): half (92.75) inside particle 0's
+    assert member_bounds(2, 6, pair_i, 5, np.ones(5, bool)).tolist() == [0, 1, 6]
+    # no pairs, particle 5 on four walls: 14 x 5, 122 (total 192, half 96 reached at 5)
+    walls = np.array([0, 0, 0, 0, 0, 4])
+    assert member_bounds(2, 6, pair_i, 0, None, walls).tolist() == [0, 5, 6]
     # no pairs: equal particle counts; more members than a split allows: one particle each
     assert member_bounds(2, 6, pair_i, 0).tolist() == [0, 3, 6]
     assert member_bounds(3, 3, pair_i, 5).tolist() == [0, 1, 2, 3]
