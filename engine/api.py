@@ -17,9 +17,9 @@ gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 Optional: max_overlap_fraction (blow-up limit, default 0.3 of the smaller radius), skin_m
 (Verlet skin, default 0.2 largest diameters), dashpot ("explicit", LIGGGHTS' scheme, default;
 or "implicit": backward-Euler damping impulses, engine/README.md, with dashpot_sweeps
-symmetric Gauss-Seidel sweeps per step), threads (default 1: the serial kernels; K > 1: the
-step's passes on K static chunks, bit-identical from rerun to rerun at a fixed K; 0: the cores
-the process may use; engine/README.md "Threads").
+symmetric Gauss-Seidel sweeps per step), threads (default 1: the serial kernels; K > 1: a team
+of K threads on static particle slabs, bit-identical from rerun to rerun at a fixed K; 0: the
+cores the process may use; engine/README.md "Threads").
 
 Runs round(t_end_s / dt_s) steps and returns a dict of arrays recorded at t = 0, every
 round(record_interval_s / dt_s) steps and at the last step:

@@ -195,11 +195,12 @@ SCENE_SCHEMA = {
                 "threads": described(
                     {"type": "integer", "minimum": 0},
                     "threads of our engine's step (a count; engine/README.md, Threads): 1 "
-                    "(default) the serial kernels; K > 1 the force, kick and drift passes on K "
-                    "static chunks, bit-identical from rerun to rerun at a fixed K and within "
-                    "round-off of 1 (the implicit dashpot's sweep stays serial); 0 the cores "
-                    "the process may use (its CPU affinity: the results then depend on the "
-                    "machine). Other engines ignore it (LIGGGHTS: MPI ranks)",
+                    "(default) the serial kernels; K > 1 a team of K threads on static "
+                    "particle slabs, bit-identical from rerun to rerun at a fixed K, within "
+                    "round-off of 1 with the explicit dashpot (the implicit one's sweep visits "
+                    "the contacts in another order: another trajectory); 0 the cores the "
+                    "process may use (its CPU affinity: the results then depend on the "
+                    "machine). Needs idle cores. Other engines ignore it (LIGGGHTS: MPI ranks)",
                     default=1),
             },
         },
