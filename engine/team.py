@@ -8,7 +8,7 @@ serial; the team starts its threads once per call of advance (thousands of steps
 with a barrier of about 0.1 us (two stores and a spin on a flag per thread).
 
 Scheme, team of K threads (member t owns the particles [b_t, b_t+1), contiguous in the
-spatially sorted order, cut at equal shares of particles + list pairs):
+spatially sorted order, cut at equal shares of a step's cost: member_bounds):
   - member t evaluates the pairs of the list whose first particle it owns (a contiguous slice
     of the list, sorted by i) and the wall contacts of its particles, adding into its own
     force buffer Fb[t] (the partner of a pair may belong to a later member); the kick of a
@@ -20,8 +20,9 @@ spatially sorted order, cut at equal shares of particles + list pairs):
     properties of engine.kernels.implicit_damping_sweeps hold (momentum, energy, stability);
     a different contact order than the serial sweep's, so implicit runs at K threads differ
     from serial ones by what the order of one sweep changes (tests/test_engine_threads.py);
-  - list builds: member 0 builds the pair list (engine.kernels.build_pair_list) into the
-    shared buffer while every member rebuilds its own wall candidates and reference positions;
+  - list builds: every member builds its own pairs (engine.kernels.build_pair_list_range:
+    first particle its own, partners among all) into its region of the list buffers, and its
+    wall candidates and reference positions, all at once;
   - every member places the walls into its own copy (the same numbers), takes the same
     rebuild and failure decisions from the same shared values, so all pass the same barriers.
 What a member computes depends on K and the state only, never on timing: reruns at a fixed
@@ -33,9 +34,9 @@ import os
 import threading
 
 import numpy as np
+from llvmlite import ir
 from numba import njit, types
 from numba.core import cgutils
-from llvmlite import ir
 from numba.extending import intrinsic
 
 from engine import kernels as K
@@ -444,15 +445,17 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
 # -- the caller ----------------------------------------------------------------------------------
 
 def pair_capacity(n, radius_m, skin_m, overlap_limit_fraction):
-    """Pairs of n particles a list build can find, at most: the partners of a particle have
-    their centres within 2 r_max + skin of it, and cores of radius r_min (1 - f/2) never
-    overlap (a deeper contact fails the run); so at most ((2 r_max + skin + r_core) / r_core)^2
-    of them."""
+    """Pairs a list build can find whose first particle is one of n given ones, at most: the
+    partners of a particle have their centres within 2 r_max + skin of it, and cores of
+    radius r_min (1 - f/2) never overlap (a deeper contact fails the run); so each has at most
+    ((2 r_max + skin + r_core) / r_core)^2 of them (a member's first particles may have all
+    their partners after them: no halving).  Loose (about 15 for equal discs, 6 in a
+    packing), but the buffers' untouched pages cost no memory."""
     r_core = float(radius_m.min()) * (1.0 - 0.5 * overlap_limit_fraction)
     if not r_core > 0:
         return 64 * n + 16
     reach = 2.0 * float(radius_m.max()) + skin_m + r_core
-    return n * int(math.ceil((reach / r_core) ** 2)) // 2 + 16
+    return n * int(math.ceil((reach / r_core) ** 2)) + 16
 
 
 # cost of a step's work in ns, timed at 1054 grains (2026-12-20): per particle (the team's kick

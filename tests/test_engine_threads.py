@@ -217,6 +217,7 @@ def test_member_slabs_split_a_step_s_cost_evenly():
 def test_pair_capacity_bounds_the_partners_a_particle_can_have():
     from engine.team import pair_capacity
     # r = 1, skin 0.4, no overlap: cores of radius 1 within 2 + 0.4 + 1 = 3.4: 3.4^2 -> 12 each
-    assert pair_capacity(10, np.ones(3), 0.4, 0.0) == 10 * 12 // 2 + 16
-    # a hexagonal packing with its skin has 6 partners each: 3 pairs per particle, below it
-    assert pair_capacity(1, np.ones(1), 0.4, 0.1) >= 6
+    assert pair_capacity(10, np.ones(3), 0.4, 0.0) == 10 * 12 + 16
+    # a hexagonal packing with its skin has 6 partners each, all of them after a bottom row's
+    # particle in the sorted order: the bound holds them
+    assert pair_capacity(1, np.ones(1), 0.4, 0.1) >= 6 + 16
