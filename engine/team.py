@@ -155,20 +155,6 @@ def pick_failure(n_team, fails, P, overlap_limit_fraction, fail):
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
-def first_pair_of(pair_i, n_pairs, i):
-    """Index of the first pair of the (i-sorted) list whose first particle is >= i."""
-    lo = 0
-    hi = n_pairs
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if np.int64(pair_i[mid]) < i:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
-
-
-@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
 def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv):
     """Stable partition of a member's touching pairs: those whose partner is its own (j < h1)
     stay, compacted, in touch_k/touch_inv; the others go, in order, to cross_k/cross_inv.
