@@ -476,7 +476,8 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
                  gate_open_s, rise_m_s, walls_now, law_pp, law_pw, overlap_limit_fraction,
                  dashpot_sweeps, fail, stats):
     """engine.kernels.advance on a team of n_team threads (module docstring): the same
-    arguments and return value.  The calling thread is member 0."""
+    arguments and return value (the team makes its own scratch, wall candidates and list
+    buffers from the state).  The calling thread is member 0."""
     n = P.shape[0]
     n_team = max(1, min(int(n_team), n))
     pi, pj = pair_i[:n_pairs].astype(np.int64), pair_j[:n_pairs].astype(np.int64)
@@ -548,7 +549,7 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
     stats[0] = max(stats[0], out_f[:, O_OVERLAP].max())
     for t in range(n_team):
         stats[1] += out_f[t, O_WORK]
-        stats[2] += out_f[t, O_BUILDS] if t == 0 else 0.0
+    stats[2] += out_f[0, O_BUILDS]                  # every member counts every build
     pick_failure(n_team, fails, P, overlap_limit_fraction, fail)
     if fail[0] != FAIL_NONE:
         fail[3] = step0 + steps
