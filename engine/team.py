@@ -130,9 +130,10 @@ def barrier(ctl, tid, n_team, count):
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
 def pick_failure(n_team, fails, P, overlap_limit_fraction, fail):
-    """The failure the serial passes would report, from the members' records (fails[t, 0]: its wall pass, fails[t, 1]: its pairs): the wall pass
-    writes every failing contact (the last one stays), the pair pass after it keeps its
-    deepest contact (pair_forces' rule across members: first of equals, NaN counted deepest)."""
+    """The failure the serial passes would report, from the members' records (fails[t,
+    FAIL_WALLS]: its wall pass, fails[t, FAIL_PAIRS]: its pairs): the wall pass writes every
+    failing contact (the last one stays), the pair pass after it keeps its deepest contact
+    (pair_forces' rule across members: first of equals, NaN counted deepest)."""
     for t in range(n_team):
         if fails[t, FAIL_WALLS, 0] != FAIL_NONE:
             for k in range(3):
@@ -155,10 +156,10 @@ def pick_failure(n_team, fails, P, overlap_limit_fraction, fail):
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
-def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv):
+def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv, counts):
     """Stable partition of a member's touching pairs: those whose partner is its own (j < h1)
     stay, compacted, in touch_k/touch_inv; the others go, in order, to cross_k/cross_inv.
-    Returns (interior count, cross-slab count)."""
+    Their counts go to counts[N_INTERIOR], counts[N_CROSS] (the member's row of out_i)."""
     m = 0
     c = 0
     for q in range(n_touch):
@@ -172,7 +173,8 @@ def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv
             cross_k[c] = k
             cross_inv[c] = inv
             c += 1
-    return m, c
+    counts[N_INTERIOR] = m
+    counts[N_CROSS] = c
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
@@ -225,6 +227,19 @@ def drift_own(h0, h1, dt_s, P, REF):
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def sweep_cross_slab(n_team, rstart, out_i, cross_k, cross_inv, pair_i, pair_j, P, law_pp,
+                     kick, lam_c, first, backward):
+    """One pass of engine.kernels.implicit_damping_pairs over every member's cross-slab pairs,
+    members in order (backward: in reverse order, each list reversed)."""
+    for tt in range(n_team - 1):
+        t = n_team - 2 - tt if backward else tt
+        a = rstart[t]
+        b = a + out_i[t, N_PAIRS]
+        K.implicit_damping_pairs(out_i[t, N_CROSS], cross_k[a:b], cross_inv[a:b], pair_i[a:b],
+                                 pair_j[a:b], P, law_pp, kick, lam_c[a:b], first, backward)
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
 def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, rstart, P, Pw, walls_now,
                 n_wtouch, wall_touch, wall_geom, cand, lam_w, pair_i, pair_j, touch_k,
                 touch_inv, lam_p, cross_k, cross_inv, lam_c, out_i, law_pp, law_pw):
@@ -244,19 +259,10 @@ def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, rstart, P, Pw, walls_no
         if barrier(ctl, tid, n_team, count):
             return count, work, True
         if tid == 0:
-            for t in range(n_team - 1):
-                a = rstart[t]
-                b = a + out_i[t, N_PAIRS]
-                K.implicit_damping_pairs(out_i[t, N_CROSS], cross_k[a:b], cross_inv[a:b],
-                                         pair_i[a:b], pair_j[a:b], P, law_pp, kick, lam_c[a:b],
-                                         s == 0, False)
-            for tt in range(n_team - 1):
-                t = n_team - 2 - tt
-                a = rstart[t]
-                b = a + out_i[t, N_PAIRS]
-                K.implicit_damping_pairs(out_i[t, N_CROSS], cross_k[a:b], cross_inv[a:b],
-                                         pair_i[a:b], pair_j[a:b], P, law_pp, kick, lam_c[a:b],
-                                         False, True)
+            sweep_cross_slab(n_team, rstart, out_i, cross_k, cross_inv, pair_i, pair_j, P,
+                             law_pp, kick, lam_c, s == 0, False)
+            sweep_cross_slab(n_team, rstart, out_i, cross_k, cross_inv, pair_i, pair_j, P,
+                             law_pp, kick, lam_c, False, True)
         count += 1
         if barrier(ctl, tid, n_team, count):
             return count, work, True
@@ -282,31 +288,29 @@ def member_forces(tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, t
     p1 = p0 + out_i[tid, N_PAIRS]
     Pw = P[h0:h1]
     Fw = Fb[tid, h0:h1]
-    walls_failed_before = fails[tid, 0, 0] != FAIL_NONE
+    walls_failed_before = fails[tid, FAIL_WALLS, 0] != FAIL_NONE
     if implicit:
         ov_w, power, n_wtouch = K.wall_forces_implicit_dashpot(
             n_cand, cand, Pw, Fw, wall_h[h0:h1], wall_f[h0:h1], walls_now, law_pw, dt_s, True,
-            overlap_limit_fraction, fails[tid, 0], wall_touch, wall_geom)
+            overlap_limit_fraction, fails[tid, FAIL_WALLS], wall_touch, wall_geom)
         ov_p, n_touch = K.pair_forces_implicit_dashpot(
             p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P, Fb[tid], law_pp, dt_s,
-            True, overlap_limit_fraction, fails[tid, 1], touch_k[p0:p1], touch_inv[p0:p1])
+            True, overlap_limit_fraction, fails[tid, FAIL_PAIRS], touch_k[p0:p1], touch_inv[p0:p1])
     else:
         ov_w, power, n_wtouch = K.wall_forces(
             n_cand, cand, Pw, Fw, wall_h[h0:h1], wall_f[h0:h1], walls_now, law_pw, dt_s, True,
-            overlap_limit_fraction, fails[tid, 0], wall_touch, wall_geom)
+            overlap_limit_fraction, fails[tid, FAIL_WALLS], wall_touch, wall_geom)
         ov_p, n_touch = K.pair_forces(
             p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P, Fb[tid], law_pp, dt_s,
-            True, overlap_limit_fraction, fails[tid, 1], touch_k[p0:p1], touch_inv[p0:p1])
-    if fails[tid, 0, 0] != FAIL_NONE and not walls_failed_before:
-        fails[tid, 0, 1] += h0                      # a wall failure's particle: global index
+            True, overlap_limit_fraction, fails[tid, FAIL_PAIRS], touch_k[p0:p1], touch_inv[p0:p1])
+    if fails[tid, FAIL_WALLS, 0] != FAIL_NONE and not walls_failed_before:
+        fails[tid, FAIL_WALLS, 1] += h0         # a wall failure's particle: global index
     if roll:
         K.pair_rolling_torques(p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P,
                                Fb[tid], law_pp, dt_s, True)
     if implicit:
-        m, c = split_cross_slab(n_touch, touch_k[p0:p1], touch_inv[p0:p1], pair_j[p0:p1], h1,
-                                cross_k[p0:p1], cross_inv[p0:p1])
-        out_i[tid, N_INTERIOR] = m
-        out_i[tid, N_CROSS] = c
+        split_cross_slab(n_touch, touch_k[p0:p1], touch_inv[p0:p1], pair_j[p0:p1], h1,
+                         cross_k[p0:p1], cross_inv[p0:p1], out_i[tid])
     return max(ov_w, ov_p), power, n_wtouch
 
 
@@ -347,10 +351,8 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
         p1 = r0 + out_i[tid, N_PAIRS]
         n_touch = K.touching_pairs(p1 - r0, pair_i[r0:p1], pair_j[r0:p1], pair_h[r0:p1], P,
                                    touch_k[r0:p1], touch_inv[r0:p1], roll)
-        m, c = split_cross_slab(n_touch, touch_k[r0:p1], touch_inv[r0:p1], pair_j[r0:p1], h1,
-                                cross_k[r0:p1], cross_inv[r0:p1])
-        out_i[tid, N_INTERIOR] = m
-        out_i[tid, N_CROSS] = c
+        split_cross_slab(n_touch, touch_k[r0:p1], touch_inv[r0:p1], pair_j[r0:p1], h1,
+                         cross_k[r0:p1], cross_inv[r0:p1], out_i[tid])
         n_wtouch = K.touching_walls(n_cand, cand, Pw, wall_h[h0:h1], wall_f[h0:h1], walls_now,
                                     wall_touch, wall_geom)
         count += 1                                  # every member's cross-slab list is ready
@@ -420,7 +422,8 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
             return -1
         failed = ctl[C_OVERFLOW] != 0
         for t in range(n_team):
-            failed = failed or fails[t, 0, 0] != FAIL_NONE or fails[t, 1, 0] != FAIL_NONE
+            failed = (failed or fails[t, FAIL_WALLS, 0] != FAIL_NONE or
+                      fails[t, FAIL_PAIRS, 0] != FAIL_NONE)
         if failed:
             kick_own(tid, h0, h1, 0.0, gx_m_s2, gz_m_s2, P, F, Fb, False, True)  # F: the step's
             break
@@ -448,7 +451,8 @@ def pair_capacity(n, radius_m, skin_m, overlap_limit_fraction):
 # of up to K buffers, drift, its share of the list builds: 10-14 ns measured per member; 14
 # balanced the members' waits best of 4, 8, 14, 20), per pair of the list (the touching
 # test), per touching pair (force 8 ns, two sweep visits 11 ns), per touching wall contact
-COST_PARTICLE_NS, COST_LIST_PAIR_NS, COST_TOUCHING_PAIR_NS, COST_TOUCHING_WALL_NS = 14.0, 1.3, 19.0, 27.0
+COST_PARTICLE_NS, COST_LIST_PAIR_NS = 14.0, 1.3
+COST_TOUCHING_PAIR_NS, COST_TOUCHING_WALL_NS = 19.0, 27.0
 
 
 def member_bounds(n_team, n, pair_i, n_pairs, touching=None, wall_touching=None):
@@ -562,7 +566,8 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
     n_pairs = len(pair_i)
     m = max(n_pairs, 1)
     if n_pairs == 0:
-        pair_i, pair_j, pair_h = np.zeros(1, np.uint32), np.zeros(1, np.uint32), np.zeros((1, K.H_SIZE))
+        pair_i, pair_j = np.zeros(1, np.uint32), np.zeros(1, np.uint32)
+        pair_h = np.zeros((1, K.H_SIZE))
     cand, n_cand, wall_touch, wall_geom = K.wall_candidate_list(n, wall_mask, walls0.shape[0])
     return (steps, pair_i, pair_j, pair_h, n_pairs, np.empty(m, np.uint32), np.empty(m), cand,
             n_cand, wall_touch, wall_geom, float(out_f[0, O_LIFT_REF]))
