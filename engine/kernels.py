@@ -201,31 +201,45 @@ def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, 
     cdt = law[LAW_CN] * dt_s
     kn_N_m = law[LAW_KN]
     clip_attractive = law[LAW_CLIP] != 0.0
+    # the list is sorted by i, so a particle's contacts as i come in a run: its velocity is
+    # held in registers along the run (the same operations in the same order: the same bits;
+    # the sweep is a chain of dependent updates, and a store and reload of v_i lengthened
+    # every link of it: 18.6 -> 17.3 us per symmetric sweep of 1331 contacts, measured)
+    cur = -1
+    xi = zi = vxi = vzi = wi = ri = 0.0
     for qq in range(n_touch):
         q = n_touch - 1 - qq if backward else qq
         k = touch_k[q]
-        i = pair_i[k]
+        i = np.int64(pair_i[k])
         j = pair_j[k]
+        if i != cur:
+            if cur >= 0:
+                P[cur, VX] = vxi
+                P[cur, VZ] = vzi
+            cur = i
+            xi, zi, vxi, vzi, wi, ri = P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, INV_M], P[i, R]
         inv = touch_inv[q]
-        dx = P[i, X] - P[j, X]
-        dz = P[i, Z] - P[j, Z]
+        dx = xi - P[j, X]
+        dz = zi - P[j, Z]
         ex = dx * inv
         ez = dz * inv
-        vn = (P[i, VX] - P[j, VX]) * ex + (P[i, VZ] - P[j, VZ]) * ez
-        wi = P[i, INV_M]
+        vn = (vxi - P[j, VX]) * ex + (vzi - P[j, VZ]) * ez
         wj = P[j, INV_M]
         inv_a1 = 1.0 / (1.0 + cdt * (wi + wj))  # off the sweep's dependency chain
         old = 0.0 if first else lam[q]
         new = old - (cdt * vn + old) * inv_a1
         if clip_attractive:
-            delta = P[i, R] + P[j, R] - (dx * dx + dz * dz) * inv
+            delta = ri + P[j, R] - (dx * dx + dz * dz) * inv
             new = max(new, -kn_N_m * delta * dt_s)
         dp = new - old
         lam[q] = new
-        P[i, VX] += dp * wi * ex
-        P[i, VZ] += dp * wi * ez
+        vxi += dp * wi * ex
+        vzi += dp * wi * ez
         P[j, VX] -= dp * wj * ex
         P[j, VZ] -= dp * wj * ez
+    if cur >= 0:
+        P[cur, VX] = vxi
+        P[cur, VZ] = vzi
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -336,13 +350,24 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
     overlap_max = 0.0
     worst = 0.0
     worst_k = -1
+    # particle i's state and force sums held in registers along its run of pairs (the list
+    # is sorted by i; the same operations in the same order: the same bits)
+    cur = -1
+    xi = zi = vxi = vzi = wi = ri = fix = fiz = tiy = 0.0
     for q in range(n_touch):
         k = touch_k[q]
-        i = pair_i[k]
+        i = np.int64(pair_i[k])
         j = pair_j[k]
-        ri = P[i, R]
+        if i != cur:
+            if cur >= 0:
+                F[cur, FX] = fix
+                F[cur, FZ] = fiz
+                F[cur, TY] = tiy
+            cur = i
+            xi, zi, vxi, vzi, wi, ri = P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, W], P[i, R]
+            fix, fiz, tiy = F[i, FX], F[i, FZ], F[i, TY]
         rj = P[j, R]
-        ex, ez, delta, ci, cj = contact_geometry(P[i, X] - P[j, X], P[i, Z] - P[j, Z],
+        ex, ez, delta, ci, cj = contact_geometry(xi - P[j, X], zi - P[j, Z],
                                                  touch_inv[q], ri, rj)
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
@@ -350,11 +375,11 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
         if not excess <= worst:             # deeper, or NaN (coincident centres)
             worst = excess if excess > worst else math.inf
             worst_k = k
-        vrx = P[i, VX] - P[j, VX]
-        vrz = P[i, VZ] - P[j, VZ]
+        vrx = vxi - P[j, VX]
+        vrz = vzi - P[j, VZ]
         vn = vrx * ex + vrz * ez
         # tangent t = (-ez, ex)
-        u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
+        u = ex * vrz - ez * vrx + ci * wi + cj * P[j, W]
         shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
         fn = normal_hooke_N(delta, vn, law)
         ft, s = tangential_history_N(shear, u, fn, law, dt_history)
@@ -362,12 +387,16 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
         pair_h[k, H_SZ] = s * ex
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
-        F[i, FX] += fxi
-        F[i, FZ] += fzi
-        F[i, TY] += ci * ft
+        fix += fxi
+        fiz += fzi
+        tiy += ci * ft
         F[j, FX] -= fxi
         F[j, FZ] -= fzi
         F[j, TY] += cj * ft
+    if cur >= 0:
+        F[cur, FX] = fix
+        F[cur, FZ] = fiz
+        F[cur, TY] = tiy
     if worst_k >= 0:
         fail[0] = FAIL_OVERLAP
         fail[1] = pair_i[worst_k]
@@ -390,13 +419,24 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
     overlap_max = 0.0
     worst = 0.0
     worst_k = -1
+    # particle i's state and force sums held in registers along its run of pairs (the list
+    # is sorted by i; the same operations in the same order: the same bits)
+    cur = -1
+    xi = zi = vxi = vzi = wi = ri = fix = fiz = tiy = 0.0
     for q in range(n_touch):
         k = touch_k[q]
-        i = pair_i[k]
+        i = np.int64(pair_i[k])
         j = pair_j[k]
-        ri = P[i, R]
+        if i != cur:
+            if cur >= 0:
+                F[cur, FX] = fix
+                F[cur, FZ] = fiz
+                F[cur, TY] = tiy
+            cur = i
+            xi, zi, vxi, vzi, wi, ri = P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, W], P[i, R]
+            fix, fiz, tiy = F[i, FX], F[i, FZ], F[i, TY]
         rj = P[j, R]
-        ex, ez, delta, ci, cj = contact_geometry(P[i, X] - P[j, X], P[i, Z] - P[j, Z],
+        ex, ez, delta, ci, cj = contact_geometry(xi - P[j, X], zi - P[j, Z],
                                                  touch_inv[q], ri, rj)
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
@@ -404,11 +444,11 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
         if not excess <= worst:             # deeper, or NaN (coincident centres)
             worst = excess if excess > worst else math.inf
             worst_k = k
-        vrx = P[i, VX] - P[j, VX]
-        vrz = P[i, VZ] - P[j, VZ]
+        vrx = vxi - P[j, VX]
+        vrz = vzi - P[j, VZ]
         vn = vrx * ex + vrz * ez
         # tangent t = (-ez, ex)
-        u = ex * vrz - ez * vrx + ci * P[i, W] + cj * P[j, W]
+        u = ex * vrz - ez * vrx + ci * wi + cj * P[j, W]
         shear = ex * pair_h[k, H_SZ] - ez * pair_h[k, H_SX]
         fn = normal_hooke_N(delta, vn, law)
         ft, s = tangential_history_N(shear, u, fn, law, dt_history)
@@ -417,12 +457,16 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
         fn = law[LAW_KN] * delta               # the spring alone is applied
         fxi = fn * ex - ft * ez
         fzi = fn * ez + ft * ex
-        F[i, FX] += fxi
-        F[i, FZ] += fzi
-        F[i, TY] += ci * ft
+        fix += fxi
+        fiz += fzi
+        tiy += ci * ft
         F[j, FX] -= fxi
         F[j, FZ] -= fzi
         F[j, TY] += cj * ft
+    if cur >= 0:
+        F[cur, FX] = fix
+        F[cur, FZ] = fiz
+        F[cur, TY] = tiy
     if worst_k >= 0:
         fail[0] = FAIL_OVERLAP
         fail[1] = pair_i[worst_k]

@@ -10,6 +10,7 @@ directory as rundir.contract.EngineFailure; the engine does not import the run c
 """
 import math
 import os
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,6 +149,7 @@ class System:
         # 1: engine.kernels.advance (serial); more: engine.team.advance_team, a team of that
         # many threads on static slabs, whose results depend on the count, not on the cores
         self.threads = resolved_threads(threads)
+        self._team = None                       # its engine.team.Team, made at the first step
         implicit = dashpot == "implicit"
         self.law_pp = pp.packed(self.clip, implicit)
         self.law_pw = pw.packed(self.clip, implicit)
@@ -271,7 +273,10 @@ class System:
         if self.threads == 1:
             out = K.advance(*args)
         else:
-            out = team.advance_team(self.threads, *args)
+            if self._team is None:
+                self._team = team.Team(min(self.threads, self.n))
+                weakref.finalize(self, self._team.close)
+            out = team.advance_team(self.threads, *args, team=self._team)
         (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k, self.touch_inv,
          self.cand, self.n_cand, self.wall_touch, self.wall_geom, self.lift_ref) = out
         self.step += done

@@ -31,6 +31,7 @@ the force sums only (round-off).
 """
 import math
 import os
+import queue
 import threading
 
 import numpy as np
@@ -52,8 +53,9 @@ C_FLAGS = SLOT               # member t's barrier count at C_FLAGS + t * SLOT
 O_OVERLAP, O_WORK, O_BUILDS, O_D2, O_LIFT_REF = 0, 1, 2, 3, 4
 O_SIZE = 8
 # per-member counts (rows of out_i): interior touching pairs, cross-slab touching pairs, its
-# pairs in the list (its region of the list buffers starts at rstart[t])
-N_INTERIOR, N_CROSS, N_PAIRS = 0, 1, 2
+# pairs in the list (its region of the list buffers starts at rstart[t]), 1 + the largest
+# partner index of its pairs (the rows of its force buffer it may write beyond its own)
+N_INTERIOR, N_CROSS, N_PAIRS, N_REACH = 0, 1, 2, 3
 N_SIZE = 8
 # rows of a member's failure records fails[t]: its wall pass's and its pair pass's
 FAIL_WALLS, FAIL_PAIRS = 0, 1
@@ -178,29 +180,47 @@ def split_cross_slab(n_touch, touch_k, touch_inv, pair_j, h1, cross_k, cross_inv
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
-def kick_own(tid, h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F, to_F):
+def kick_own(tid, h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F, to_F, out_i):
     """v += kick a, w += kick tau/I for member tid's particles; the force is F (from_F: the
     call's first kick, F holding the last step's) or the sum of the buffers of members 0..tid
     in member order (a later member never adds to these rows: its pairs' partners come after
     it), which are cleared, and written to F when to_F (the call's last kick: F then holds
-    the step's forces for the next call)."""
+    the step's forces for the next call).  Rows at and beyond every earlier member's reach
+    (out_i[u, N_REACH]) read the member's own buffer alone: the earlier ones are 0 there, and
+    0.0 + f is what the sum in member order gives."""
+    reach = h0
+    for u in range(tid):
+        reach = max(reach, out_i[u, N_REACH])
+    reach = min(reach, h1)
     for i in range(h0, h1):
         if from_F:
             fx = F[i, FX]
             fz = F[i, FZ]
             ty = F[i, TY]
         else:
-            fx = Fb[0, i, FX]
-            fz = Fb[0, i, FZ]
-            ty = Fb[0, i, TY]
-            for t in range(1, tid + 1):
-                fx += Fb[t, i, FX]
-                fz += Fb[t, i, FZ]
-                ty += Fb[t, i, TY]
-            for t in range(tid + 1):
-                Fb[t, i, FX] = 0.0
-                Fb[t, i, FZ] = 0.0
-                Fb[t, i, TY] = 0.0
+            if i < reach:
+                fx = Fb[0, i, FX]
+                fz = Fb[0, i, FZ]
+                ty = Fb[0, i, TY]
+                for t in range(1, tid + 1):
+                    fx += Fb[t, i, FX]
+                    fz += Fb[t, i, FZ]
+                    ty += Fb[t, i, TY]
+                for t in range(tid):
+                    Fb[t, i, FX] = 0.0
+                    Fb[t, i, FZ] = 0.0
+                    Fb[t, i, TY] = 0.0
+            elif tid == 0:
+                fx = Fb[0, i, FX]
+                fz = Fb[0, i, FZ]
+                ty = Fb[0, i, TY]
+            else:
+                fx = 0.0 + Fb[tid, i, FX]
+                fz = 0.0 + Fb[tid, i, FZ]
+                ty = 0.0 + Fb[tid, i, TY]
+            Fb[tid, i, FX] = 0.0
+            Fb[tid, i, FZ] = 0.0
+            Fb[tid, i, TY] = 0.0
             if to_F:
                 F[i, FX] = fx
                 F[i, FZ] = fz
@@ -208,6 +228,15 @@ def kick_own(tid, h0, h1, kick, gx_m_s2, gz_m_s2, P, F, Fb, from_F, to_F):
         P[i, VX] += kick * (fx * P[i, INV_M] + gx_m_s2)
         P[i, VZ] += kick * (fz * P[i, INV_M] + gz_m_s2)
         P[i, W] += kick * ty * P[i, INV_I]
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def list_reach(n_pairs, pair_j, h1):
+    """1 + the largest partner index of a member's n_pairs pairs, at least h1 (its own end)."""
+    reach = h1
+    for k in range(n_pairs):
+        reach = max(reach, np.int64(pair_j[k]) + 1)
+    return reach
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
@@ -344,6 +373,7 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
     cand, n_cand, wall_touch, wall_geom = K.wall_candidate_list(h1 - h0, wall_mask[h0:h1],
                                                                 n_walls)
     lam_w = np.empty(wall_touch.shape[0], np.float64)
+    out_i[tid, N_REACH] = list_reach(out_i[tid, N_PAIRS], pair_j[r0:r1], h1)
     count = 0
     n_wtouch = 0
     if implicit:
@@ -363,7 +393,7 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
     for s in range(n_steps + 1):
         closing = s == n_steps
         kick_own(tid, h0, h1, half if closing else kick, gx_m_s2, gz_m_s2, P, F, Fb, s == 0,
-                 closing)
+                 closing, out_i)
         if implicit:
             count, work, aborted = team_sweeps(
                 tid, n_team, ctl, count, dashpot_sweeps, half if closing else kick, rstart, P,
@@ -399,6 +429,7 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
             pair_j[r0:r0 + n_new] = new_j[:n_new]
             pair_h[r0:r0 + n_new] = new_h[:n_new]
             out_i[tid, N_PAIRS] = n_new
+            out_i[tid, N_REACH] = list_reach(n_new, new_j, h1)
             out_f[tid, O_BUILDS] += 1.0
             K.build_wall_candidates(h1 - h0, Pw, skin_m, walls_now, wall_mask[h0:h1],
                                     wall_h[h0:h1], wall_f[h0:h1])
@@ -425,7 +456,7 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
             failed = (failed or fails[t, FAIL_WALLS, 0] != FAIL_NONE or
                       fails[t, FAIL_PAIRS, 0] != FAIL_NONE)
         if failed:
-            kick_own(tid, h0, h1, 0.0, gx_m_s2, gz_m_s2, P, F, Fb, False, True)  # F: the step's
+            kick_own(tid, h0, h1, 0.0, gx_m_s2, gz_m_s2, P, F, Fb, False, True, out_i)  # F: the step's
             break
     out_f[tid, O_LIFT_REF] = lift_ref
     return done
@@ -474,16 +505,101 @@ def member_bounds(n_team, n, pair_i, n_pairs, touching=None, wall_touching=None)
     return bounds
 
 
+def _helper_loop(tid, jobs, done):
+    """A helper thread of a Team: member tid of every job until it gets None."""
+    while True:
+        job = jobs.get()
+        if job is None:
+            return
+        try:
+            job(tid)
+        except BaseException:       # a job records its own errors; the helper must live on
+            pass
+        finally:
+            done.put(tid)
+
+
+class Team:
+    """The K - 1 helper threads of a team of K (members 1..K-1; the caller of run is member
+    0), started once and kept for every advance call of a System: a thread start and its
+    first hand-over of the GIL cost about 1 ms a call (measured, 1054 grains: 0.9-6.5 ms per
+    one-step call), a pile makes one call per check interval (45-180 of them).  Helpers are
+    pinned to the cores this process may use, when there are enough (a spin barrier waits
+    for the slowest member, and the scheduler moving a member costs a step or more:
+    measured 32-37 us per step pinned, 33-45 unpinned, 1054 grains); member 0 is pinned for
+    the length of each run, the caller's mask restored after.  close() stops the helpers
+    (System does it when it is collected); a deep copy of a System has none until its first step."""
+
+    def __init__(self, n_team):
+        self.n_team = int(n_team)
+        allowed = sorted(os.sched_getaffinity(0))
+        self._cores = allowed if len(allowed) >= self.n_team else None
+        self._jobs = [queue.SimpleQueue() for _ in range(self.n_team - 1)]
+        self._done = queue.SimpleQueue()
+        self._threads = [threading.Thread(target=_helper_loop, args=(tid, jobs, self._done),
+                                          daemon=True, name=f"stressdip-team-{tid}")
+                         for tid, jobs in enumerate(self._jobs, start=1)]
+        for th in self._threads:
+            th.start()
+        if self._cores is not None:
+            for tid in range(1, self.n_team):
+                self._jobs[tid - 1].put(lambda t: os.sched_setaffinity(0, {self._cores[t]}))
+            for _ in range(1, self.n_team):
+                self._done.get()
+
+    def run(self, job):
+        """job(tid) on every member at once (job must not raise: it records its errors);
+        returns when all are done."""
+        if not self._jobs and self.n_team > 1:
+            raise RuntimeError("the team was closed")
+        for jobs in self._jobs:
+            jobs.put(job)
+        try:
+            if self._cores is not None:
+                os.sched_setaffinity(0, {self._cores[0]})
+            job(0)
+        finally:
+            if self._cores is not None:
+                os.sched_setaffinity(0, self._cores)
+            for _ in self._jobs:
+                self._done.get()
+
+    def close(self):
+        """Stop the helpers (and wait for them: a closed team leaves no thread behind)."""
+        for jobs in self._jobs:
+            jobs.put(None)
+        self._jobs = []
+        for th in self._threads:
+            if th is not threading.current_thread():
+                th.join(timeout=5.0)
+        self._threads = []
+
+    def __deepcopy__(self, memo):
+        return None                 # a copied System makes its own team at its first step
+
+
 def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                  r_max_m, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, wall_mask, cand,
                  n_cand, wall_touch, wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s,
                  gate_open_s, rise_m_s, walls_now, law_pp, law_pw, overlap_limit_fraction,
-                 dashpot_sweeps, fail, stats):
+                 dashpot_sweeps, fail, stats, team=None):
     """engine.kernels.advance on a team of n_team threads (module docstring): the same
     arguments and return value (the team makes its own scratch, wall candidates and list
-    buffers from the state).  The calling thread is member 0."""
+    buffers from the state).  The calling thread is member 0.  team: a Team of n_team
+    members to run on (System keeps one); None starts one for this call."""
     n = P.shape[0]
     n_team = max(1, min(int(n_team), n))
+    if team is None or team.n_team != n_team:
+        own = Team(n_team)
+        try:
+            return advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF,
+                                lift_ref, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs,
+                                touch_k, touch_inv, wall_mask, cand, n_cand, wall_touch,
+                                wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s,
+                                gate_open_s, rise_m_s, walls_now, law_pp, law_pw,
+                                overlap_limit_fraction, dashpot_sweeps, fail, stats, own)
+        finally:
+            own.close()
     pi, pj = pair_i[:n_pairs].astype(np.int64), pair_j[:n_pairs].astype(np.int64)
     gap_sq = (P[pi, K.X] - P[pj, K.X]) ** 2 + (P[pi, K.Z] - P[pj, K.Z]) ** 2
     touching = gap_sq < (P[pi, K.R] + P[pj, K.R]) ** 2
@@ -514,16 +630,8 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
     done = [None] * n_team
     errors = []
 
-    # member t on the t-th core this process may use, when there are enough: a spin barrier
-    # waits for the slowest member, and the scheduler moving a member costs a step or more
-    # (measured: 32-37 us per step pinned, 33-45 unpinned, 1054 grains)
-    allowed = sorted(os.sched_getaffinity(0))
-    pin = len(allowed) >= n_team
-
     def member(tid):
         try:
-            if pin:
-                os.sched_setaffinity(0, {allowed[tid]})
             done[tid] = member_advance(
                 tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, Fb, REF,
                 lift_ref, skin_m, r_max_m, PI, PJ, PH, scratch_k[0], scratch_f[0], scratch_f[1],
@@ -534,16 +642,7 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
             ctl[C_ABORT] = 1
             errors.append(e)
 
-    others = [threading.Thread(target=member, args=(t,), daemon=True) for t in range(1, n_team)]
-    for th in others:
-        th.start()
-    try:
-        member(0)
-        for th in others:
-            th.join()
-    finally:
-        if pin:
-            os.sched_setaffinity(0, allowed)
+    team.run(member)
     if errors:
         raise errors[0]
     if ctl[C_OVERFLOW] != 0:

@@ -197,6 +197,53 @@ def test_a_member_that_raises_stops_the_team_instead_of_hanging_it(monkeypatch):
         s.advance(10)
 
 
+def team_threads():
+    import threading
+    return [t for t in threading.enumerate() if t.name.startswith("stressdip-team-")]
+
+
+def test_a_system_keeps_one_team_for_all_its_calls_and_stops_it_when_collected():
+    """The helpers start at the first step and serve every later call (a team per call cost
+    about 1 ms a call); the same bits as a team started for each call; a collected System's
+    helpers stop, and a deep copy makes a team of its own."""
+    import copy
+    import gc
+
+    from engine import team
+    gc.collect()                                    # earlier tests' systems
+    before = len(team_threads())
+    kept = system(2, "implicit", dt=IMPLICIT_DT_S)
+    fresh = system(2, "implicit", dt=IMPLICIT_DT_S)
+    first = None
+    for _ in range(4):
+        kept.advance(25)
+        first = first or kept._team
+        assert kept._team is first
+        args = (25, fresh.step, fresh.dt, fresh.gx, fresh.gz, fresh.P, fresh.F, fresh.REF,
+                fresh.lift_ref, fresh.skin, fresh.r_max, fresh.pair_i, fresh.pair_j,
+                fresh.pair_h, fresh.n_pairs, fresh.touch_k, fresh.touch_inv, fresh.wall_mask,
+                fresh.cand, fresh.n_cand, fresh.wall_touch, fresh.wall_geom, fresh.wall_h,
+                fresh.wall_f, fresh.walls0, fresh.wall_moves, fresh.wall_off,
+                fresh.schedule.gate_open_s, fresh.schedule.rise_m_s, fresh.walls_now,
+                fresh.law_pp, fresh.law_pw, fresh.max_overlap_fraction, fresh.dashpot_sweeps,
+                fresh.fail, fresh.stats)
+        out = team.advance_team(2, *args)           # no team given: one for this call
+        (done, fresh.pair_i, fresh.pair_j, fresh.pair_h, fresh.n_pairs, fresh.touch_k,
+         fresh.touch_inv, fresh.cand, fresh.n_cand, fresh.wall_touch, fresh.wall_geom,
+         fresh.lift_ref) = out
+        fresh.step += done
+    assert np.array_equal(kept.P, fresh.P) and np.array_equal(kept.F, fresh.F)
+    assert len(team_threads()) == before + 1        # kept's helper; the per-call ones stopped
+    twin = copy.deepcopy(kept)
+    assert twin._team is None
+    twin.advance(25)
+    kept.advance(25)
+    assert twin._team is not kept._team and np.array_equal(twin.P, kept.P)
+    del kept, twin, first
+    gc.collect()
+    assert len(team_threads()) == before
+
+
 def test_member_slabs_split_a_step_s_cost_evenly():
     """Hand-computed with the cost model's weights (engine.team.COST_*: 14 ns a particle, 1.3
     a pair of the list, 19 more a touching pair, 27 a touching wall contact)."""
