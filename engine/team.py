@@ -279,11 +279,28 @@ def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, rstart, P, Pw, walls_no
     p0 = rstart[tid]
     p1 = p0 + out_i[tid, N_PAIRS]
     n_int = out_i[tid, N_INTERIOR]
+    # the last member's interior contacts from q_tail on touch none of the particles of the
+    # cross-slab contacts (it has none of its own; the others' partners in its slab lie below
+    # their reach), so they commute with the cross-slab sweep: the member sweeps them forward
+    # and back while member 0 sweeps the cross-slab contacts, as many as those (so that all
+    # three phases stay balanced: the slabs' costs count the cross-slab pairs in member 0's);
+    # the same operations in the same order for every particle (the same bits)
+    q_tail = n_int
+    if tid == n_team - 1 and tid > 0:
+        reach = 0
+        n_cross = 0
+        for u in range(tid):
+            reach = max(reach, out_i[u, N_REACH])
+            n_cross += out_i[u, N_CROSS]
+        q_tail = max(first_contact_from(n_int, touch_k[p0:p1], pair_i[p0:p1], reach),
+                     n_int - n_cross)
+    a1 = p0 + q_tail
+    a2 = p0 + n_int
     for s in range(n_sweeps):
         work += K.implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, Pw, walls_now,
                                          law_pw, kick, lam_w, s == 0, False)
-        K.implicit_damping_pairs(n_int, touch_k[p0:p1], touch_inv[p0:p1], pair_i[p0:p1],
-                                 pair_j[p0:p1], P, law_pp, kick, lam_p[p0:p1], s == 0, False)
+        K.implicit_damping_pairs(q_tail, touch_k[p0:a1], touch_inv[p0:a1], pair_i[p0:p1],
+                                 pair_j[p0:p1], P, law_pp, kick, lam_p[p0:a1], s == 0, False)
         count += 1
         if barrier(ctl, tid, n_team, count):
             return count, work, True
@@ -292,14 +309,34 @@ def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, rstart, P, Pw, walls_no
                              law_pp, kick, lam_c, s == 0, False)
             sweep_cross_slab(n_team, rstart, out_i, cross_k, cross_inv, pair_i, pair_j, P,
                              law_pp, kick, lam_c, False, True)
+        if q_tail < n_int:
+            for backward in (False, True):
+                K.implicit_damping_pairs(n_int - q_tail, touch_k[a1:a2], touch_inv[a1:a2],
+                                         pair_i[p0:p1], pair_j[p0:p1], P, law_pp, kick,
+                                         lam_p[a1:a2], s == 0 and not backward, backward)
         count += 1
         if barrier(ctl, tid, n_team, count):
             return count, work, True
-        K.implicit_damping_pairs(n_int, touch_k[p0:p1], touch_inv[p0:p1], pair_i[p0:p1],
-                                 pair_j[p0:p1], P, law_pp, kick, lam_p[p0:p1], False, True)
+        K.implicit_damping_pairs(q_tail, touch_k[p0:a1], touch_inv[p0:a1], pair_i[p0:p1],
+                                 pair_j[p0:p1], P, law_pp, kick, lam_p[p0:a1], False, True)
         work += K.implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, Pw, walls_now,
                                          law_pw, kick, lam_w, False, True)
     return count, work, False
+
+
+@njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+def first_contact_from(n_touch, touch_k, pair_i, i_from):
+    """The first of n_touch touching contacts (list indices touch_k, ascending first particle)
+    whose first particle is i_from or later (n_touch when none is)."""
+    lo = 0
+    hi = n_touch
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if np.int64(pair_i[touch_k[mid]]) < i_from:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
