@@ -106,16 +106,19 @@ def build_system(scene):
 
 # -- tables of the contract -----------------------------------------------------------------------
 
-def particles_frame(s):
+def particles_frame(s, mass=True):
+    """The particles table in id order (mass False: a snapshot's columns)."""
     order = np.argsort(s.pid)
-    return pd.DataFrame({
-        "id": s.pid[order], "x_m": s.x[order], "z_m": s.z[order],
-        "radius_m": s.radius[order], "mass_kg": s.mass[order], "vx_m_s": s.vx[order],
-        "vz_m_s": s.vz[order], "omega_y_rad_s": s.w[order]})
+    cols = {"id": s.pid[order], "x_m": s.x[order], "z_m": s.z[order],
+            "radius_m": s.radius[order]}
+    if mass:
+        cols["mass_kg"] = s.mass[order]
+    cols.update(vx_m_s=s.vx[order], vz_m_s=s.vz[order], omega_y_rad_s=s.w[order])
+    return pd.DataFrame(cols)
 
 
 def snapshot_frame(s):
-    return particles_frame(s).drop(columns="mass_kg")
+    return particles_frame(s, mass=False)
 
 
 def base_contacts_frame(s):

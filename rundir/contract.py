@@ -33,6 +33,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -148,17 +149,25 @@ def commit_dir(tmp_dir, final_dir):
     os.replace(tmp_dir, final_dir)
 
 
+def in_columns(df, columns):
+    """df with exactly these columns in this order (itself when it has them already: a
+    snapshot a pile writes by the hundred needs no copy)."""
+    columns = list(columns)
+    return df if list(df.columns) == columns else df[columns]
+
+
 def write_csv(df, path):
     """df.to_csv(path, index=False), twice as fast for a table of plain numbers (the 90
     snapshots of a 1000-grain pile: 0.65 s less): Python's shortest repr of each float, as
     pandas writes it.  A table with text, NaN or None goes through pandas (it writes those
     its own way: quoting, empty fields)."""
-    plain = (all(df[c].dtype.kind in "iubf" for c in df.columns)
-             and not df.isna().to_numpy().any())
+    arrays = [df[c].to_numpy() for c in df.columns]
+    plain = (all(a.dtype.kind in "iubf" for a in arrays)
+             and not any(a.dtype.kind == "f" and np.isnan(a).any() for a in arrays))
     if not plain:
         df.to_csv(path, index=False)
         return
-    columns = [df[c].tolist() for c in df.columns]
+    columns = [a.tolist() for a in arrays]
     with open(path, "w") as f:
         f.write(",".join(map(str, df.columns)) + "\n")
         f.writelines(",".join(map(str, row)) + "\n" for row in zip(*columns))
@@ -195,7 +204,7 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
             rows = []
             for k, (t, df) in enumerate(snapshots):
                 _check_columns(df, SNAPSHOT_COLUMNS, "snapshot")
-                write_csv(df[list(SNAPSHOT_COLUMNS)], snap_dir / f"{k:05d}.csv")
+                write_csv(in_columns(df, SNAPSHOT_COLUMNS), snap_dir / f"{k:05d}.csv")
                 rows.append({"snapshot": k, "t_s": t})
             pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
         for folder, files in ((tmp, extra_files), (tmp / "snapshots", snapshot_files)):
