@@ -106,19 +106,24 @@ def build_system(scene):
 
 # -- tables of the contract -----------------------------------------------------------------------
 
-def particles_frame(s, mass=True):
-    """The particles table in id order (mass False: a snapshot's columns)."""
+def particle_columns(s, mass=True):
+    """The particles table's columns in id order, a dict of arrays (mass False: a snapshot's
+    columns, rundir.contract.table_columns)."""
     order = np.argsort(s.pid)
     cols = {"id": s.pid[order], "x_m": s.x[order], "z_m": s.z[order],
             "radius_m": s.radius[order]}
     if mass:
         cols["mass_kg"] = s.mass[order]
     cols.update(vx_m_s=s.vx[order], vz_m_s=s.vz[order], omega_y_rad_s=s.w[order])
-    return pd.DataFrame(cols)
+    return cols
+
+
+def particles_frame(s):
+    return pd.DataFrame(particle_columns(s))
 
 
 def snapshot_frame(s):
-    return particles_frame(s, mass=False)
+    return particle_columns(s, mass=False)
 
 
 def base_contacts_frame(s):

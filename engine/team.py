@@ -4,8 +4,8 @@ the step loop on its own slab of particles, meeting at spin barriers (engine/REA
 
 Why not numba's prange: a parallel region per pass costs tens of microseconds to start, a
 step of a 1000-grain pile is about 50, and the implicit dashpot's Gauss-Seidel sweep stayed
-serial; the team starts its threads once per call of advance (thousands of steps) and syncs
-with a barrier of about 0.1 us (two stores and a spin on a flag per thread).
+serial; the team's threads are started once for a System (Team) and sync with a barrier of
+about 0.1 us (two stores and a spin on a flag per thread).
 
 Scheme, team of K threads (member t owns the particles [b_t, b_t+1), contiguous in the
 spatially sorted order, cut at equal shares of a step's cost: member_bounds):
@@ -16,7 +16,8 @@ spatially sorted order, cut at equal shares of a step's cost: member_bounds):
   - implicit dashpot, the symmetric Gauss-Seidel sweep in this order: every member's wall
     contacts and its interior pairs (both particles its own) forward, all at once (they share
     no particle); then the pairs across slabs forward and back in reverse order, by member 0
-    alone; then the interior pairs and the walls back, all at once.  Symmetric, so the
+    alone (while the last member sweeps those of its interior pairs that commute with them:
+    team_sweeps); then the interior pairs and the walls back, all at once.  Symmetric, so the
     properties of engine.kernels.implicit_damping_sweeps hold (momentum, energy, stability);
     a different contact order than the serial sweep's, so implicit runs at K threads differ
     from serial ones by what the order of one sweep changes (tests/test_engine_threads.py);

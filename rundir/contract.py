@@ -126,7 +126,7 @@ def git_revision():
 
 
 def _check_columns(df, columns, what):
-    missing = [c for c in columns if c not in df.columns]
+    missing = [c for c in columns if c not in table_columns(df)]
     if missing:
         raise RunDirError(f"{what} lacks columns {missing}")
 
@@ -149,27 +149,40 @@ def commit_dir(tmp_dir, final_dir):
     os.replace(tmp_dir, final_dir)
 
 
+def table_columns(df):
+    """The column names of a table: a DataFrame, or a dict of column name -> 1-D array (what
+    an engine may hand over for a snapshot: a pile writes them by the hundred, and building a
+    DataFrame for each cost more than writing it)."""
+    return list(df.keys()) if isinstance(df, dict) else list(df.columns)
+
+
 def in_columns(df, columns):
-    """df with exactly these columns in this order (itself when it has them already: a
-    snapshot a pile writes by the hundred needs no copy)."""
+    """df with exactly these columns in this order (itself when it has them already)."""
     columns = list(columns)
-    return df if list(df.columns) == columns else df[columns]
+    if table_columns(df) == columns:
+        return df
+    return {c: df[c] for c in columns} if isinstance(df, dict) else df[columns]
 
 
 def write_csv(df, path):
     """df.to_csv(path, index=False), twice as fast for a table of plain numbers (the 90
     snapshots of a 1000-grain pile: 0.65 s less): Python's shortest repr of each float, as
     pandas writes it.  A table with text, NaN or None goes through pandas (it writes those
-    its own way: quoting, empty fields)."""
-    arrays = [df[c].to_numpy() for c in df.columns]
+    its own way: quoting, empty fields).  df: a DataFrame or a dict of columns
+    (table_columns)."""
+    if isinstance(df, dict):
+        df = {c: np.asarray(a) for c, a in df.items()}
+        arrays = list(df.values())
+    else:
+        arrays = [df[c].to_numpy() for c in df.columns]
     plain = (all(a.dtype.kind in "iubf" for a in arrays)
              and not any(a.dtype.kind == "f" and np.isnan(a).any() for a in arrays))
     if not plain:
-        df.to_csv(path, index=False)
+        pd.DataFrame(df).to_csv(path, index=False)
         return
     columns = [a.tolist() for a in arrays]
     with open(path, "w") as f:
-        f.write(",".join(map(str, df.columns)) + "\n")
+        f.write(",".join(map(str, table_columns(df))) + "\n")
         f.writelines(",".join(map(str, row)) + "\n" for row in zip(*columns))
 
 
@@ -179,7 +192,8 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
 
     run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
     wall_time_s; the rest of RUN_JSON_FIELDS is filled here.  particles, base_contacts,
-    timeseries, pair_contacts: DataFrames with the contract's columns.  snapshots: list of (t_s, DataFrame).
+    timeseries, pair_contacts: DataFrames with the contract's columns.  snapshots: list of (t_s,
+    table): a DataFrame or a dict of columns (table_columns).
     extra_files: {file name in the run directory: existing source path}, copied verbatim (engine
     logs and the like); a name may not shadow a contract file.  snapshot_files: the same for
     snapshots/ (the engine's VTK files of the snapshots).

@@ -268,3 +268,36 @@ def test_pair_capacity_bounds_the_partners_a_particle_can_have():
     # a hexagonal packing with its skin has 6 partners each, all of them after a bottom row's
     # particle in the sorted order: the bound holds them
     assert pair_capacity(1, np.ones(1), 0.4, 0.1) >= 6 + 16
+
+
+def test_the_last_member_s_early_sweep_shares_no_particle_with_the_cross_slab_pairs():
+    """What team_sweeps relies on to sweep the last member's tail during the cross-slab sweep:
+    the tail's contacts (from first_contact_from(reach) and the cross-slab count on) share no
+    particle with any cross-slab pair, on the block's touching contacts cut into 2 and 3
+    slabs; and first_contact_from is a lower bound search (hand-checked)."""
+    from engine.team import first_contact_from, member_bounds
+    s = system(1, "implicit", dt=IMPLICIT_DT_S)
+    s.advance(50)
+    i, j = s.pair_i[:s.n_pairs].astype(np.int64), s.pair_j[:s.n_pairs].astype(np.int64)
+    dist = np.hypot(s.P[i, K.X] - s.P[j, K.X], s.P[i, K.Z] - s.P[j, K.Z])
+    touching = dist < s.P[i, K.R] + s.P[j, K.R]
+    for n_team in (2, 3):
+        b = member_bounds(n_team, s.n, s.pair_i, s.n_pairs, touching)
+        owner = np.searchsorted(b, np.arange(s.n), side="right") - 1
+        last = n_team - 1
+        earlier = owner[i] < last
+        reach = max(max(int(j[earlier & (owner[i] == u)].max(initial=b[u + 1] - 1)) + 1,
+                        int(b[u + 1])) for u in range(last))
+        cross = touching & (owner[i] != owner[j])
+        interior = np.flatnonzero(touching & (owner[i] == last))     # the last member's
+        n_int = len(interior)
+        q = first_contact_from(n_int, interior.astype(np.uint32), s.pair_i, reach)
+        assert q == np.count_nonzero(i[interior] < reach)
+        q_tail = max(q, n_int - int(np.count_nonzero(cross)))
+        tail = interior[q_tail:]
+        assert len(tail) > 0, "the block gives the last member no early sweep: a weak test"
+        shared = set(i[tail]) | set(j[tail])
+        assert not shared & (set(i[cross]) | set(j[cross]))
+    idx = np.array([0, 1, 2, 3], np.uint32)
+    first = np.array([2, 2, 5, 7], np.uint32)
+    assert [first_contact_from(4, idx, first, v) for v in (0, 2, 3, 5, 6, 8)] == [0, 0, 2, 2, 3, 4]
