@@ -331,6 +331,18 @@ def pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, updat
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def next_first_particle(P, F, cur, fix, fiz, tiy, i):
+    """The force passes' switch to the next run of pairs (first particle i): particle cur's
+    force sums, held in registers along its run, stored (cur < 0: none yet); i's state and
+    force sums loaded.  Returns (x, z, vx, vz, w, r, fx, fz, ty) of i."""
+    if cur >= 0:
+        F[cur, FX] = fix
+        F[cur, FZ] = fiz
+        F[cur, TY] = tiy
+    return P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, W], P[i, R], F[i, FX], F[i, FZ], F[i, TY]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
                 overlap_limit_fraction, fail, touch_k, touch_inv):
     """Add the forces and torques of every touching pair of the list; update its history.
@@ -359,13 +371,9 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
         i = np.int64(pair_i[k])
         j = pair_j[k]
         if i != cur:
-            if cur >= 0:
-                F[cur, FX] = fix
-                F[cur, FZ] = fiz
-                F[cur, TY] = tiy
+            xi, zi, vxi, vzi, wi, ri, fix, fiz, tiy = next_first_particle(P, F, cur, fix, fiz,
+                                                                          tiy, i)
             cur = i
-            xi, zi, vxi, vzi, wi, ri = P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, W], P[i, R]
-            fix, fiz, tiy = F[i, FX], F[i, FZ], F[i, TY]
         rj = P[j, R]
         ex, ez, delta, ci, cj = contact_geometry(xi - P[j, X], zi - P[j, Z],
                                                  touch_inv[q], ri, rj)
@@ -428,13 +436,9 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
         i = np.int64(pair_i[k])
         j = pair_j[k]
         if i != cur:
-            if cur >= 0:
-                F[cur, FX] = fix
-                F[cur, FZ] = fiz
-                F[cur, TY] = tiy
+            xi, zi, vxi, vzi, wi, ri, fix, fiz, tiy = next_first_particle(P, F, cur, fix, fiz,
+                                                                          tiy, i)
             cur = i
-            xi, zi, vxi, vzi, wi, ri = P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, W], P[i, R]
-            fix, fiz, tiy = F[i, FX], F[i, FZ], F[i, TY]
         rj = P[j, R]
         ex, ez, delta, ci, cj = contact_geometry(xi - P[j, X], zi - P[j, Z],
                                                  touch_inv[q], ri, rj)
