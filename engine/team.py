@@ -554,6 +554,7 @@ def _helper_loop(tid, jobs, done):
         except BaseException:       # a job records its own errors; the helper must live on
             pass
         finally:
+            job = None              # the call's arrays are not kept alive until the next one
             done.put(tid)
 
 
