@@ -628,17 +628,6 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
     members to run on (System keeps one); None starts one for this call."""
     n = P.shape[0]
     n_team = max(1, min(int(n_team), n))
-    if team is None or team.n_team != n_team:
-        own = Team(n_team)
-        try:
-            return advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF,
-                                lift_ref, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs,
-                                touch_k, touch_inv, wall_mask, cand, n_cand, wall_touch,
-                                wall_geom, wall_h, wall_f, walls0, wall_moves, wall_off_s,
-                                gate_open_s, rise_m_s, walls_now, law_pp, law_pw,
-                                overlap_limit_fraction, dashpot_sweeps, fail, stats, own)
-        finally:
-            own.close()
     pi, pj = pair_i[:n_pairs].astype(np.int64), pair_j[:n_pairs].astype(np.int64)
     gap_sq = (P[pi, K.X] - P[pj, K.X]) ** 2 + (P[pi, K.Z] - P[pj, K.Z]) ** 2
     touching = gap_sq < (P[pi, K.R] + P[pj, K.R]) ** 2
@@ -681,7 +670,14 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
             ctl[C_ABORT] = 1
             errors.append(e)
 
-    team.run(member)
+    if team is not None and team.n_team == n_team:
+        team.run(member)
+    else:
+        own = Team(n_team)
+        try:
+            own.run(member)
+        finally:
+            own.close()
     if errors:
         raise errors[0]
     if ctl[C_OVERFLOW] != 0:
