@@ -204,14 +204,14 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
     tmp = staging_dir(out_dir)
     try:
         (tmp / "scene.yaml").write_text(yaml.safe_dump(scene, sort_keys=False))
-        write_csv(particles[list(PARTICLE_COLUMNS)], tmp / "particles.csv")
-        write_csv(base_contacts[list(BASE_CONTACT_COLUMNS)], tmp / "base_contacts.csv")
+        write_csv(in_columns(particles, PARTICLE_COLUMNS), tmp / "particles.csv")
+        write_csv(in_columns(base_contacts, BASE_CONTACT_COLUMNS), tmp / "base_contacts.csv")
         if timeseries is not None:
             _check_columns(timeseries, TIMESERIES_COLUMNS, "time series")
-            write_csv(timeseries[list(TIMESERIES_COLUMNS)], tmp / "timeseries.csv")
+            write_csv(in_columns(timeseries, TIMESERIES_COLUMNS), tmp / "timeseries.csv")
         if pair_contacts is not None:
             _check_columns(pair_contacts, PAIR_CONTACT_COLUMNS, "pair contacts table")
-            write_csv(pair_contacts[list(PAIR_CONTACT_COLUMNS)], tmp / "pair_contacts.csv")
+            write_csv(in_columns(pair_contacts, PAIR_CONTACT_COLUMNS), tmp / "pair_contacts.csv")
         if snapshots:
             snap_dir = tmp / "snapshots"
             snap_dir.mkdir()
