@@ -16,7 +16,8 @@ gravity_m_s2  a number g (pointing -z) or a pair (gx, gz)
 
 Optional: max_overlap_fraction (blow-up limit, default 0.3 of the smaller radius), skin_m
 (Verlet skin, default 0.2 largest diameters), dashpot ("explicit", LIGGGHTS' scheme, default;
-or "implicit": backward-Euler damping impulses, engine/README.md, with dashpot_sweeps
+or "implicit": backward-Euler damping impulses, "implicit_onset": the same while the surfaces
+overlap within the step, engine/README.md, with dashpot_sweeps
 symmetric Gauss-Seidel sweeps per step), threads (default 1: the serial kernels; K > 1: a team
 of K threads on static particle slabs, bit-identical from rerun to rerun at a fixed K; 0: the
 cores the process may use; engine/README.md "Threads").

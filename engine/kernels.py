@@ -48,9 +48,12 @@ FAIL_OVERLAP = 1
 
 # columns of a packed contact law (one float64 array per contact kind: pair, wall)
 LAW_KN, LAW_KT, LAW_CN, LAW_CT, LAW_MU, LAW_MU_R, LAW_CLIP = 0, 1, 2, 3, 4, 5, 6
-# 1: the normal dashpot is implicit (numerics.dashpot): the step then calls the force passes
-# *_implicit_dashpot and implicit_damping_sweeps applies the dashpot; 0: explicit
+# the normal dashpot scheme (numerics.dashpot): 0 explicit; IMPLICIT_PLAIN, IMPLICIT_ONSET:
+# the step calls the force passes *_implicit_dashpot and implicit_damping_sweeps applies the
+# dashpot, over the whole step (plain) or over the part of the drift with the surfaces
+# overlapping (onset: onset_damping_impulse; the sweep also visits the contacts about to open)
 LAW_IMPLICIT = 7
+IMPLICIT_PLAIN, IMPLICIT_ONSET = 1.0, 2.0
 LAW_SIZE = 8                 # engine.kernels.law_values unpacks exactly this many
 # columns of a contact's history (pairs: pair_h[k]; walls: wall_h[i, k]): tangential
 # displacement vector (x, z) and the rolling spring's torque (y)
@@ -156,8 +159,30 @@ def rolling_on(law):
 # Clipped law: the step's total normal impulse may not pull (lam >= -kn delta dt).
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, law, dt_s, lam,
-                           first, backward):
+def onset_damping_impulse(v0_m_s, delta0_m, cdt_kg, drift_s, inv_a1):
+    """The onset scheme's backward-Euler dashpot impulse over a kick interval tau [N s, > 0
+    pushes apart] of a contact whose overlap is delta0 now (< 0: a gap) and whose relative
+    normal velocity (> 0 opening) is v0 without this impulse: the dashpot acts while the
+    surfaces overlap during the drift that follows (drift_s = dt) at the new velocity
+    v' = v0 + p / m_eff, so its impulse is cn (tau / dt) times the overlap gained then,
+    p = cn (tau / dt) (max(delta0 - v' dt, 0) - max(delta0, 0)).  Solved piece by piece (p is
+    monotone in v'): overlapping all the drift, p = -cn tau v' (the plain scheme's); opening
+    within it, -cn tau delta0 / dt; closing within it, cn tau (delta0 / dt - v'); apart, 0.
+    cdt = cn tau, inv_a1 = 1 / (1 + cn tau / m_eff).  (A call's opening and closing half
+    kicks, tau = dt / 2, each give half of one drift's impulse.)"""
+    reach_m_s = delta0_m / drift_s          # the v' at which the surfaces just meet at dt
+    if delta0_m >= 0.0:
+        if v0_m_s * inv_a1 <= reach_m_s:
+            return -cdt_kg * v0_m_s * inv_a1
+        return -cdt_kg * reach_m_s
+    if v0_m_s < reach_m_s:
+        return cdt_kg * (reach_m_s - v0_m_s) * inv_a1
+    return 0.0
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, law, dt_s,
+                           drift_s, lam, first, backward):
     """One sweep of the wall contacts listed by touching_walls (rows
     wall_touch[:n_touch], (dx, dz, 1/distance) in wall_geom).  lam[q]: impulse of contact q so
     far (reset when first); backward: the contacts in reverse order.  Returns the work of the
@@ -166,6 +191,7 @@ def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, l
     cdt = law[LAW_CN] * dt_s
     kn_N_m = law[LAW_KN]
     clip_attractive = law[LAW_CLIP] != 0.0
+    onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
     for qq in range(n_touch):
         q = n_touch - 1 - qq if backward else qq
         c = wall_touch[q]
@@ -179,11 +205,18 @@ def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, l
         w = P[i, INV_M]
         inv_a1 = 1.0 / (1.0 + cdt * w)          # off the sweep's dependency chain
         old = 0.0 if first else lam[q]
-        new = old - (cdt * vn + old) * inv_a1
-        if clip_attractive:
+        if onset:
             delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
                                wall_geom[q, 1] * wall_geom[q, 1]) * inv
-            new = max(new, -kn_N_m * delta * dt_s)
+            new = onset_damping_impulse(vn - old * w, delta, cdt, drift_s, inv_a1)
+            if clip_attractive:
+                new = max(new, -kn_N_m * max(delta, 0.0) * dt_s)
+        else:
+            new = old - (cdt * vn + old) * inv_a1
+            if clip_attractive:
+                delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
+                                   wall_geom[q, 1] * wall_geom[q, 1]) * inv
+                new = max(new, -kn_N_m * delta * dt_s)
         dp = new - old
         lam[q] = new
         P[i, VX] += dp * w * ex
@@ -193,14 +226,15 @@ def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, l
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, dt_s, lam, first,
-                           backward):
+def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, dt_s, drift_s,
+                           lam, first, backward):
     """One sweep of the pair contacts listed by touching_pairs (list indices
     touch_k[:n_touch], 1/distance in touch_inv).  lam, first, backward as
     implicit_damping_walls."""
     cdt = law[LAW_CN] * dt_s
     kn_N_m = law[LAW_KN]
     clip_attractive = law[LAW_CLIP] != 0.0
+    onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
     # the list is sorted by i, so a particle's contacts as i come in a run: its velocity is
     # held in registers along the run (the same operations in the same order: the same bits;
     # the sweep is a chain of dependent updates, and a store and reload of v_i lengthened
@@ -227,10 +261,16 @@ def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, 
         wj = P[j, INV_M]
         inv_a1 = 1.0 / (1.0 + cdt * (wi + wj))  # off the sweep's dependency chain
         old = 0.0 if first else lam[q]
-        new = old - (cdt * vn + old) * inv_a1
-        if clip_attractive:
+        if onset:
             delta = ri + P[j, R] - (dx * dx + dz * dz) * inv
-            new = max(new, -kn_N_m * delta * dt_s)
+            new = onset_damping_impulse(vn - old * (wi + wj), delta, cdt, drift_s, inv_a1)
+            if clip_attractive:
+                new = max(new, -kn_N_m * max(delta, 0.0) * dt_s)
+        else:
+            new = old - (cdt * vn + old) * inv_a1
+            if clip_attractive:
+                delta = ri + P[j, R] - (dx * dx + dz * dz) * inv
+                new = max(new, -kn_N_m * delta * dt_s)
         dp = new - old
         lam[q] = new
         vxi += dp * wi * ex
@@ -245,7 +285,7 @@ def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def implicit_damping_sweeps(n_sweeps, n_wtouch, wall_touch, wall_geom, cand, walls_now,
                             n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, law_pw,
-                            dt_s, lam_w, lam_p):
+                            dt_s, drift_s, lam_w, lam_p):
     """The implicit normal dashpot over dt_s: n_sweeps symmetric Gauss-Seidel sweeps of the
     backward-Euler damping of the touching contacts of the last force evaluation (walls then
     pairs, then the same contacts back in reverse order).  Returns the moving walls' work [J].
@@ -258,13 +298,13 @@ def implicit_damping_sweeps(n_sweeps, n_wtouch, wall_touch, wall_geom, cand, wal
     work = 0.0
     for s in range(n_sweeps):
         work += implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now,
-                                       law_pw, dt_s, lam_w, s == 0, False)
+                                       law_pw, dt_s, drift_s, lam_w, s == 0, False)
         implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, dt_s,
-                               lam_p, s == 0, False)
+                               drift_s, lam_p, s == 0, False)
         implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law_pp, dt_s,
-                               lam_p, False, True)
+                               drift_s, lam_p, False, True)
         work += implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, walls_now,
-                                       law_pw, dt_s, lam_w, False, True)
+                                       law_pw, dt_s, drift_s, lam_w, False, True)
     return work
 
 
@@ -297,6 +337,64 @@ def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
     for q in range(m):
         touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
     return m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, sweep_k,
+                            sweep_inv, roll, gap_m):
+    """touching_pairs, and in the same pass the onset scheme's sweep list: the pairs that
+    overlap or are less than gap_m apart (onset_gap_m: those a step can close), in list order
+    (sorted by i, as the team's sweeps need), into sweep_k, sweep_inv.  Returns (touching,
+    swept)."""
+    m = 0
+    ms = 0
+    for k in range(n_pairs):
+        i = pair_i[k]
+        j = pair_j[k]
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        rsum = P[i, R] + P[j, R]
+        rsq = dx * dx + dz * dz
+        rnear = rsum + gap_m
+        t = rsq < rsum * rsum
+        touch_k[m] = k
+        touch_inv[m] = rsq
+        m += 1 if t else 0
+        sweep_k[ms] = k
+        sweep_inv[ms] = rsq
+        ms += 1 if rsq < rnear * rnear else 0
+        pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
+        pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
+        if roll:                            # else never written: stays 0
+            pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
+    for q in range(m):
+        touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
+    for q in range(ms):
+        sweep_inv[q] = 1.0 / math.sqrt(sweep_inv[q])
+    return m, ms
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def max_speed_sq(P, h0, h1):
+    """The largest v^2 of particles h0..h1-1 [m^2/s^2]."""
+    v2 = 0.0
+    for i in range(h0, h1):
+        v2 = max(v2, P[i, VX] * P[i, VX] + P[i, VZ] * P[i, VZ])
+    return v2
+
+
+# the onset scheme sweeps the contacts with a gap below ONSET_GAP_SPEEDS x the fastest
+# particle's speed x dt: two particles close at most twice the fastest speed, and the next
+# kick may add to it (a margin of 1.25); a pair closing faster is missed for one step (it is
+# then damped as the plain scheme damps every contact's first step)
+ONSET_GAP_SPEEDS = 2.5
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def onset_gap_m(v2max_m2_s2, dt_s, wall_speed_m_s):
+    """The largest gap the onset scheme's sweep visits [m] (> 0)."""
+    return ((ONSET_GAP_SPEEDS * math.sqrt(v2max_m2_s2) + 2.0 * abs(wall_speed_m_s)) * dt_s
+            + 1e-15)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -414,15 +512,23 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
-                overlap_limit_fraction, fail, touch_k, touch_inv):
+                overlap_limit_fraction, fail, touch_k, touch_inv, sweep_k, sweep_inv, gap_m):
     """pair_forces for the implicit dashpot: the normal force applied is the spring alone
     (implicit_damping_sweeps applies the dashpot), while the Coulomb cap sees the law's
     normal force kn delta - cn vn with the (already damped) velocity the forces see, i.e. the
     dashpot force the contact just had, as in the explicit scheme.  A copy of pair_forces'
     loop, not a branch in it: any change inside that loop changed the compiler's FMA
-    contraction and the explicit scheme's bits (measured); the sub-models are shared."""
+    contraction and the explicit scheme's bits (measured); the sub-models are shared.
+    gap_m > 0 (the onset scheme): sweep_k, sweep_inv get its sweep list
+    (touching_and_near_pairs).  Returns (largest overlap, touching pairs, swept pairs: the
+    touching ones when gap_m is 0)."""
     roll = rolling_on(law)
-    n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
+    if gap_m > 0.0:
+        n_touch, n_sweep = touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
+                                                   touch_inv, sweep_k, sweep_inv, roll, gap_m)
+    else:
+        n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
+        n_sweep = n_touch
     dt_history = dt_s if update_history else 0.0
     overlap_max = 0.0
     worst = 0.0
@@ -475,7 +581,7 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
         fail[0] = FAIL_OVERLAP
         fail[1] = pair_i[worst_k]
         fail[2] = pair_j[worst_k]
-    return overlap_max, n_touch
+    return overlap_max, n_touch, n_sweep
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -519,6 +625,33 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
         wall_f[i, k, 2] = wall_f[i, k, 2] if t else 0.0
     for q in range(m):
         wall_geom[q, 2] = 1.0 / math.sqrt(wall_geom[q, 2])
+    return m
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, m, gap_m):
+    """The onset scheme's sweep list of wall contacts: after the m touching ones (as
+    touching_walls left them), the candidates on an active wall less than gap_m apart.
+    Returns the new count."""
+    for q in range(n_cand):
+        i = cand[q, 0]
+        k = cand[q, 1]
+        xi = P[i, X]
+        zi = P[i, Z]
+        ri = P[i, R]
+        cx, cz = closest_point_on_segment(xi, zi, walls_now[k, AX], walls_now[k, AZ],
+                                          walls_now[k, BX], walls_now[k, BZ],
+                                          walls_now[k, INV_LEN_SQ])
+        dx = xi - cx
+        dz = zi - cz
+        rsq = dx * dx + dz * dz
+        rnear = ri + gap_m
+        if rsq >= ri * ri and rsq < rnear * rnear and walls_now[k, ACTIVE] != 0.0:
+            wall_touch[m] = q
+            wall_geom[m, 0] = dx
+            wall_geom[m, 1] = dz
+            wall_geom[m, 2] = 1.0 / math.sqrt(rsq)
+            m += 1
     return m
 
 
@@ -583,10 +716,12 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
-                overlap_limit_fraction, fail, wall_touch, wall_geom):
+                overlap_limit_fraction, fail, wall_touch, wall_geom, gap_m):
     """wall_forces for the implicit dashpot: the spring alone applied, the Coulomb and
     rolling caps on the law's normal force (as pair_forces_implicit_dashpot); wall_f holds the
-    applied (spring) normal force."""
+    applied (spring) normal force.  gap_m > 0 (the onset scheme): the near contacts appended
+    to wall_touch, wall_geom (near_walls).  Returns (largest overlap, power of the moving
+    walls [W], touching contacts, swept contacts)."""
     n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
     dt_history = dt_s if update_history else 0.0
     law = law_values(law)
@@ -631,7 +766,10 @@ def wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now, 
         wall_f[i, k, 1] = fxi
         wall_f[i, k, 2] = fzi
         power += fzi * vw
-    return overlap_max, power, n_touch
+    n_sweep = n_touch
+    if gap_m > 0.0:
+        n_sweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, n_touch, gap_m)
+    return overlap_max, power, n_touch, n_sweep
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -890,18 +1028,31 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     half_skin = 0.5 * skin_m
     roll_pp = rolling_on(law_pp)
     implicit = law_pp[LAW_IMPLICIT] != 0.0
+    onset = law_pp[LAW_IMPLICIT] == IMPLICIT_ONSET
     done = 0
     kick = half
-    n_touch = 0
-    n_wtouch = 0
+    n_sweep = 0
+    n_wsweep = 0
     lam_p = np.empty(touch_k.shape[0] if implicit else 0, np.float64)
     lam_w = np.empty(wall_touch.shape[0] if implicit else 0, np.float64)
+    # the sweep's list of pair contacts: the touching ones, and with the onset scheme its own
+    # (touching or about to touch)
+    sweep_k = np.empty(touch_k.shape[0] if onset else 0, np.uint32)
+    sweep_inv = np.empty(touch_k.shape[0] if onset else 0, np.float64)
     if implicit:
-        # the touching contacts of the state the call starts from (the last force evaluation)
-        n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
-                                 roll_pp)
-        n_wtouch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
-                                  wall_geom)
+        # the contacts of the state the call starts from (the last force evaluation)
+        if onset:
+            gap = onset_gap_m(max_speed_sq(P, 0, n), dt_s, rise_m_s)
+            _, n_sweep = touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
+                                                 touch_inv, sweep_k, sweep_inv, roll_pp, gap)
+            n_wsweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom,
+                                  touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now,
+                                                 wall_touch, wall_geom), gap)
+        else:
+            n_sweep = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
+                                     roll_pp)
+            n_wsweep = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
+                                      wall_geom)
     for s in range(n_steps):
         # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0
@@ -915,10 +1066,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             if lam_w.shape[0] < wall_touch.shape[0]:
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
             # the damping of the velocity's own (half or whole) kick interval
-            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wtouch, wall_touch, wall_geom,
-                                                cand, walls_now, n_touch, touch_k, touch_inv,
+            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wsweep, wall_touch, wall_geom,
+                                                cand, walls_now, n_sweep,
+                                                sweep_k if onset else touch_k,
+                                                sweep_inv if onset else touch_inv,
                                                 pair_i, pair_j, P, law_pp, law_pw, kick,
-                                                lam_w, lam_p)
+                                                dt_s, lam_w, lam_p)
             d2max = drift(n, dt_s, P, F, REF)
         else:
             for i in range(n):
@@ -947,6 +1100,9 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             if touch_k.shape[0] < pair_i.shape[0]:
                 touch_k = np.empty(pair_i.shape[0], np.uint32)
                 touch_inv = np.empty(pair_i.shape[0], np.float64)
+            if onset and sweep_k.shape[0] < pair_i.shape[0]:
+                sweep_k = np.empty(pair_i.shape[0], np.uint32)
+                sweep_inv = np.empty(pair_i.shape[0], np.float64)
             build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f)
             cand, n_cand, wall_touch, wall_geom = wall_candidate_list(n, wall_mask, n_walls)
             for i in range(n):
@@ -955,18 +1111,19 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             lift_ref = lift
             stats[2] += 1.0
         if implicit:
-            ov_w, power, n_wtouch = wall_forces_implicit_dashpot(
+            gap = onset_gap_m(max_speed_sq(P, 0, n), dt_s, rise_m_s) if onset else 0.0
+            ov_w, power, _, n_wsweep = wall_forces_implicit_dashpot(
                 n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, True,
-                overlap_limit_fraction, fail, wall_touch, wall_geom)
-            ov_p, n_touch = pair_forces_implicit_dashpot(
+                overlap_limit_fraction, fail, wall_touch, wall_geom, gap)
+            ov_p, _, n_sweep = pair_forces_implicit_dashpot(
                 n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
-                overlap_limit_fraction, fail, touch_k, touch_inv)
+                overlap_limit_fraction, fail, touch_k, touch_inv, sweep_k, sweep_inv, gap)
         else:
-            ov_w, power, n_wtouch = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                                law_pw, dt_s, True, overlap_limit_fraction, fail,
-                                                wall_touch, wall_geom)
-            ov_p, n_touch = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s,
-                                        True, overlap_limit_fraction, fail, touch_k, touch_inv)
+            ov_w, power, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                         law_pw, dt_s, True, overlap_limit_fraction, fail,
+                                         wall_touch, wall_geom)
+            ov_p, _ = pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s,
+                                  True, overlap_limit_fraction, fail, touch_k, touch_inv)
         if roll_pp:
             pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True)
         stats[0] = max(stats[0], ov_w, ov_p)
@@ -987,10 +1144,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 lam_p = np.empty(touch_k.shape[0], np.float64)
             if lam_w.shape[0] < wall_touch.shape[0]:
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
-            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wtouch, wall_touch, wall_geom,
-                                                cand, walls_now, n_touch, touch_k, touch_inv,
+            stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wsweep, wall_touch, wall_geom,
+                                                cand, walls_now, n_sweep,
+                                                sweep_k if onset else touch_k,
+                                                sweep_inv if onset else touch_inv,
                                                 pair_i, pair_j, P, law_pp, law_pw, half,
-                                                lam_w, lam_p)
+                                                dt_s, lam_w, lam_p)
     return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
             wall_geom,
             lift_ref)
@@ -1006,12 +1165,14 @@ def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand
         F[i, FZ] = 0.0
         F[i, TY] = 0.0
     if law_pp[LAW_IMPLICIT] != 0.0:
-        ov_w, _, _ = wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                                  law_pw, dt_s, False, overlap_limit_fraction,
-                                                  fail, wall_touch, wall_geom)
-        ov_p, _ = pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp,
-                                               dt_s, False, overlap_limit_fraction, fail,
-                                               touch_k, touch_inv)
+        # the setup pass needs no sweep list (advance makes its own at a call's start)
+        ov_w, _, _, _ = wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f,
+                                                     walls_now, law_pw, dt_s, False,
+                                                     overlap_limit_fraction, fail, wall_touch,
+                                                     wall_geom, 0.0)
+        ov_p, _, _ = pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp,
+                                                  dt_s, False, overlap_limit_fraction, fail,
+                                                  touch_k, touch_inv, touch_k, touch_inv, 0.0)
     else:
         ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s,
                                  False, overlap_limit_fraction, fail, wall_touch, wall_geom)

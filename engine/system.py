@@ -70,8 +70,9 @@ class ContactLaw:
         return cls(float(d["kn_N_m"]), float(d["kt_N_m"]), float(d["cn_kg_s"]),
                    float(d["ct_kg_s"]), float(d["friction"]), rolling_friction(d))
 
-    def packed(self, clip_attractive_normal, implicit_dashpot=False):
-        """The law as the kernels take it: one float64 array, columns K.LAW_*."""
+    def packed(self, clip_attractive_normal, dashpot="explicit"):
+        """The law as the kernels take it: one float64 array, columns K.LAW_*; dashpot: the
+        scheme (scene.derived.DASHPOTS)."""
         law = np.zeros(K.LAW_SIZE)
         law[K.LAW_KN] = self.kn_N_m
         law[K.LAW_KT] = self.kt_N_m
@@ -80,7 +81,8 @@ class ContactLaw:
         law[K.LAW_MU] = self.friction
         law[K.LAW_MU_R] = self.rolling_friction
         law[K.LAW_CLIP] = 1.0 if clip_attractive_normal else 0.0
-        law[K.LAW_IMPLICIT] = 1.0 if implicit_dashpot else 0.0
+        law[K.LAW_IMPLICIT] = {"explicit": 0.0, "implicit": K.IMPLICIT_PLAIN,
+                               "implicit_onset": K.IMPLICIT_ONSET}[dashpot]
         return law
 
 
@@ -150,9 +152,8 @@ class System:
         # many threads on static slabs, whose results depend on the count, not on the cores
         self.threads = resolved_threads(threads)
         self._team = None                       # its engine.team.Team, made at the first step
-        implicit = dashpot == "implicit"
-        self.law_pp = pp.packed(self.clip, implicit)
-        self.law_pw = pw.packed(self.clip, implicit)
+        self.law_pp = pp.packed(self.clip, dashpot)
+        self.law_pw = pw.packed(self.clip, dashpot)
         self.max_overlap_fraction = float(max_overlap_fraction)
 
         nw = len(walls)

@@ -107,13 +107,17 @@ def implicit_dashpot_dt_bound_s(k_N_m, c_kg_s, m_eff_kg):
 
 
 # normal dashpot schemes (scene numerics.dashpot): explicit (LIGGGHTS', force with the
-# half-step velocity) or implicit (ours only: backward-Euler damping impulses)
-DASHPOTS = ("explicit", "implicit")
+# half-step velocity), or ours only: implicit (backward-Euler damping impulses over the step)
+# and implicit_onset (the same over the part of the step's drift in which the surfaces
+# overlap, contacts about to touch included; engine/README.md)
+DASHPOTS = ("explicit", "implicit", "implicit_onset")
+IMPLICIT_DASHPOTS = ("implicit", "implicit_onset")
 
 
 def normal_dt_bound_s(k_N_m, c_kg_s, m_eff_kg, dashpot="explicit"):
-    """dt bound of a normal spring-dashpot under the given dashpot scheme."""
-    if dashpot == "implicit":
+    """dt bound of a normal spring-dashpot under the given dashpot scheme (the onset scheme
+    is the implicit one on every contact that overlaps all step: the same bound)."""
+    if dashpot in IMPLICIT_DASHPOTS:
         return implicit_dashpot_dt_bound_s(k_N_m, c_kg_s, m_eff_kg)
     return leapfrog_dt_bound_s(k_N_m, c_kg_s, m_eff_kg)
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import jsonschema
 
-from scene.derived import (INERTIA_FACTOR, contact_time_s, damping_ratio, diameter_range_m,
+from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_time_s, damping_ratio, diameter_range_m,
                            lightest_particle_bounds_s, neighbor_skin_of, restitution_coefficient,
                            sphere_mass_kg)
 from scene.protocol import StepSchedule, gate_open_time_s, step_schedule
@@ -210,7 +210,7 @@ def check_timestep(rs):
             f"scene field numerics.dt_s = {dt:.4g} s is above the stability bound "
             f"{bound:.4g} s of the {mode} contact (spring-dashpot, lightest particle); "
             f"use dt below it")
-    fraction = (IMPLICIT_DENSE_PACKING_DT_FRACTION if rs.dashpot == "implicit"
+    fraction = (IMPLICIT_DENSE_PACKING_DT_FRACTION if rs.dashpot in IMPLICIT_DASHPOTS
                 else DENSE_PACKING_DT_FRACTION)
     limit = fraction * bound
     if dt > limit * (1.0 + DT_ROUNDING):

@@ -184,11 +184,14 @@ SCENE_SCHEMA = {
                     "a contact deeper than this fraction of the smaller radius is a blow-up "
                     "(ours stops the run)", default=0.3),
                 "dashpot": described(
-                    {"enum": ["explicit", "implicit"]},
+                    {"enum": ["explicit", "implicit", "implicit_onset"]},
                     "normal dashpot scheme: explicit (the force with the half-step velocity, "
-                    "LIGGGHTS' and YADE's; bound ~2 m_eff / cn for strong dashpots) or implicit "
-                    "(our engine only: backward-Euler damping impulses, engine/README.md; bound "
-                    "set by the springs)", default="explicit"),
+                    "LIGGGHTS' and YADE's; bound ~2 m_eff / cn for strong dashpots), implicit "
+                    "(our engine only: backward-Euler damping impulses over the step, "
+                    "engine/README.md; bound set by the springs) or implicit_onset (ours only: "
+                    "the same over the part of the step in which the surfaces overlap, contacts "
+                    "about to touch included: no impact sinks dt v into its partner; the same "
+                    "bound)", default="explicit"),
                 "dashpot_sweeps": described(
                     {"type": "integer", "minimum": 1},
                     "symmetric Gauss-Seidel sweeps of the implicit dashpot per step", default=1),

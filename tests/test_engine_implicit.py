@@ -1,5 +1,6 @@
-"""The implicit normal dashpot (numerics.dashpot: implicit, engine.kernels implicit_damping_*) on cases
-with exact answers: free fall of a touching pair, momentum, no ringing, energy, bound."""
+"""The implicit normal dashpots (numerics.dashpot: implicit and implicit_onset, engine.kernels
+implicit_damping_*) on cases with exact answers: free fall of a touching pair, momentum, no
+ringing, energy, bound (the onset scheme's own cases: tests/test_engine_onset.py)."""
 import math
 
 import numpy as np
@@ -21,6 +22,7 @@ PAPER = {"particle_particle": dict(kn_N_m=1471.47, kt_N_m=736.47, cn_kg_s=0.9958
 BASE = Segment("base", -0.05, 0.0, 0.05, 0.0, (0.0, 1.0), False)
 # the explicit scheme's bound: the wall dashpot, 2 m / cn_pw
 EXPLICIT_BOUND_S = leapfrog_dt_bound_s(1471.47, 4.97450, MASS_KG)
+IMPLICIT = ["implicit", "implicit_onset"]
 
 
 def particles(x, z, vx=None, vz=None):
@@ -61,15 +63,16 @@ def test_api_refuses_dt_above_the_implicit_bound():
                   dashpot="implicit")
 
 
+@pytest.mark.parametrize("dashpot", IMPLICIT)
 @pytest.mark.parametrize("dt_s", [1e-6, 2e-5])
-def test_touching_pair_falls_at_g(dt_s):
+def test_touching_pair_falls_at_g(dt_s, dashpot):
     """Two overlapping particles in free fall: no relative normal velocity, no damping impulse;
     the pair's centre of mass falls at exactly g (the per-particle implicit scheme fell at
     g / (1 + c dt / m))."""
     p = particles([0.0, 2 * RADIUS_M * 0.9995], [0.1, 0.1])
     t_end = 0.02
     out = run_particles(p, [], PAPER, "sphere", G, dt_s, t_end, t_end / 4,
-                        clip_attractive_normal=False, dashpot="implicit")
+                        clip_attractive_normal=False, dashpot=dashpot)
     t = out["t_s"][-1]
     vz = out["vz_m_s"][-1]
     assert vz.mean() == pytest.approx(-G * t, rel=1e-9)
@@ -87,11 +90,12 @@ def cluster(n=24, seed=3):
     return particles(x, z, rng.uniform(-0.05, 0.05, n), rng.uniform(-0.05, 0.05, n))
 
 
-def test_free_cluster_conserves_momentum_to_round_off():
+@pytest.mark.parametrize("dashpot", IMPLICIT)
+def test_free_cluster_conserves_momentum_to_round_off(dashpot):
     p = cluster()
     dt = 2e-5
     out = run_particles(p, [], PAPER, "sphere", (0.0, 0.0), dt, 200 * dt, 20 * dt,
-                        clip_attractive_normal=False, dashpot="implicit")
+                        clip_attractive_normal=False, dashpot=dashpot)
     scale = MASS_KG * np.sum(np.hypot(p["vx_m_s"], p["vz_m_s"]))
     for key, v0 in (("vx_m_s", p["vx_m_s"]), ("vz_m_s", p["vz_m_s"])):
         drift = np.abs(MASS_KG * (out[key].sum(axis=1) - v0.sum()))
@@ -101,7 +105,8 @@ def test_free_cluster_conserves_momentum_to_round_off():
     assert ke[-1] < 0.1 * ke[0]
 
 
-def test_fast_relative_mode_is_damped_not_ringing():
+@pytest.mark.parametrize("dashpot", IMPLICIT)
+def test_fast_relative_mode_is_damped_not_ringing(dashpot):
     """A head-on impact of two particles at 10x the explicit bound (a = cn dt / m_eff = 20):
     the relative normal velocity is removed in the impact step (to 5 % of the approach), then
     the pair is slowly pushed apart by the overdamped spring (relaxation rate k / cn): no
@@ -111,20 +116,28 @@ def test_fast_relative_mode_is_damped_not_ringing():
     gap = 2e-6
     p = particles([0.0, 2 * RADIUS_M + gap + v * dt], [0.0, 0.0], vx=[v / 2, -v / 2])
     out = run_particles(p, [], PAPER, "sphere", (0.0, 0.0), dt, 400 * dt, dt,
-                        clip_attractive_normal=False, dashpot="implicit")
+                        clip_attractive_normal=False, dashpot=dashpot)
     vrel = out["vx_m_s"][:, 1] - out["vx_m_s"][:, 0]          # > 0: separating
     after = vrel[np.argmax(vrel > -0.5 * v):]                  # from the impact on
+    if dashpot == "implicit_onset":
+        # the gap closes within the step, which ends just touching at the speed that closed
+        # the gap left (-0.19 v here); the next step removes it (measured: 13 nm deep, the
+        # plain scheme 1.6 um)
+        after = after[1:]
     assert np.all(np.abs(after) < 0.06 * v)
-    # one sign change (approach -> the slow push apart), then a monotonic decay
+    # one sign change (approach -> the slow push apart), a rise of at most two steps, then a
+    # monotonic decay
     assert np.all(after[1:] > 0.0)
-    assert np.all(np.diff(after[1:]) < 0.0)
+    peak = int(np.argmax(after))
+    assert peak <= 2 and np.all(np.diff(after[peak:]) < 0.0)
     # the slow mode: overlap relaxes monotonically (no oscillation of the gap)
     dist = out["x_m"][:, 1] - out["x_m"][:, 0]
-    k = np.argmax(vrel > -0.5 * v)
+    k = np.argmax(vrel > -0.5 * v) + (1 if dashpot == "implicit_onset" else 0)
     assert np.all(np.diff(dist[k + 1:]) >= -1e-15)
 
 
-def test_energy_never_grows_in_a_pile_landing_on_the_base():
+@pytest.mark.parametrize("dashpot", IMPLICIT)
+def test_energy_never_grows_in_a_pile_landing_on_the_base(dashpot):
     """The cluster dropped on the base at 10x the explicit bound: kinetic + gravity + normal
     spring energy never rises above its running minimum by more than the uncounted tangential
     springs can hold (0.1 % of the drop's energy scale)."""
@@ -134,7 +147,7 @@ def test_energy_never_grows_in_a_pile_landing_on_the_base():
     p["vz_m_s"][:] = 0.0
     dt = 10 * EXPLICIT_BOUND_S
     out = run_particles(p, [BASE], PAPER, "sphere", G, dt, 0.05, 20 * dt,
-                        clip_attractive_normal=False, dashpot="implicit")
+                        clip_attractive_normal=False, dashpot=dashpot)
     kn = 1471.47
     totals = []
     for k in range(len(out["t_s"])):
@@ -164,8 +177,9 @@ def block_in_box(rows=5, cols=8):
     return particles(x, z), walls
 
 
+@pytest.mark.parametrize("dashpot", IMPLICIT)
 @pytest.mark.parametrize("friction, tolerance", [(0.0, 0.015), (1.0, 0.1)])
-def test_settled_block_creeps_like_the_explicit_reference(friction, tolerance):
+def test_settled_block_creeps_like_the_explicit_reference(friction, tolerance, dashpot):
     """A hexagonal block let go in a box, unclipped: the overdamped contacts relax at the slow
     rates k / cn (0.7 ms pairs, 3.4 ms base); from 2 ms on, the top particle's sag at 2e-5 s
     (14x the explicit bound) follows the explicit scheme at half its bound: frictionless to
@@ -181,7 +195,7 @@ def test_settled_block_creeps_like_the_explicit_reference(friction, tolerance):
     ref = run_particles(p, walls, contact, "sphere", G, 0.5 * EXPLICIT_BOUND_S, t_end, 1e-3,
                         clip_attractive_normal=False)
     imp = run_particles(p, walls, contact, "sphere", G, 2e-5, t_end, 1e-3,
-                        clip_attractive_normal=False, dashpot="implicit")
+                        clip_attractive_normal=False, dashpot=dashpot)
     top = int(np.argmax(p["z_m"]))
     sag_ref = np.interp(imp["t_s"], ref["t_s"], ref["z_m"][:, top] - p["z_m"][top])
     sag_imp = imp["z_m"][:, top] - p["z_m"][top]
@@ -190,29 +204,31 @@ def test_settled_block_creeps_like_the_explicit_reference(friction, tolerance):
     assert np.max(np.abs(sag_imp - sag_ref)[late]) < tolerance * abs(sag_ref[-1])
 
 
-def test_implicit_runs_are_bit_identical():
+@pytest.mark.parametrize("dashpot", IMPLICIT)
+def test_implicit_runs_are_bit_identical(dashpot):
     p = cluster()
     a = run_particles(p, [BASE], PAPER, "sphere", G, 2e-5, 0.01, 0.002,
-                      clip_attractive_normal=False, dashpot="implicit")
+                      clip_attractive_normal=False, dashpot=dashpot)
     b = run_particles(p, [BASE], PAPER, "sphere", G, 2e-5, 0.01, 0.002,
-                      clip_attractive_normal=False, dashpot="implicit")
+                      clip_attractive_normal=False, dashpot=dashpot)
     for key in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
         assert np.array_equal(a[key], b[key]), key
 
 
-def test_clipped_implicit_dashpot_never_pulls():
+@pytest.mark.parametrize("dashpot", IMPLICIT)
+def test_clipped_implicit_dashpot_never_pulls(dashpot):
     """Clipped law, two particles pulled apart from an overlap: the dashpot impulse may at most
     cancel the spring's push, so the pair never gains approach speed from the contact (the
     separating speed only grows, up to the spring's)."""
     p = particles([0.0, 2 * RADIUS_M - 1e-6], [0.0, 0.0], vx=[-0.01, 0.01])
     dt = 2e-5
     out = run_particles(p, [], PAPER, "sphere", (0.0, 0.0), dt, 40 * dt, dt,
-                        clip_attractive_normal=True, dashpot="implicit")
+                        clip_attractive_normal=True, dashpot=dashpot)
     vrel = out["vx_m_s"][:, 1] - out["vx_m_s"][:, 0]
     assert np.all(np.diff(vrel) >= -1e-15)
     # unclipped, the dashpot holds them back
     un = run_particles(p, [], PAPER, "sphere", (0.0, 0.0), dt, 40 * dt, dt,
-                       clip_attractive_normal=False, dashpot="implicit")
+                       clip_attractive_normal=False, dashpot=dashpot)
     assert un["vx_m_s"][-1, 1] - un["vx_m_s"][-1, 0] < vrel[-1]
 
 
@@ -248,11 +264,12 @@ def test_scene_takes_the_implicit_dt_only_with_the_implicit_dashpot():
         load_scene(SMOKE, {"numerics.dashpot": "semi"})
 
 
-def test_liggghts_and_yade_refuse_the_implicit_dashpot():
+@pytest.mark.parametrize("dashpot", IMPLICIT)
+def test_liggghts_and_yade_refuse_the_implicit_dashpot(dashpot):
     from decks.liggghts import adapter as lig
     from decks.yade import adapter as yade
     from scene.load import SceneError, load_scene
-    scene = load_scene(SMOKE, {"numerics.dashpot": "implicit"})
+    scene = load_scene(SMOKE, {"numerics.dashpot": dashpot})
     for mod in (lig, yade):
         with pytest.raises(SceneError, match="numerics.dashpot.*explicitly only"):
             mod.check(scene)

@@ -49,7 +49,7 @@ def run_block(threads, dashpot, contact=ROLLING, steps=300):
                          clip_attractive_normal=False, dashpot=dashpot, threads=threads)
 
 
-@pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
+@pytest.mark.parametrize("dashpot", ["explicit", "implicit", "implicit_onset"])
 def test_reruns_at_two_threads_are_bit_identical(dashpot):
     a = run_block(2, dashpot)
     b = run_block(2, dashpot)
@@ -72,12 +72,16 @@ def system(threads, dashpot, contact=ROLLING, dt=EXPLICIT_DT_S, sweeps=1):
 # apart in force (of the largest force) and 1e-15..3e-14 in position and velocity.  The
 # implicit dashpot's team sweep visits the contacts in another order than the serial sweep
 # (engine/team.py), so it is compared where that order cannot matter: sweeps converged.
-@pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
+@pytest.mark.parametrize("dashpot", ["explicit", "implicit", "implicit_onset"])
 def test_two_threads_agree_with_the_serial_kernels_to_round_off(dashpot):
     sweeps = 1 if dashpot == "explicit" else 40
     one, two = system(1, dashpot, sweeps=sweeps), system(2, dashpot, sweeps=sweeps)
+    # the onset scheme's branches (a contact opening or closing within the step, or not) make
+    # the block more sensitive still: 6e-16 apart after 1 step, 3e-13 after 100, 1e-11 after
+    # 300 (measured, velocities): compared over 100 steps
+    calls = 1 if dashpot == "implicit_onset" else 3
     for s in (one, two):
-        for _ in range(3):
+        for _ in range(calls):
             s.advance(100)
     assert two.threads == 2 and one.threads == 1
     assert np.count_nonzero(one.F[:, K.TY]) > 0.5 * one.n         # touching, sticking, rolling
@@ -106,7 +110,7 @@ def test_one_team_sweep_is_as_close_to_the_implicit_solution_as_one_serial_sweep
     assert 0 < apart < max(np.abs(serial - exact).max(), np.abs(team - exact).max())
 
 
-@pytest.mark.parametrize("dashpot", ["explicit", "implicit"])
+@pytest.mark.parametrize("dashpot", ["explicit", "implicit", "implicit_onset"])
 def test_free_cluster_conserves_momentum_at_two_threads(dashpot):
     rng = np.random.default_rng(3)
     n, cols = 24, 6

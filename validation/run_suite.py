@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from scene.derived import contact_mode_bounds_s, INERTIA_FACTOR
+from scene.derived import DASHPOTS, contact_mode_bounds_s, INERTIA_FACTOR
 from validation import cases as C
 from validation import observables as O
 from validation.runners import ENGINES, runner
@@ -307,7 +307,7 @@ def main(argv=None):
                     help=f"comma-separated subset of {','.join(ENGINES)}")
     ap.add_argument("--cases", default="", help="comma-separated case numbers (default all)")
     ap.add_argument("--no-figure", action="store_true")
-    ap.add_argument("--dashpot", default="explicit", choices=("explicit", "implicit"),
+    ap.add_argument("--dashpot", default="explicit", choices=DASHPOTS,
                     help="ours' normal dashpot scheme (the other engines refuse implicit)")
     ap.add_argument("--dt-s", type=float, default=None,
                     help="run every scenario at this dt instead of its own (e.g. the largest "

@@ -54,7 +54,7 @@ def check(scene):
     scene = resolve(scene)
     if scene.dashpot != "explicit":
         raise SceneError("scene field numerics.dashpot: LIGGGHTS integrates the dashpot "
-                         "explicitly only; 'implicit' is our engine's (engine/README.md)")
+                         f"explicitly only; '{scene.dashpot}' is our engine's (engine/README.md)")
     if scene["particles"]["inertia"] != "sphere":
         raise SceneError(
             "scene field particles.inertia: LIGGGHTS can only give sphere inertia here "

@@ -17,7 +17,8 @@ A setting is a dict of knobs applied to the study's base scene (validation/speed
   neighbor_skin_diameters  numerics.neighbor_skin_m = this x the largest diameter (None: the
                            engine's own default: ours 0.2, LIGGGHTS 0.25)
   ke_threshold_J           end.kinetic_energy_per_particle_J (None: the scene's)
-  dashpot                  numerics.dashpot ("explicit", the scene's default, or "implicit":
+  dashpot                  numerics.dashpot ("explicit", the scene's default, "implicit" or
+                           "implicit_onset":
                            ours only; dt_fraction is then of the implicit scheme's bound)
   dashpot_sweeps           numerics.dashpot_sweeps (None: the engine's default)
 
@@ -26,7 +27,7 @@ Snapshots are switched off in every run (the study reads final states only).
 import copy
 import math
 
-from scene.derived import (damping_for_restitution_kg_s, diameter_range_m, dt_at_bound_fraction_s, mean_diameter_m,
+from scene.derived import (DASHPOTS, damping_for_restitution_kg_s, diameter_range_m, dt_at_bound_fraction_s, mean_diameter_m,
                            sphere_mass_kg, stability_bounds_s)
 
 KNOB_DEFAULTS = {
@@ -39,7 +40,6 @@ KNOB_DEFAULTS = {
     "dashpot": "explicit",
     "dashpot_sweeps": None,
 }
-DASHPOTS = ("explicit", "implicit")
 DAMPING_MODELS = ("printed_ratio", "printed_coefficient", "restitution")
 CONTACT_KINDS = ("particle_particle", "particle_wall")
 
