@@ -19,9 +19,10 @@ import numpy as np
 from engine.api import InputError, SimulationFailure, run_particles as ours_run
 from geometry.pile import Segment
 from rundir.contract import EngineFailure, read_run
-from scene.derived import (INERTIA_FACTOR, contact_mode_bounds_s, sphere_mass_kg,
+from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_mode_bounds_s, sphere_mass_kg,
                            stability_bounds_s)
-from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, apply_overrides, load_scene
+from scene.load import (DENSE_PACKING_DT_FRACTION, IMPLICIT_DENSE_PACKING_DT_FRACTION, SceneError,
+                        apply_overrides, load_scene)
 from validation.hard_cases.energy import (energy_series, largest_rise_J,
                                           max_overlap_fraction_of_radius)
 from validation.speed_error.settings import setting_overrides
@@ -797,7 +798,7 @@ def largest_stable(rows, case):
     return below, first_bad
 
 
-def implicit_dense_packing(scene, fractions, rows_n=6, cols=12, t_end=0.02, kick_m_s=1e-4):
+def implicit_dense_packing(scene, fractions, dashpot, rows_n=6, cols=12, t_end=0.02, kick_m_s=1e-4):
     d = scene["particles"]["diameter"]["value_m"]
     xz = hex_block(rows_n, cols, d)
     n = len(xz)
@@ -812,10 +813,10 @@ def implicit_dense_packing(scene, fractions, rows_n=6, cols=12, t_end=0.02, kick
         dt = f * bound
         traj, outcome, msg, wall = run_engine("ours", p, walls, scene["contact"], "sphere",
                                               scene["gravity_m_s2"], dt, t_end, t_end / 20, False,
-                                              dashpot="implicit")
+                                              dashpot=dashpot)
         kw = dict(dt_s=dt, dt_over_bound=f, wall_time_s=wall, acceptable=True,
                   expected="stable below the real limit; above it detected")
-        name = f"implicit: dense packing, {n}-particle block in a box"
+        name = f"{dashpot}: dense packing, {n}-particle block in a box"
         if traj is None:
             out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
                            message=msg, **kw))
@@ -831,7 +832,7 @@ def implicit_dense_packing(scene, fractions, rows_n=6, cols=12, t_end=0.02, kick
     return out
 
 
-def implicit_landing(scene, fractions, drop_m=5e-3, t_end=0.1):
+def implicit_landing(scene, fractions, dashpot, drop_m=5e-3, t_end=0.1):
     r = scene["particles"]["diameter"]["value_m"] / 2
     p = particle_set([0.0], [r + drop_m], [r], scene["particles"]["density_kg_m3"])
     g = scene["gravity_m_s2"]
@@ -842,10 +843,10 @@ def implicit_landing(scene, fractions, drop_m=5e-3, t_end=0.1):
         dt = f * bound
         traj, outcome, msg, wall = run_engine("ours", p, [base_wall()], scene["contact"],
                                               "sphere", g, dt, t_end, max(dt, t_end / 2000),
-                                              False, dashpot="implicit")
+                                              False, dashpot=dashpot)
         kw = dict(dt_s=dt, dt_over_bound=f, wall_time_s=wall,
                   expected="energy never rises; no rebound above the drop")
-        name = f"implicit: particle landing on the base from {1e3 * drop_m:g} mm"
+        name = f"{dashpot}: particle landing on the base from {1e3 * drop_m:g} mm"
         if traj is None:
             out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
                            message=msg, **kw))
@@ -864,7 +865,7 @@ def implicit_landing(scene, fractions, drop_m=5e-3, t_end=0.1):
     return out
 
 
-def implicit_tall_pile(scene, fractions, n=3000, t_end=0.05):
+def implicit_tall_pile(scene, fractions, dashpot, n=3000, t_end=0.05):
     d = scene["particles"]["diameter"]["value_m"]
     xy = heap_lattice(n, d)
     p = particle_set(xy[:, 0], xy[:, 1], np.full(n, d / 2), scene["particles"]["density_kg_m3"])
@@ -876,10 +877,10 @@ def implicit_tall_pile(scene, fractions, n=3000, t_end=0.05):
         dt = f * bound
         traj, outcome, msg, wall = run_engine("ours", p, [base_wall()], scene["contact"],
                                               "sphere", g, dt, t_end, t_end / 5, False,
-                                              dashpot="implicit")
+                                              dashpot=dashpot)
         kw = dict(dt_s=dt, dt_over_bound=f, wall_time_s=wall,
                   expected="stable; deepest overlap below 1 % of d; base carries the weight")
-        name = f"implicit: tall pile, {n} particles at rest"
+        name = f"{dashpot}: tall pile, {n} particles at rest"
         if traj is None:
             out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
                            message=msg, **kw))
@@ -899,7 +900,7 @@ def implicit_tall_pile(scene, fractions, n=3000, t_end=0.05):
     return out
 
 
-def implicit_full_funnel(scene_path, fractions, t_end=0.12):
+def implicit_full_funnel(scene_path, fractions, dashpot, t_end=0.12):
     """The scene's filled funnel: settling behind the gate, the gate gone, the first outflow
     (engine.adapter's System, stepped to t_end)."""
     from engine.adapter import build_system
@@ -908,14 +909,18 @@ def implicit_full_funnel(scene_path, fractions, t_end=0.12):
     out = []
     for f in fractions:
         dt = f * bound
-        scene = load_scene(scene_path, {"numerics.dashpot": "implicit", "numerics.dt_s": dt})
-        name = f"implicit: funnel full of particles ({scene['name']}, " \
+        # scene.load refuses a dt above the dense-packing limit (this case is what measured
+        # it): the scene at the limit, its System then stepped at dt
+        legal = min(dt, IMPLICIT_DENSE_PACKING_DT_FRACTION * bound)
+        scene = load_scene(scene_path, {"numerics.dashpot": dashpot, "numerics.dt_s": legal})
+        name = f"{dashpot}: funnel full of particles ({scene['name']}, " \
                f"{scene['particles']['count']})"
         kw = dict(dt_s=dt, dt_over_bound=f,
                   expected="stable (no blow-up) through the fill and the gate's opening")
         t0 = time.perf_counter()
         try:
             s = build_system(scene)
+            s.dt = dt
             n_steps = int(round(t_end / dt))
             chunk = max(1, int(round(0.01 / dt)))
             while s.step < n_steps:
@@ -924,24 +929,25 @@ def implicit_full_funnel(scene_path, fractions, t_end=0.12):
             over = float(s.stats[0]) / scene["particles"]["diameter"].get("value_m", 1.0)
             msg = (f"{t_end:g} s ({n_steps} steps): deepest overlap seen {100 * over:.3g} % of "
                    f"d, kinetic energy {s.kinetic_energy():.3g} J")
-        except EngineFailure as exc:
+        except (EngineFailure, SimulationFailure) as exc:
             outcome, msg = "detected", exc.reason
         out.append(row(name, f"dt = {f:g} x implicit bound", "ours", outcome=outcome,
                        message=msg, wall_time_s=time.perf_counter() - t0, **kw))
     return out
 
 
-def case_implicit_dashpot(fractions=IMPLICIT_FRACTIONS):
-    """The implicit normal dashpot (numerics.dashpot: implicit) at fractions of its own
-    per-contact bound (the pair tangential spring's 2/w for the paper's law): the largest
-    fraction that is stable in each hard situation is the real limit."""
+def case_implicit_dashpot(fractions=IMPLICIT_FRACTIONS, dashpots=IMPLICIT_DASHPOTS):
+    """The implicit normal dashpots (numerics.dashpot: implicit, implicit_onset) at fractions
+    of their own per-contact bound (the pair tangential spring's 2/w for the paper's law): the
+    largest fraction that is stable in each hard situation is the real limit."""
     scene = smoke_scene()
     rows = []
-    rows += implicit_dense_packing(scene, fractions)
-    rows += implicit_landing(scene, fractions)
-    rows += implicit_tall_pile(scene, fractions)
-    rows += implicit_full_funnel(SMOKE, fractions)
-    rows += implicit_full_funnel("config/scenes/paper_mono.yaml", fractions)
+    for dashpot in dashpots:
+        rows += implicit_dense_packing(scene, fractions, dashpot)
+        rows += implicit_landing(scene, fractions, dashpot)
+        rows += implicit_tall_pile(scene, fractions, dashpot)
+        rows += implicit_full_funnel(SMOKE, fractions, dashpot)
+        rows += implicit_full_funnel("config/scenes/paper_mono.yaml", fractions, dashpot)
     bound = implicit_bound_s(scene)
     for case in dict.fromkeys(r["case"] for r in list(rows)):
         below, first_bad = largest_stable(rows, case)

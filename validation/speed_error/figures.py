@@ -9,7 +9,8 @@ from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: 
 from validation.speed_error.compare import LABELS, QUANTITIES  # noqa: E402
 
 GROUP_COLORS = {"dt": "tab:blue", "stiffness": "tab:orange", "damping": "tab:red",
-                "skin": "tab:purple", "end": "tab:green", "joint": "black"}
+                "skin": "tab:purple", "end": "tab:green", "joint": "black",
+                "implicit": "tab:cyan", "implicit_onset": "tab:brown"}
 ENGINE_MARKERS = {"ours": "o", "liggghts": "s"}
 # an error shown on a log axis never goes below this [%]
 FLOOR_PCT = 1e-2

@@ -26,3 +26,12 @@ settings:
   implicit_dt0.2: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.2},
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
   implicit_dt0.3: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.3}}
+  # the onset scheme (numerics.dashpot: implicit_onset, engine/README.md): 20 seeds each
+  onset_dt0.1: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.1},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  onset_dt0.2: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.2},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  onset_dt0.3: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.3},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  onset_dt0.4: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.4},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}

@@ -71,3 +71,16 @@ settings:
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
   implicit_dt0.55: {group: implicit, knobs: {dashpot: implicit, dt_fraction: 0.55},
                    seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+
+  # the onset scheme (numerics.dashpot: implicit_onset): the dashpot only while the surfaces
+  # overlap within the step (engine/README.md), the same bound; 20 seeds each
+  onset_dt0.1: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.1},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.2: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.2},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.3: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.3},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.4: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.4},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.55: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.55},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
