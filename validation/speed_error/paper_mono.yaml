@@ -35,3 +35,12 @@ settings:
                  seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
   onset_dt0.4: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.4},
                  seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  # more symmetric sweeps per step: does the sweep's convergence set the clog rate at larger dt?
+  onset_dt0.2_sweeps2: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.2, dashpot_sweeps: 2},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  onset_dt0.3_sweeps2: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.3, dashpot_sweeps: 2},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  onset_dt0.3_sweeps3: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.3, dashpot_sweeps: 3},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}
+  onset_dt0.4_sweeps3: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.4, dashpot_sweeps: 3},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]}

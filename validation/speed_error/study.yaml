@@ -1,7 +1,7 @@
 # Speed against error on the smoke pile (validation/speed_error/README.md).
 #   python -m validation.speed_error study --out results/speed_error      # runs + table + figure
 # Every setting is the reference's knobs with the ones listed changed (settings.py names them).
-# Seeds: the reference has its own seeds (1-8); every other ensemble uses seeds 11-15, disjoint
+# Seeds: the reference has its own seeds (1-10, 31-40); every other ensemble uses seeds 11-15 (or 11-30), disjoint
 # from them, so the two ensembles are independent and the Welch CI of their difference is the
 # noise floor (with shared seeds the runs start from the same particles and would be
 # correlated).
@@ -10,7 +10,8 @@ reference: reference
 # profile bins [m]: one particle diameter
 bin_width_m: 1.4e-3
 seeds:
-  reference: [1, 2, 3, 4, 5, 6, 7, 8]
+  # 20 since 2026-12-21 (8 before): the implicit settings' noise floors were the reference's
+  reference: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]
   variant: [11, 12, 13, 14, 15]
   # LIGGGHTS costs ~10x ours per particle-step: 2-3 seeds on a few settings only
   liggghts: [11, 12]
