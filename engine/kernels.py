@@ -159,18 +159,20 @@ def rolling_on(law):
 # Clipped law: the step's total normal impulse may not pull (lam >= -kn delta dt).
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def onset_damping_impulse(v0_m_s, delta0_m, cdt_kg, drift_s, inv_a1):
+def onset_damping_impulse(v0_m_s, delta0_m, cdt_kg, inv_drift_1_s, inv_a1):
     """The onset scheme's backward-Euler dashpot impulse over a kick interval tau [N s, > 0
     pushes apart] of a contact whose overlap is delta0 now (< 0: a gap) and whose relative
     normal velocity (> 0 opening) is v0 without this impulse: the dashpot acts while the
-    surfaces overlap during the drift that follows (drift_s = dt) at the new velocity
+    surfaces overlap during the drift that follows (dt = 1 / inv_drift) at the new velocity
     v' = v0 + p / m_eff, so its impulse is cn (tau / dt) times the overlap gained then,
     p = cn (tau / dt) (max(delta0 - v' dt, 0) - max(delta0, 0)).  Solved piece by piece (p is
     monotone in v'): overlapping all the drift, p = -cn tau v' (the plain scheme's); opening
     within it, -cn tau delta0 / dt; closing within it, cn tau (delta0 / dt - v'); apart, 0.
     cdt = cn tau, inv_a1 = 1 / (1 + cn tau / m_eff).  (A call's opening and closing half
     kicks, tau = dt / 2, each give half of one drift's impulse.)"""
-    reach_m_s = delta0_m / drift_s          # the v' at which the surfaces just meet at dt
+    # the v' at which the surfaces just meet at dt (a product: a division per visit cost the
+    # sweep 30 %; the branches are predictable, and cheaper than a branch-free max: measured)
+    reach_m_s = delta0_m * inv_drift_1_s
     if delta0_m >= 0.0:
         if v0_m_s * inv_a1 <= reach_m_s:
             return -cdt_kg * v0_m_s * inv_a1
@@ -192,6 +194,7 @@ def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, l
     kn_N_m = law[LAW_KN]
     clip_attractive = law[LAW_CLIP] != 0.0
     onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
+    inv_drift = 1.0 / drift_s
     for qq in range(n_touch):
         q = n_touch - 1 - qq if backward else qq
         c = wall_touch[q]
@@ -208,7 +211,7 @@ def implicit_damping_walls(n_touch, wall_touch, wall_geom, cand, P, walls_now, l
         if onset:
             delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
                                wall_geom[q, 1] * wall_geom[q, 1]) * inv
-            new = onset_damping_impulse(vn - old * w, delta, cdt, drift_s, inv_a1)
+            new = onset_damping_impulse(vn - old * w, delta, cdt, inv_drift, inv_a1)
             if clip_attractive:
                 new = max(new, -kn_N_m * max(delta, 0.0) * dt_s)
         else:
@@ -235,6 +238,7 @@ def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, 
     kn_N_m = law[LAW_KN]
     clip_attractive = law[LAW_CLIP] != 0.0
     onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
+    inv_drift = 1.0 / drift_s
     # the list is sorted by i, so a particle's contacts as i come in a run: its velocity is
     # held in registers along the run (the same operations in the same order: the same bits;
     # the sweep is a chain of dependent updates, and a store and reload of v_i lengthened
@@ -252,7 +256,7 @@ def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, 
                 P[cur, VZ] = vzi
             cur = i
             xi, zi, vxi, vzi, wi, ri = P[i, X], P[i, Z], P[i, VX], P[i, VZ], P[i, INV_M], P[i, R]
-        inv = touch_inv[q]
+        inv = abs(touch_inv[q])             # < 0: the onset scheme's pair about to touch
         dx = xi - P[j, X]
         dz = zi - P[j, Z]
         ex = dx * inv
@@ -263,7 +267,7 @@ def implicit_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, law, 
         old = 0.0 if first else lam[q]
         if onset:
             delta = ri + P[j, R] - (dx * dx + dz * dz) * inv
-            new = onset_damping_impulse(vn - old * (wi + wj), delta, cdt, drift_s, inv_a1)
+            new = onset_damping_impulse(vn - old * (wi + wj), delta, cdt, inv_drift, inv_a1)
             if clip_attractive:
                 new = max(new, -kn_N_m * max(delta, 0.0) * dt_s)
         else:
@@ -340,14 +344,13 @@ def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, sweep_k,
-                            sweep_inv, roll, gap_m):
-    """touching_pairs, and in the same pass the onset scheme's sweep list: the pairs that
-    overlap or are less than gap_m apart (onset_gap_m: those a step can close), in list order
-    (sorted by i, as the team's sweeps need), into sweep_k, sweep_inv.  Returns (touching,
-    swept)."""
+def touching_pairs_onset(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll, reach_s):
+    """touching_pairs for the onset scheme: the list also holds the pairs about to touch, those
+    whose gap their relative velocity can close within reach_s (ONSET_REACH x dt: gap <
+    reach_s (|dvx| + |dvz|), an upper bound of the normal closing speed), in list order (sorted
+    by i, as the team's sweeps need), marked by a negative touch_inv (-1/distance): the force
+    pass skips them, the sweep damps them (onset_damping_impulse).  Returns the count."""
     m = 0
-    ms = 0
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
@@ -355,46 +358,27 @@ def touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_i
         dz = P[i, Z] - P[j, Z]
         rsum = P[i, R] + P[j, R]
         rsq = dx * dx + dz * dz
-        rnear = rsum + gap_m
+        rnear = rsum + reach_s * (abs(P[i, VX] - P[j, VX]) + abs(P[i, VZ] - P[j, VZ]))
         t = rsq < rsum * rsum
         touch_k[m] = k
-        touch_inv[m] = rsq
-        m += 1 if t else 0
-        sweep_k[ms] = k
-        sweep_inv[ms] = rsq
-        ms += 1 if rsq < rnear * rnear else 0
+        touch_inv[m] = rsq if t else -rsq
+        m += 1 if rsq < rnear * rnear else 0
         pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
         pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
         if roll:                            # else never written: stays 0
             pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
     for q in range(m):
-        touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
-    for q in range(ms):
-        sweep_inv[q] = 1.0 / math.sqrt(sweep_inv[q])
-    return m, ms
+        inv = 1.0 / math.sqrt(abs(touch_inv[q]))
+        touch_inv[q] = inv if touch_inv[q] > 0.0 else -inv
+    return m
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
-def max_speed_sq(P, h0, h1):
-    """The largest v^2 of particles h0..h1-1 [m^2/s^2]."""
-    v2 = 0.0
-    for i in range(h0, h1):
-        v2 = max(v2, P[i, VX] * P[i, VX] + P[i, VZ] * P[i, VZ])
-    return v2
-
-
-# the onset scheme sweeps the contacts with a gap below ONSET_GAP_SPEEDS x the fastest
-# particle's speed x dt: two particles close at most twice the fastest speed, and the next
-# kick may add to it (a margin of 1.25); a pair closing faster is missed for one step (it is
-# then damped as the plain scheme damps every contact's first step)
-ONSET_GAP_SPEEDS = 2.5
-
-
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
-def onset_gap_m(v2max_m2_s2, dt_s, wall_speed_m_s):
-    """The largest gap the onset scheme's sweep visits [m] (> 0)."""
-    return ((ONSET_GAP_SPEEDS * math.sqrt(v2max_m2_s2) + 2.0 * abs(wall_speed_m_s)) * dt_s
-            + 1e-15)
+# the onset scheme's sweep visits the contacts whose gap their relative velocity at the force
+# pass closes within ONSET_REACH steps (the margin: the next kick may speed the approach up);
+# a pair the kick alone brings into contact is missed for one step and damped as the plain
+# scheme damps every first step: it sinks at most about dt^2 a into its partner (1e-8 m at 1e-5
+# s and 100 g)
+ONSET_REACH = 1.25
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -512,23 +496,22 @@ def pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_s, update_history,
-                overlap_limit_fraction, fail, touch_k, touch_inv, sweep_k, sweep_inv, gap_m):
+                overlap_limit_fraction, fail, touch_k, touch_inv, reach_s):
     """pair_forces for the implicit dashpot: the normal force applied is the spring alone
     (implicit_damping_sweeps applies the dashpot), while the Coulomb cap sees the law's
     normal force kn delta - cn vn with the (already damped) velocity the forces see, i.e. the
     dashpot force the contact just had, as in the explicit scheme.  A copy of pair_forces'
     loop, not a branch in it: any change inside that loop changed the compiler's FMA
     contraction and the explicit scheme's bits (measured); the sub-models are shared.
-    gap_m > 0 (the onset scheme): sweep_k, sweep_inv get its sweep list
-    (touching_and_near_pairs).  Returns (largest overlap, touching pairs, swept pairs: the
-    touching ones when gap_m is 0)."""
+    reach_s > 0 (the onset scheme): the list also holds the pairs about to touch
+    (touching_pairs_onset), which it skips.  Returns (largest overlap, listed pairs: the ones
+    the sweep damps)."""
     roll = rolling_on(law)
-    if gap_m > 0.0:
-        n_touch, n_sweep = touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
-                                                   touch_inv, sweep_k, sweep_inv, roll, gap_m)
+    if reach_s > 0.0:
+        n_touch = touching_pairs_onset(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
+                                       roll, reach_s)
     else:
         n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
-        n_sweep = n_touch
     dt_history = dt_s if update_history else 0.0
     overlap_max = 0.0
     worst = 0.0
@@ -538,6 +521,9 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
     cur = -1
     xi = zi = vxi = vzi = wi = ri = fix = fiz = tiy = 0.0
     for q in range(n_touch):
+        inv = touch_inv[q]
+        if inv < 0.0:                       # the onset scheme's pair about to touch: no force
+            continue
         k = touch_k[q]
         i = np.int64(pair_i[k])
         j = pair_j[k]
@@ -546,8 +532,7 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
                                                                           tiy, i)
             cur = i
         rj = P[j, R]
-        ex, ez, delta, ci, cj = contact_geometry(xi - P[j, X], zi - P[j, Z],
-                                                 touch_inv[q], ri, rj)
+        ex, ez, delta, ci, cj = contact_geometry(xi - P[j, X], zi - P[j, Z], inv, ri, rj)
         overlap_max = max(overlap_max, delta)
         # too deep: beyond the limit fraction of the smaller radius (no division needed)
         excess = delta - overlap_limit_fraction * min(ri, rj)
@@ -581,7 +566,7 @@ def pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law, dt_
         fail[0] = FAIL_OVERLAP
         fail[1] = pair_i[worst_k]
         fail[2] = pair_j[worst_k]
-    return overlap_max, n_touch, n_sweep
+    return overlap_max, n_touch
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -629,10 +614,11 @@ def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
-def near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, m, gap_m):
+def near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, m, reach_s):
     """The onset scheme's sweep list of wall contacts: after the m touching ones (as
-    touching_walls left them), the candidates on an active wall less than gap_m apart.
-    Returns the new count."""
+    touching_walls left them), the candidates on an active wall whose gap their velocity
+    relative to the wall closes within reach_s (as touching_pairs_onset).  Returns the new
+    count."""
     for q in range(n_cand):
         i = cand[q, 0]
         k = cand[q, 1]
@@ -645,7 +631,7 @@ def near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, m, gap_m):
         dx = xi - cx
         dz = zi - cz
         rsq = dx * dx + dz * dz
-        rnear = ri + gap_m
+        rnear = ri + reach_s * (abs(P[i, VX]) + abs(P[i, VZ] - walls_now[k, VZ_WALL]))
         if rsq >= ri * ri and rsq < rnear * rnear and walls_now[k, ACTIVE] != 0.0:
             wall_touch[m] = q
             wall_geom[m, 0] = dx
@@ -716,10 +702,10 @@ def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
-                overlap_limit_fraction, fail, wall_touch, wall_geom, gap_m):
+                overlap_limit_fraction, fail, wall_touch, wall_geom, reach_s):
     """wall_forces for the implicit dashpot: the spring alone applied, the Coulomb and
     rolling caps on the law's normal force (as pair_forces_implicit_dashpot); wall_f holds the
-    applied (spring) normal force.  gap_m > 0 (the onset scheme): the near contacts appended
+    applied (spring) normal force.  reach_s > 0 (the onset scheme): the near contacts appended
     to wall_touch, wall_geom (near_walls).  Returns (largest overlap, power of the moving
     walls [W], touching contacts, swept contacts)."""
     n_touch = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom)
@@ -767,8 +753,9 @@ def wall_forces_implicit_dashpot(n_cand, cand, P, F, wall_h, wall_f, walls_now, 
         wall_f[i, k, 2] = fzi
         power += fzi * vw
     n_sweep = n_touch
-    if gap_m > 0.0:
-        n_sweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, n_touch, gap_m)
+    if reach_s > 0.0:
+        n_sweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, n_touch,
+                             reach_s)
     return overlap_max, power, n_touch, n_sweep
 
 
@@ -1031,28 +1018,24 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     onset = law_pp[LAW_IMPLICIT] == IMPLICIT_ONSET
     done = 0
     kick = half
-    n_sweep = 0
+    n_touch = 0
     n_wsweep = 0
     lam_p = np.empty(touch_k.shape[0] if implicit else 0, np.float64)
     lam_w = np.empty(wall_touch.shape[0] if implicit else 0, np.float64)
-    # the sweep's list of pair contacts: the touching ones, and with the onset scheme its own
-    # (touching or about to touch)
-    sweep_k = np.empty(touch_k.shape[0] if onset else 0, np.uint32)
-    sweep_inv = np.empty(touch_k.shape[0] if onset else 0, np.float64)
+    # the onset scheme's contacts about to touch are swept too (touching_pairs_onset)
+    reach = ONSET_REACH * dt_s if onset else 0.0
     if implicit:
         # the contacts of the state the call starts from (the last force evaluation)
+        n_wsweep = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
+                                  wall_geom)
         if onset:
-            gap = onset_gap_m(max_speed_sq(P, 0, n), dt_s, rise_m_s)
-            _, n_sweep = touching_and_near_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
-                                                 touch_inv, sweep_k, sweep_inv, roll_pp, gap)
-            n_wsweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom,
-                                  touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now,
-                                                 wall_touch, wall_geom), gap)
+            n_touch = touching_pairs_onset(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
+                                           touch_inv, roll_pp, reach)
+            n_wsweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, n_wsweep,
+                                  reach)
         else:
-            n_sweep = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
+            n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
                                      roll_pp)
-            n_wsweep = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
-                                      wall_geom)
     for s in range(n_steps):
         # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0
@@ -1067,9 +1050,7 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
             # the damping of the velocity's own (half or whole) kick interval
             stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wsweep, wall_touch, wall_geom,
-                                                cand, walls_now, n_sweep,
-                                                sweep_k if onset else touch_k,
-                                                sweep_inv if onset else touch_inv,
+                                                cand, walls_now, n_touch, touch_k, touch_inv,
                                                 pair_i, pair_j, P, law_pp, law_pw, kick,
                                                 dt_s, lam_w, lam_p)
             d2max = drift(n, dt_s, P, F, REF)
@@ -1100,9 +1081,6 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             if touch_k.shape[0] < pair_i.shape[0]:
                 touch_k = np.empty(pair_i.shape[0], np.uint32)
                 touch_inv = np.empty(pair_i.shape[0], np.float64)
-            if onset and sweep_k.shape[0] < pair_i.shape[0]:
-                sweep_k = np.empty(pair_i.shape[0], np.uint32)
-                sweep_inv = np.empty(pair_i.shape[0], np.float64)
             build_wall_candidates(n, P, skin_m, walls_now, wall_mask, wall_h, wall_f)
             cand, n_cand, wall_touch, wall_geom = wall_candidate_list(n, wall_mask, n_walls)
             for i in range(n):
@@ -1111,13 +1089,12 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             lift_ref = lift
             stats[2] += 1.0
         if implicit:
-            gap = onset_gap_m(max_speed_sq(P, 0, n), dt_s, rise_m_s) if onset else 0.0
             ov_w, power, _, n_wsweep = wall_forces_implicit_dashpot(
                 n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, True,
-                overlap_limit_fraction, fail, wall_touch, wall_geom, gap)
-            ov_p, _, n_sweep = pair_forces_implicit_dashpot(
+                overlap_limit_fraction, fail, wall_touch, wall_geom, reach)
+            ov_p, n_touch = pair_forces_implicit_dashpot(
                 n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
-                overlap_limit_fraction, fail, touch_k, touch_inv, sweep_k, sweep_inv, gap)
+                overlap_limit_fraction, fail, touch_k, touch_inv, reach)
         else:
             ov_w, power, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
                                          law_pw, dt_s, True, overlap_limit_fraction, fail,
@@ -1145,9 +1122,7 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
             if lam_w.shape[0] < wall_touch.shape[0]:
                 lam_w = np.empty(wall_touch.shape[0], np.float64)
             stats[1] += implicit_damping_sweeps(dashpot_sweeps, n_wsweep, wall_touch, wall_geom,
-                                                cand, walls_now, n_sweep,
-                                                sweep_k if onset else touch_k,
-                                                sweep_inv if onset else touch_inv,
+                                                cand, walls_now, n_touch, touch_k, touch_inv,
                                                 pair_i, pair_j, P, law_pp, law_pw, half,
                                                 dt_s, lam_w, lam_p)
     return (done, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch,
@@ -1170,9 +1145,9 @@ def setup_forces(P, F, pair_i, pair_j, pair_h, n_pairs, touch_k, touch_inv, cand
                                                      walls_now, law_pw, dt_s, False,
                                                      overlap_limit_fraction, fail, wall_touch,
                                                      wall_geom, 0.0)
-        ov_p, _, _ = pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp,
-                                                  dt_s, False, overlap_limit_fraction, fail,
-                                                  touch_k, touch_inv, touch_k, touch_inv, 0.0)
+        ov_p, _ = pair_forces_implicit_dashpot(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp,
+                                               dt_s, False, overlap_limit_fraction, fail,
+                                               touch_k, touch_inv, 0.0)
     else:
         ov_w, _, _ = wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s,
                                  False, overlap_limit_fraction, fail, wall_touch, wall_geom)

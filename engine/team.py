@@ -50,9 +50,8 @@ C_ABORT = 0                  # set by the caller when a member raised: the other
 C_OVERFLOW = 1               # a member's build needed more than its region of the list
 C_FLAGS = SLOT               # member t's barrier count at C_FLAGS + t * SLOT
 # per-member float64 results (rows of out_f): largest overlap, wall work [J], list builds,
-# largest squared displacement since the build (shared within a step), lift at the last build,
-# the largest v^2 of its particles (the onset scheme's sweep gap: shared within a step)
-O_OVERLAP, O_WORK, O_BUILDS, O_D2, O_LIFT_REF, O_V2 = 0, 1, 2, 3, 4, 5
+# largest squared displacement since the build (shared within a step), lift at the last build
+O_OVERLAP, O_WORK, O_BUILDS, O_D2, O_LIFT_REF = 0, 1, 2, 3, 4
 O_SIZE = 8
 # per-member counts (rows of out_i): interior touching pairs, cross-slab touching pairs, its
 # pairs in the list (its region of the list buffers starts at rstart[t]), 1 + the largest
@@ -344,12 +343,12 @@ def first_contact_from(n_touch, touch_k, pair_i, i_from):
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
 def member_forces(tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, touch_inv,
-                  sweep_k, sweep_inv, cross_k, cross_inv, out_i, n_cand, cand, wall_touch,
-                  wall_geom, wall_h, wall_f, walls_now, law_pp, law_pw, dt_s,
-                  overlap_limit_fraction, fails, implicit, roll, gap_m):
+                  cross_k, cross_inv, out_i, n_cand, cand, wall_touch, wall_geom, wall_h,
+                  wall_f, walls_now, law_pp, law_pw, dt_s, overlap_limit_fraction, fails,
+                  implicit, roll, reach_s):
     """The member's force pass into Fb[tid]: its wall contacts, then its slice of the pair
     list (and the rolling torques), then the split of the contacts its sweep visits (the
-    touching pairs; with the onset scheme, gap_m > 0, its sweep list in sweep_k, sweep_inv)
+    touching pairs; with the onset scheme, reach_s > 0, also those about to touch)
     into interior and cross-slab ones.  Returns (largest overlap, power of the moving walls
     [W], wall contacts its sweep visits)."""
     h0 = bounds[tid]
@@ -362,11 +361,11 @@ def member_forces(tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, t
     if implicit:
         ov_w, power, _, n_wtouch = K.wall_forces_implicit_dashpot(
             n_cand, cand, Pw, Fw, wall_h[h0:h1], wall_f[h0:h1], walls_now, law_pw, dt_s, True,
-            overlap_limit_fraction, fails[tid, FAIL_WALLS], wall_touch, wall_geom, gap_m)
-        ov_p, _, n_touch = K.pair_forces_implicit_dashpot(
+            overlap_limit_fraction, fails[tid, FAIL_WALLS], wall_touch, wall_geom, reach_s)
+        ov_p, n_touch = K.pair_forces_implicit_dashpot(
             p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P, Fb[tid], law_pp, dt_s,
             True, overlap_limit_fraction, fails[tid, FAIL_PAIRS], touch_k[p0:p1],
-            touch_inv[p0:p1], sweep_k[p0:p1], sweep_inv[p0:p1], gap_m)
+            touch_inv[p0:p1], reach_s)
     else:
         ov_w, power, n_wtouch = K.wall_forces(
             n_cand, cand, Pw, Fw, wall_h[h0:h1], wall_f[h0:h1], walls_now, law_pw, dt_s, True,
@@ -380,20 +379,15 @@ def member_forces(tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, t
         K.pair_rolling_torques(p1 - p0, pair_i[p0:p1], pair_j[p0:p1], pair_h[p0:p1], P,
                                Fb[tid], law_pp, dt_s, True)
     if implicit:
-        if gap_m > 0.0:
-            split_cross_slab(n_touch, sweep_k[p0:p1], sweep_inv[p0:p1], pair_j[p0:p1], h1,
-                             cross_k[p0:p1], cross_inv[p0:p1], out_i[tid])
-        else:
-            split_cross_slab(n_touch, touch_k[p0:p1], touch_inv[p0:p1], pair_j[p0:p1], h1,
-                             cross_k[p0:p1], cross_inv[p0:p1], out_i[tid])
+        split_cross_slab(n_touch, touch_k[p0:p1], touch_inv[p0:p1], pair_j[p0:p1], h1,
+                         cross_k[p0:p1], cross_inv[p0:p1], out_i[tid])
     return max(ov_w, ov_p), power, n_wtouch
 
 
 @njit(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
 def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, Fb, REF,
                    lift_ref, skin_m, r_max_m, pair_i, pair_j, pair_h, touch_k, touch_inv,
-                   sweep_k, sweep_inv, lam_p, cross_k, cross_inv, lam_c, bounds, rstart,
-                   wall_mask, wall_h,
+                   lam_p, cross_k, cross_inv, lam_c, bounds, rstart, wall_mask, wall_h,
                    wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_all,
                    law_pp, law_pw, overlap_limit_fraction, dashpot_sweeps, fails, out_f,
                    out_i):
@@ -424,26 +418,23 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
     out_i[tid, N_REACH] = list_reach(out_i[tid, N_PAIRS], pair_j[r0:r1], h1)
     count = 0
     n_wtouch = 0
-    # the contacts the sweep visits: the touching ones, or the onset scheme's list
-    sk = sweep_k if onset else touch_k
-    si = sweep_inv if onset else touch_inv
+    # the onset scheme's contacts about to touch are swept too (touching_pairs_onset)
+    reach = K.ONSET_REACH * dt_s if onset else 0.0
     if implicit:
-        # the contacts of the state the call starts from (the last force evaluation); the
-        # onset gap from every particle's speed (each member reads them all: the same gap)
+        # the contacts of the state the call starts from (the last force evaluation)
         p1 = r0 + out_i[tid, N_PAIRS]
         n_wtouch = K.touching_walls(n_cand, cand, Pw, wall_h[h0:h1], wall_f[h0:h1], walls_now,
                                     wall_touch, wall_geom)
         if onset:
-            gap = K.onset_gap_m(K.max_speed_sq(P, 0, n), dt_s, rise_m_s)
-            _, n_touch = K.touching_and_near_pairs(
-                p1 - r0, pair_i[r0:p1], pair_j[r0:p1], pair_h[r0:p1], P, touch_k[r0:p1],
-                touch_inv[r0:p1], sweep_k[r0:p1], sweep_inv[r0:p1], roll, gap)
+            n_touch = K.touching_pairs_onset(p1 - r0, pair_i[r0:p1], pair_j[r0:p1],
+                                             pair_h[r0:p1], P, touch_k[r0:p1], touch_inv[r0:p1],
+                                             roll, reach)
             n_wtouch = K.near_walls(n_cand, cand, Pw, walls_now, wall_touch, wall_geom,
-                                    n_wtouch, gap)
+                                    n_wtouch, reach)
         else:
             n_touch = K.touching_pairs(p1 - r0, pair_i[r0:p1], pair_j[r0:p1], pair_h[r0:p1],
                                        P, touch_k[r0:p1], touch_inv[r0:p1], roll)
-        split_cross_slab(n_touch, sk[r0:p1], si[r0:p1], pair_j[r0:p1], h1,
+        split_cross_slab(n_touch, touch_k[r0:p1], touch_inv[r0:p1], pair_j[r0:p1], h1,
                          cross_k[r0:p1], cross_inv[r0:p1], out_i[tid])
         count += 1                                  # every member's cross-slab list is ready
         if barrier(ctl, tid, n_team, count):
@@ -458,7 +449,7 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
             count, work, aborted = team_sweeps(
                 tid, n_team, ctl, count, dashpot_sweeps, half if closing else kick, dt_s, rstart, P,
                 Pw, walls_now, n_wtouch, wall_touch, wall_geom, cand, lam_w, pair_i, pair_j,
-                sk, si, lam_p, cross_k, cross_inv, lam_c, out_i, law_pp, law_pw)
+                touch_k, touch_inv, lam_p, cross_k, cross_inv, lam_c, out_i, law_pp, law_pw)
             if aborted:
                 return -1
             out_f[tid, O_WORK] += work
@@ -466,8 +457,6 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
             break
         d2 = drift_own(h0, h1, dt_s, P, REF)
         out_f[tid, O_D2] = d2
-        if onset:
-            out_f[tid, O_V2] = K.max_speed_sq(P, h0, h1)
         kick = dt_s
         step = step0 + s + 1
         lift = K.place_walls(step * dt_s, walls0, wall_moves, wall_off_s, gate_open_s,
@@ -476,11 +465,8 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
         if barrier(ctl, tid, n_team, count):
             return -1
         d2max = 0.0
-        v2max = 0.0
         for t in range(n_team):
             d2max = max(d2max, out_f[t, O_D2])
-            v2max = max(v2max, out_f[t, O_V2])
-        gap = K.onset_gap_m(v2max, dt_s, rise_m_s) if onset else 0.0
         if math.sqrt(d2max) + (lift - lift_ref) > half_skin:
             # every member its own pairs (of all partners j > i), walls and reference positions
             n_old = out_i[tid, N_PAIRS]
@@ -507,10 +493,9 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
                 REF[i, 1] = P[i, Z]
             lift_ref = lift
         ov, power, n_wtouch = member_forces(
-            tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, touch_inv, sweep_k,
-            sweep_inv, cross_k, cross_inv, out_i, n_cand, cand, wall_touch, wall_geom, wall_h,
-            wall_f, walls_now, law_pp, law_pw, dt_s, overlap_limit_fraction, fails, implicit,
-            roll, gap)
+            tid, bounds, rstart, P, Fb, pair_i, pair_j, pair_h, touch_k, touch_inv, cross_k,
+            cross_inv, out_i, n_cand, cand, wall_touch, wall_geom, wall_h, wall_f, walls_now,
+            law_pp, law_pw, dt_s, overlap_limit_fraction, fails, implicit, roll, reach)
         out_f[tid, O_OVERLAP] = max(out_f[tid, O_OVERLAP], ov)
         out_f[tid, O_WORK] += power * dt_s
         done += 1
@@ -676,9 +661,8 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
         a, b, r = cut[t], cut[t + 1], rstart[t]
         PI[r:r + b - a], PJ[r:r + b - a], PH[r:r + b - a] = pair_i[a:b], pair_j[a:b], pair_h[a:b]
         out_i[t, N_PAIRS] = b - a
-    onset = law_pp[K.LAW_IMPLICIT] == K.IMPLICIT_ONSET
-    scratch_k = [np.empty(cap if t < 2 or onset else 0, np.uint32) for t in range(3)]
-    scratch_f = [np.empty(cap if t < 4 or onset else 0) for t in range(5)]
+    scratch_k = [np.empty(cap, np.uint32) for _ in range(2)]
+    scratch_f = [np.empty(cap) for _ in range(4)]
     ctl = np.zeros(SLOT * (n_team + 1), np.int64)
     Fb = np.zeros((n_team, n, 4))
     fails = np.zeros((n_team, 2, 4), np.int64)
@@ -691,9 +675,8 @@ def advance_team(n_team, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift
         try:
             done[tid] = member_advance(
                 tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, Fb, REF,
-                lift_ref, skin_m, r_max_m, PI, PJ, PH, scratch_k[0], scratch_f[0], scratch_k[2],
-                scratch_f[4], scratch_f[1], scratch_k[1], scratch_f[2], scratch_f[3], bounds,
-                rstart, wall_mask, wall_h,
+                lift_ref, skin_m, r_max_m, PI, PJ, PH, scratch_k[0], scratch_f[0], scratch_f[1],
+                scratch_k[1], scratch_f[2], scratch_f[3], bounds, rstart, wall_mask, wall_h,
                 wall_f, walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_all, law_pp,
                 law_pw, overlap_limit_fraction, dashpot_sweeps, fails, out_f, out_i)
         except BaseException as e:          # the others must not wait for this one forever

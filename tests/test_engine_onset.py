@@ -33,7 +33,7 @@ def test_onset_impulse_solves_its_equation():
         cn, w, dt = rng.uniform(0.1, 5.0), rng.uniform(1e5, 1e6), 10.0 ** rng.uniform(-7, -4)
         tau = dt * rng.choice([0.5, 1.0])
         v0, delta0 = rng.normal(0, 0.3), rng.normal(0, 3e-6)
-        p = K.onset_damping_impulse(v0, delta0, cn * tau, dt, 1.0 / (1.0 + cn * tau * w))
+        p = K.onset_damping_impulse(v0, delta0, cn * tau, 1.0 / dt, 1.0 / (1.0 + cn * tau * w))
         v1 = v0 + p * w
         rhs = cn * tau / dt * (max(delta0 - v1 * dt, 0.0) - max(delta0, 0.0))
         assert p == pytest.approx(rhs, rel=1e-9, abs=1e-12 * cn * tau * (abs(v0) + 1e-3))

@@ -85,3 +85,12 @@ settings:
                  seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
   onset_dt0.55: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.55},
                  seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  # more symmetric sweeps per step (the paper pile's clog rate at larger dt)
+  onset_dt0.2_sweeps2: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.2, dashpot_sweeps: 2},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.3_sweeps2: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.3, dashpot_sweeps: 2},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.3_sweeps3: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.3, dashpot_sweeps: 3},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
+  onset_dt0.4_sweeps3: {group: implicit_onset, knobs: {dashpot: implicit_onset, dt_fraction: 0.4, dashpot_sweeps: 3},
+                 seeds: [11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30]}
