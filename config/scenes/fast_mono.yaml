@@ -1,25 +1,23 @@
 # Fast preset: paper_mono.yaml with the knobs of the speed-against-error
-# setting 'implicit_dt0.1' (validation/speed_error/study.yaml):
-#   dt_fraction = 0.1, stiffness_scale = 1.0, damping = printed_ratio, dashpot = implicit
+# setting 'onset_dt0.4_sweeps3' (validation/speed_error/study.yaml):
+#   dt_fraction = 0.4, stiffness_scale = 1.0, damping = printed_ratio, dashpot = implicit_onset, dashpot_sweeps = 3
 # Measured on smoke_mono.yaml (python -m validation.speed_error study --out results/speed_error),
-#   20 seeds against a reference of 8 seeds (dt 5.325e-07 s, 15 s per pile on ours):
-#   9.87x fewer particle-steps per settled pile (wall time 3.82 s, 3.91x, on a
-#   shared machine); deepest overlap 0.023 % of d
-#   mean base profile (RMS / peak): error 17 % (noise floor 35 %, below noise)
-#   apex force (apex bin): error 66 % (noise floor 87 %, below noise)
-#   apex force (5 bins): error 3.8 % (noise floor 19 %, below noise)
-#   dip ratio (smoothed): error 6.7 % (noise floor 16 %, below noise)
-#   pile height: error 1.6 % (noise floor 6.7 %, below noise)
-#   angle of repose: error 1.2 % (noise floor 16 %, below noise)
-# Implicit normal dashpot (numerics.dashpot: implicit, engine/README.md): dt = 0.1 of its bound (the
-#   pair tangential spring's 2/w), the largest fraction with every smoke-pile error below noise at 20 seeds;
-#   from 0.2 on the heap is taller (+8 to +12 %) and steeper (+13 to +34 %), above noise. Real stability
-#   limit 0.55 of the bound (validation/hard_cases, implicit_dashpot). Ours only: LIGGGHTS and YADE refuse it.
-# Carried over to the paper's pile at the same fraction of its own bound (disc inertia: 5.70e-5 s):
-#   NOT compared with an explicit paper-pile ensemble (one seed, seed 2 with sphere inertia, settled at
-#   1.91 s with 8 lost in 20.1 s of CPU, README.md).
+#   20 seeds against a reference of 19 seeds (dt 5.325e-07 s, 4.66 s per pile on ours):
+#   45.7x fewer particle-steps per settled pile (wall time 0.355 s, 13.1x, on a
+#   shared machine); deepest overlap 0.024 % of d
+#   mean base profile (RMS / peak): error 13 % (noise floor 30 %, below noise)
+#   dip index D (absolute): error 1.4 % (noise floor 15 %, below noise)
+#   apex force (apex bin): error 9.2 % (noise floor 55 %, below noise)
+#   apex force (5 bins): error 7.7 % (noise floor 12 %, below noise)
+#   dip ratio (smoothed): error 9.1 % (noise floor 12 %, below noise)
+#   pile height: error 1.9 % (noise floor 5.6 %, below noise)
+#   angle of repose: error 1.1 % (noise floor 12 %, below noise)
+#   weight balance: error 0.061 % (noise floor 0.35 %, below noise)
+#   lost particles (fraction, absolute): error 0.32 % (noise floor 0.35 %, below noise)
+#   clog rate (fraction of runs, absolute): error 5 % (noise floor 9.6 %, below noise)
+# The paper pile (validation/speed_error/paper_mono.yaml, results/speed_error_paper; 20 seeds each) at this setting: every error below noise, the clog rate too (6 of 20 clogged, the reference 5 of 20); the cheapest setting that is on both piles (README, The onset scheme).
 name: fast_mono
-description: paper mono-sized pile, 1.4 mm, damping as printed, rising funnel -- fast preset (implicit_dt0.1)
+description: paper mono-sized pile, 1.4 mm, damping as printed, rising funnel -- fast preset (onset_dt0.4_sweeps3)
 gravity_m_s2: 9.8
 particles:
   count: 1054
@@ -36,5 +34,5 @@ construction: {method: funnel, settle_time_s: 0.05, funnel_rise_speed_m_s: 0.01,
   rain_spacing_diameters: 1.5}
 end: {kinetic_energy_per_particle_J: 1.0e-11, min_time_s: 0.5, max_time_s: 8.0, check_interval_s: 0.01,
   rest_checks: 3}
-numerics: {dt_s: 5.70214e-06, output_interval_s: 0.02, snapshots: true, dashpot: implicit}
+numerics: {dt_s: 2.28086e-05, output_interval_s: 0.02, snapshots: true, dashpot: implicit_onset, dashpot_sweeps: 3}
 seed: 1
