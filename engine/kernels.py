@@ -580,23 +580,28 @@ def closest_point_on_segment(px, pz, ax, az, bx, bz, inv_len_sq):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def wall_offset(q, cand, P, walls_now):
+    """(i, k, r_i, dx, dz, dx^2 + dz^2) of wall candidate q = (particle i, wall k): the offset
+    of i's centre from the closest point of wall k."""
+    i = cand[q, 0]
+    k = cand[q, 1]
+    xi = P[i, X]
+    zi = P[i, Z]
+    cx, cz = closest_point_on_segment(xi, zi, walls_now[k, AX], walls_now[k, AZ],
+                                      walls_now[k, BX], walls_now[k, BZ], walls_now[k, INV_LEN_SQ])
+    dx = xi - cx
+    dz = zi - cz
+    return i, k, P[i, R], dx, dz, dx * dx + dz * dz
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch, wall_geom):
     """Compact the particle-wall candidates that overlap an active wall now: their index into
     wall_touch, (dx, dz, 1/distance) from the closest wall point into wall_geom; reset the
     history and force of the others.  Returns their count.  Branch-free, like touching_pairs."""
     m = 0
     for q in range(n_cand):
-        i = cand[q, 0]
-        k = cand[q, 1]
-        xi = P[i, X]
-        zi = P[i, Z]
-        ri = P[i, R]
-        cx, cz = closest_point_on_segment(xi, zi, walls_now[k, AX], walls_now[k, AZ],
-                                          walls_now[k, BX], walls_now[k, BZ],
-                                          walls_now[k, INV_LEN_SQ])
-        dx = xi - cx
-        dz = zi - cz
-        rsq = dx * dx + dz * dz
+        i, k, ri, dx, dz, rsq = wall_offset(q, cand, P, walls_now)
         t = (rsq < ri * ri) and walls_now[k, ACTIVE] != 0.0
         wall_touch[m] = q
         wall_geom[m, 0] = dx
@@ -620,17 +625,7 @@ def near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, m, reach_s):
     relative to the wall closes within reach_s (as touching_pairs_onset).  Returns the new
     count."""
     for q in range(n_cand):
-        i = cand[q, 0]
-        k = cand[q, 1]
-        xi = P[i, X]
-        zi = P[i, Z]
-        ri = P[i, R]
-        cx, cz = closest_point_on_segment(xi, zi, walls_now[k, AX], walls_now[k, AZ],
-                                          walls_now[k, BX], walls_now[k, BZ],
-                                          walls_now[k, INV_LEN_SQ])
-        dx = xi - cx
-        dz = zi - cz
-        rsq = dx * dx + dz * dz
+        i, k, ri, dx, dz, rsq = wall_offset(q, cand, P, walls_now)
         rnear = ri + reach_s * (abs(P[i, VX]) + abs(P[i, VZ] - walls_now[k, VZ_WALL]))
         if rsq >= ri * ri and rsq < rnear * rnear and walls_now[k, ACTIVE] != 0.0:
             wall_touch[m] = q
