@@ -313,6 +313,27 @@ def implicit_damping_sweeps(n_sweeps, n_wtouch, wall_touch, wall_geom, cand, wal
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def pair_offset(k, pair_i, pair_j, P):
+    """(i, j, r_i + r_j, squared distance of the centres) of pair k of the list."""
+    i = pair_i[k]
+    j = pair_j[k]
+    dx = P[i, X] - P[j, X]
+    dz = P[i, Z] - P[j, Z]
+    return i, j, P[i, R] + P[j, R], dx * dx + dz * dz
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def keep_history_if_touching(t, k, pair_h, roll):
+    """Pair k's history kept when it touches (t), else reset (LIGGGHTS forgets a contact's
+    history as soon as it opens); the rolling column only when roll: else it is never written
+    and stays 0.  Branch-free selects."""
+    pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
+    pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
+    if roll:
+        pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll):
     """Compact the pairs of the Verlet list that overlap now into touch_k (their list index)
     and touch_inv (1/distance); reset the history of the others (LIGGGHTS forgets a contact's
@@ -324,20 +345,12 @@ def touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll)
     """
     m = 0
     for k in range(n_pairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        dx = P[i, X] - P[j, X]
-        dz = P[i, Z] - P[j, Z]
-        rsum = P[i, R] + P[j, R]
-        rsq = dx * dx + dz * dz
+        _, _, rsum, rsq = pair_offset(k, pair_i, pair_j, P)
         t = rsq < rsum * rsum
         touch_k[m] = k
         touch_inv[m] = rsq
         m += 1 if t else 0
-        pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
-        pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
-        if roll:                            # else never written: stays 0
-            pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
+        keep_history_if_touching(t, k, pair_h, roll)
     for q in range(m):
         touch_inv[q] = 1.0 / math.sqrt(touch_inv[q])
     return m
@@ -352,21 +365,13 @@ def touching_pairs_onset(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
     pass skips them, the sweep damps them (onset_damping_impulse).  Returns the count."""
     m = 0
     for k in range(n_pairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        dx = P[i, X] - P[j, X]
-        dz = P[i, Z] - P[j, Z]
-        rsum = P[i, R] + P[j, R]
-        rsq = dx * dx + dz * dz
+        i, j, rsum, rsq = pair_offset(k, pair_i, pair_j, P)
         rnear = rsum + reach_s * (abs(P[i, VX] - P[j, VX]) + abs(P[i, VZ] - P[j, VZ]))
         t = rsq < rsum * rsum
         touch_k[m] = k
         touch_inv[m] = rsq if t else -rsq
         m += 1 if rsq < rnear * rnear else 0
-        pair_h[k, H_SX] = pair_h[k, H_SX] if t else 0.0
-        pair_h[k, H_SZ] = pair_h[k, H_SZ] if t else 0.0
-        if roll:                            # else never written: stays 0
-            pair_h[k, H_ROLL] = pair_h[k, H_ROLL] if t else 0.0
+        keep_history_if_touching(t, k, pair_h, roll)
     for q in range(m):
         inv = 1.0 / math.sqrt(abs(touch_inv[q]))
         touch_inv[q] = inv if touch_inv[q] > 0.0 else -inv
