@@ -34,6 +34,7 @@ import math
 import os
 import queue
 import threading
+from pathlib import Path
 
 import numpy as np
 from llvmlite import ir
@@ -43,6 +44,32 @@ from numba.extending import intrinsic
 
 from engine import kernels as K
 from engine.kernels import FAIL_NONE, FX, FZ, INV_I, INV_M, LAW_IMPLICIT, R, TY, VX, VZ, W, X, Z
+
+
+def drop_stale_caches(module_path, dependency_path):
+    """Remove the numba cache files of module_path's functions that are older than
+    dependency_path.  numba checks a cached function against its own source file only (numba
+    docs, "Cache invalidation"), and this module's kernels inline engine.kernels' functions: after
+    an edit of kernels.py alone they would run the old kernels' code (seen: 2-thread piles of the
+    onset scheme kept the kernels of an hour before).  They are compiled again at the first call.
+    Returns the files removed."""
+    module_path, dependency_path = Path(module_path), Path(dependency_path)
+    try:
+        newest = dependency_path.stat().st_mtime
+    except OSError:
+        return []
+    removed = []
+    for f in (module_path.parent / "__pycache__").glob(f"{module_path.stem}.*.nb[ic]"):
+        try:
+            if f.stat().st_mtime < newest:
+                f.unlink()
+                removed.append(f)
+        except OSError:             # another process removed or rewrote it: nothing to do
+            pass
+    return removed
+
+
+drop_stale_caches(__file__, K.__file__)
 
 # int64 slots of the shared control array (one cache line each for the barrier flags)
 SLOT = 8
@@ -302,7 +329,8 @@ def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, drift_s, rstart, P, Pw,
         work += K.implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, Pw, walls_now,
                                          law_pw, kick, drift_s, lam_w, s == 0, False)
         K.implicit_damping_pairs(q_tail, touch_k[p0:a1], touch_inv[p0:a1], pair_i[p0:p1],
-                                 pair_j[p0:p1], P, law_pp, kick, drift_s, lam_p[p0:a1], s == 0, False)
+                                 pair_j[p0:p1], P, law_pp, kick, drift_s, lam_p[p0:a1], s == 0,
+                                 False)
         count += 1
         if barrier(ctl, tid, n_team, count):
             return count, work, True
@@ -315,12 +343,14 @@ def team_sweeps(tid, n_team, ctl, count, n_sweeps, kick, drift_s, rstart, P, Pw,
             for backward in (False, True):
                 K.implicit_damping_pairs(n_int - q_tail, touch_k[a1:a2], touch_inv[a1:a2],
                                          pair_i[p0:p1], pair_j[p0:p1], P, law_pp, kick,
-                                         drift_s, lam_p[a1:a2], s == 0 and not backward, backward)
+                                         drift_s, lam_p[a1:a2], s == 0 and not backward,
+                                         backward)
         count += 1
         if barrier(ctl, tid, n_team, count):
             return count, work, True
         K.implicit_damping_pairs(q_tail, touch_k[p0:a1], touch_inv[p0:a1], pair_i[p0:p1],
-                                 pair_j[p0:p1], P, law_pp, kick, drift_s, lam_p[p0:a1], False, True)
+                                 pair_j[p0:p1], P, law_pp, kick, drift_s, lam_p[p0:a1], False,
+                                 True)
         work += K.implicit_damping_walls(n_wtouch, wall_touch, wall_geom, cand, Pw, walls_now,
                                          law_pw, kick, drift_s, lam_w, False, True)
     return count, work, False
@@ -447,8 +477,8 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
                  closing, out_i)
         if implicit:
             count, work, aborted = team_sweeps(
-                tid, n_team, ctl, count, dashpot_sweeps, half if closing else kick, dt_s, rstart, P,
-                Pw, walls_now, n_wtouch, wall_touch, wall_geom, cand, lam_w, pair_i, pair_j,
+                tid, n_team, ctl, count, dashpot_sweeps, half if closing else kick, dt_s, rstart,
+                P, Pw, walls_now, n_wtouch, wall_touch, wall_geom, cand, lam_w, pair_i, pair_j,
                 touch_k, touch_inv, lam_p, cross_k, cross_inv, lam_c, out_i, law_pp, law_pw)
             if aborted:
                 return -1

@@ -27,9 +27,9 @@ from dataclasses import dataclass
 
 import jsonschema
 
-from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_time_s, damping_ratio, diameter_range_m,
-                           lightest_particle_bounds_s, neighbor_skin_of, restitution_coefficient,
-                           sphere_mass_kg)
+from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_time_s, damping_ratio,
+                           diameter_range_m, lightest_particle_bounds_s, neighbor_skin_of,
+                           restitution_coefficient, sphere_mass_kg)
 from scene.protocol import StepSchedule, gate_open_time_s, step_schedule
 from scene.schema import SCENE_SCHEMA, SceneError
 

@@ -305,3 +305,27 @@ def test_the_last_member_s_early_sweep_shares_no_particle_with_the_cross_slab_pa
     idx = np.array([0, 1, 2, 3], np.uint32)
     first = np.array([2, 2, 5, 7], np.uint32)
     assert [first_contact_from(4, idx, first, v) for v in (0, 2, 3, 5, 6, 8)] == [0, 0, 2, 2, 3, 4]
+
+
+def test_team_caches_older_than_the_kernels_are_dropped(tmp_path):
+    """numba checks a cached function against its own file only: the team's caches must go
+    when engine/kernels.py is newer than them (they inline its functions)."""
+    import os
+    from engine.team import drop_stale_caches
+    cache = tmp_path / "__pycache__"
+    cache.mkdir()
+    module, dependency = tmp_path / "team.py", tmp_path / "kernels.py"
+    module.write_text("")
+    old = [cache / "team.member_advance-390.py311.nbi", cache / "team.member_advance-390.py311.1.nbc"]
+    new = cache / "team.barrier-118.py311.nbi"
+    other = cache / "kernels.advance-859.py311.nbi"
+    for f in old + [new, other]:
+        f.write_text("x")
+    for f in old + [other]:
+        os.utime(f, (1000.0, 1000.0))
+    dependency.write_text("")
+    os.utime(dependency, (2000.0, 2000.0))
+    os.utime(new, (3000.0, 3000.0))
+    assert sorted(drop_stale_caches(module, dependency)) == sorted(old)
+    assert new.exists() and other.exists() and not any(f.exists() for f in old)
+    assert drop_stale_caches(module, tmp_path / "missing.py") == []

@@ -146,7 +146,8 @@ def check(scene):
     scene-like dicts (validation/runners/yade.py); a ResolvedScene passes as well."""
     if scene.get("numerics", {}).get("dashpot", "explicit") != "explicit":
         raise SceneError("scene field numerics.dashpot: YADE integrates the dashpot "
-                         "explicitly only; the implicit schemes are our engine's (engine/README.md)")
+                         "explicitly only; the implicit schemes are our engine's "
+                         "(engine/README.md)")
     if not scene["contact"]["clip_attractive_normal"]:
         raise SceneError("scene field contact.clip_attractive_normal is false, but YADE's "
                          "Law2_ScGeom_ViscElPhys_Basic always clips the normal force at zero")

@@ -27,8 +27,9 @@ Snapshots are switched off in every run (the study reads final states only).
 import copy
 import math
 
-from scene.derived import (DASHPOTS, damping_for_restitution_kg_s, diameter_range_m, dt_at_bound_fraction_s, mean_diameter_m,
-                           sphere_mass_kg, stability_bounds_s)
+from scene.derived import (DASHPOTS, damping_for_restitution_kg_s, diameter_range_m,
+                           dt_at_bound_fraction_s, mean_diameter_m, sphere_mass_kg,
+                           stability_bounds_s)
 
 KNOB_DEFAULTS = {
     "dt_fraction": None,
