@@ -642,6 +642,21 @@ def near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, m, reach_s):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
+def swept_contacts(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll, n_cand, cand,
+                   Pw, wall_h, wall_f, walls_now, wall_touch, wall_geom, reach_s):
+    """The contacts the implicit dashpot's sweep visits in the state of the last force
+    evaluation, as its force passes list them: the touching pairs and wall contacts, and with
+    the onset scheme (reach_s > 0) those about to touch.  Pw: the rows of P the wall
+    candidates index (a team member's own).  Returns (pairs, wall contacts)."""
+    n_wall = touching_walls(n_cand, cand, Pw, wall_h, wall_f, walls_now, wall_touch, wall_geom)
+    if reach_s > 0.0:
+        return (touching_pairs_onset(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
+                                     roll, reach_s),
+                near_walls(n_cand, cand, Pw, walls_now, wall_touch, wall_geom, n_wall, reach_s))
+    return touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv, roll), n_wall
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now, law, dt_s, update_history,
                 overlap_limit_fraction, fail, wall_touch, wall_geom):
     """Forces of the walls (walls_now rows: segment a-b at its current place, 1/length^2,
@@ -1026,16 +1041,9 @@ def advance(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, F, REF, lift_ref, skin_m,
     reach = ONSET_REACH * dt_s if onset else 0.0
     if implicit:
         # the contacts of the state the call starts from (the last force evaluation)
-        n_wsweep = touching_walls(n_cand, cand, P, wall_h, wall_f, walls_now, wall_touch,
-                                  wall_geom)
-        if onset:
-            n_touch = touching_pairs_onset(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
-                                           touch_inv, roll_pp, reach)
-            n_wsweep = near_walls(n_cand, cand, P, walls_now, wall_touch, wall_geom, n_wsweep,
-                                  reach)
-        else:
-            n_touch = touching_pairs(n_pairs, pair_i, pair_j, pair_h, P, touch_k, touch_inv,
-                                     roll_pp)
+        n_touch, n_wsweep = swept_contacts(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
+                                           touch_inv, roll_pp, n_cand, cand, P, wall_h,
+                                           wall_f, walls_now, wall_touch, wall_geom, reach)
     for s in range(n_steps):
         # kick, drift, clear the forces, track the largest displacement since the last build
         d2max = 0.0

@@ -453,17 +453,10 @@ def member_advance(tid, n_team, ctl, n_steps, step0, dt_s, gx_m_s2, gz_m_s2, P, 
     if implicit:
         # the contacts of the state the call starts from (the last force evaluation)
         p1 = r0 + out_i[tid, N_PAIRS]
-        n_wtouch = K.touching_walls(n_cand, cand, Pw, wall_h[h0:h1], wall_f[h0:h1], walls_now,
-                                    wall_touch, wall_geom)
-        if onset:
-            n_touch = K.touching_pairs_onset(p1 - r0, pair_i[r0:p1], pair_j[r0:p1],
-                                             pair_h[r0:p1], P, touch_k[r0:p1], touch_inv[r0:p1],
-                                             roll, reach)
-            n_wtouch = K.near_walls(n_cand, cand, Pw, walls_now, wall_touch, wall_geom,
-                                    n_wtouch, reach)
-        else:
-            n_touch = K.touching_pairs(p1 - r0, pair_i[r0:p1], pair_j[r0:p1], pair_h[r0:p1],
-                                       P, touch_k[r0:p1], touch_inv[r0:p1], roll)
+        n_touch, n_wtouch = K.swept_contacts(
+            p1 - r0, pair_i[r0:p1], pair_j[r0:p1], pair_h[r0:p1], P, touch_k[r0:p1],
+            touch_inv[r0:p1], roll, n_cand, cand, Pw, wall_h[h0:h1], wall_f[h0:h1],
+            walls_now, wall_touch, wall_geom, reach)
         split_cross_slab(n_touch, touch_k[r0:p1], touch_inv[r0:p1], pair_j[r0:p1], h1,
                          cross_k[r0:p1], cross_inv[r0:p1], out_i[tid])
         count += 1                                  # every member's cross-slab list is ready
