@@ -316,7 +316,8 @@ def test_team_caches_older_than_the_kernels_are_dropped(tmp_path):
     cache.mkdir()
     module, dependency = tmp_path / "team.py", tmp_path / "kernels.py"
     module.write_text("")
-    old = [cache / "team.member_advance-390.py311.nbi", cache / "team.member_advance-390.py311.1.nbc"]
+    old = [cache / "team.member_advance-390.py311.nbi",
+           cache / "team.member_advance-390.py311.1.nbc"]
     new = cache / "team.barrier-118.py311.nbi"
     other = cache / "kernels.advance-859.py311.nbi"
     for f in old + [new, other]:

@@ -19,10 +19,10 @@ import numpy as np
 from engine.api import InputError, SimulationFailure, run_particles as ours_run
 from geometry.pile import Segment
 from rundir.contract import EngineFailure, read_run
-from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_mode_bounds_s, sphere_mass_kg,
-                           stability_bounds_s)
-from scene.load import (DENSE_PACKING_DT_FRACTION, IMPLICIT_DENSE_PACKING_DT_FRACTION, SceneError,
-                        apply_overrides, load_scene)
+from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_mode_bounds_s,
+                           sphere_mass_kg, stability_bounds_s)
+from scene.load import (DENSE_PACKING_DT_FRACTION, IMPLICIT_DENSE_PACKING_DT_FRACTION,
+                        SceneError, apply_overrides, load_scene)
 from validation.hard_cases.energy import (energy_series, largest_rise_J,
                                           max_overlap_fraction_of_radius)
 from validation.speed_error.settings import setting_overrides
@@ -798,7 +798,8 @@ def largest_stable(rows, case):
     return below, first_bad
 
 
-def implicit_dense_packing(scene, fractions, dashpot, rows_n=6, cols=12, t_end=0.02, kick_m_s=1e-4):
+def implicit_dense_packing(scene, fractions, dashpot, rows_n=6, cols=12, t_end=0.02,
+                           kick_m_s=1e-4):
     d = scene["particles"]["diameter"]["value_m"]
     xz = hex_block(rows_n, cols, d)
     n = len(xz)
