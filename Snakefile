@@ -20,6 +20,13 @@ validate(config, "config/config.schema.yaml")
 
 report: "workflow/report/workflow.rst"
 
+# a path component each: without them a rule's {engine} could swallow "ours/<variant>" and
+# Snakemake would try (and report) rules that cannot make the file
+wildcard_constraints:
+    engine="[^/]+",
+    variant="[^/]+",
+    seed="[0-9]+",
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/run.smk"
 include: "workflow/rules/postprocess.smk"
