@@ -222,15 +222,14 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
     dt = scene["numerics"]["dt_s"] if dt_s is None else dt_s
     args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)
     clip = scene["contact"]["clip_attractive_normal"]
-    if warmup_steps:
-        out = run_particles(p, *args, warmup_steps * dt, warmup_steps * dt,
-                            clip_attractive_normal=clip, dashpot=dashpot, threads=threads)
-        for k in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
-            p[k] = out[k][-1]
+    # the warm-up steps run on the same arrays as the timed ones (their pages touched, the
+    # lists built): only the timed steps' cost is per particle-step
+    total = (warmup_steps + steps) * dt
     c0 = time.process_time()
-    out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip,
-                        dashpot=dashpot, threads=threads)
+    out = run_particles(p, *args, total, total, clip_attractive_normal=clip, dashpot=dashpot,
+                        threads=threads, untimed_s=warmup_steps * dt)
     cpu = time.process_time() - c0
+    out["steps"] -= warmup_steps
     tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
     tag += f" threads {threads}" if threads != 1 else ""
     return {"case": f"block N={n}{tag}", "engine": "ours", "n_particles": n, "skin_m": None,

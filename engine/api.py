@@ -30,7 +30,8 @@ round(record_interval_s / dt_s) steps and at the last step:
   wall_force_N (n_rec, n_walls, 2): total force (Fx, Fz) the particles exert on each wall;
   overlap_max_m (n_rec,): largest overlap of any contact over the steps since the previous
       record (at t = 0: of the initial state);
-  steps (int), wall_time_s (time-stepping only).
+  steps (int), wall_time_s (time-stepping only, without the first untimed_s of the run: a
+  benchmark's warm-up on the same arrays, their memory already touched).
 Velocities are full-step (velocity Verlet) values.  Particles keep their input order.
 
 Refusals: a contact field it does not know; a dt at or above the stability bound of the
@@ -119,7 +120,8 @@ def gravity_vector(gravity_m_s2):
 def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_s,
                   record_interval_s, clip_attractive_normal=True,
                   max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None,
-                  dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS, threads=1):
+                  dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS, threads=1,
+                  untimed_s=0.0):
     """Run free particles between static segment walls; see the module docstring."""
     for f in PARTICLE_FIELDS:
         if f not in particles:
@@ -146,6 +148,8 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
             raise InputError(f"walls must be geometry.pile.Segment objects, got {w!r}")
     if skin_m is not None and not (math.isfinite(skin_m) and skin_m > 0):
         raise InputError(f"skin_m must be a positive number, got {skin_m!r}")
+    if not (math.isfinite(untimed_s) and 0.0 <= untimed_s <= t_end_s):
+        raise InputError(f"untimed_s must be in [0, t_end_s], got {untimed_s!r}")
     if not 0 < max_overlap_fraction <= 1:
         raise InputError(f"max_overlap_fraction must be in (0, 1], got {max_overlap_fraction!r}")
     if dashpot not in DASHPOTS:
@@ -160,6 +164,7 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
                                       len(walls) > 0, dashpot))
     rec_every = max(1, int(round(record_interval_s / dt_s)))
     n_steps = int(round(t_end_s / dt_s))
+    n_untimed = int(round(untimed_s / dt_s))
     ids = np.asarray(particles.get("id", np.arange(1, n + 1)), dtype=np.int64)
     if ids.shape != (n,) or len(np.unique(ids)) != n:
         raise InputError(f"particles.id must be {n} unique integers")
@@ -191,12 +196,16 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
     last_sort = 0
     while sysm.step < n_steps:
         nxt = min(n_steps, (sysm.step // rec_every + 1) * rec_every)
+        if sysm.step < n_untimed:
+            nxt = min(nxt, n_untimed)
+        timed = sysm.step >= n_untimed
         t0 = time.perf_counter()
         sysm.advance(nxt - sysm.step)
         if sysm.step - last_sort >= SORT_EVERY_STEPS:
             sysm.remove_and_sort()
             last_sort = sysm.step
-        wall += time.perf_counter() - t0
+        if timed:
+            wall += time.perf_counter() - t0
         if sysm.step % rec_every == 0 or sysm.step == n_steps:
             record()
     out = {k: np.array(v) for k, v in records.items()}

@@ -28,7 +28,8 @@ from validation.speed_error.compare import LABELS, QUANTITIES
 from validation.speed_error.figures import pareto_figure
 from validation.speed_error.settings import full_knobs, setting_overrides
 from validation.speed_error.study import (DEFAULT_RUNS, ENGINES, STUDY_FILE, ROOT, analyse,
-                                          cheapest_below_noise, knobs_of, load_study, run_dir,
+                                          cheapest_below_noise, first_seeds, knobs_of,
+                                          load_study, run_dir,
                                           run_one, runs_of, scene_path)
 
 
@@ -139,7 +140,7 @@ def write_analysis(study, runs_root, out, engines):
 
 
 def cmd_study(args):
-    study = load_study(args.study)
+    study = first_seeds(load_study(args.study), args.first_seeds)
     settings = args.settings.split(",") if args.settings else list(study["settings"])
     unknown = [s for s in settings if s not in study["settings"]]
     if unknown:
@@ -155,7 +156,8 @@ def cmd_study(args):
 
 
 def cmd_analyse(args):
-    write_analysis(load_study(args.study), args.runs, args.out, ENGINES)
+    write_analysis(first_seeds(load_study(args.study), args.first_seeds), args.runs, args.out,
+                   ENGINES)
     return 0
 
 
@@ -244,6 +246,9 @@ def main(argv=None):
     p.add_argument("--note", action="append", default=[], help="extra comment line")
     for sp in (r, s, a, p):
         sp.add_argument("--study", default=str(STUDY_FILE))
+    for sp in (s, a):
+        sp.add_argument("--first-seeds", type=int, default=None, metavar="K",
+                        help="each seed list's first K seeds only (a study run in phases)")
     args = ap.parse_args(argv)
     try:
         return {"run": cmd_run, "study": cmd_study, "analyse": cmd_analyse,

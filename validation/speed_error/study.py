@@ -4,6 +4,7 @@ Run directories: RUNS/<setting>/<engine>/seed<N> (rundir contract).  A run that 
 that does not settle, a blow-up) is a result too: its run directory records why, the table
 counts it, and its errors are left out.
 """
+import copy
 import os
 import time
 from pathlib import Path
@@ -34,7 +35,30 @@ def load_study(path=STUDY_FILE):
         full_knobs(knobs_of(study, name))          # refuses unknown knobs early
         if "group" not in s:
             raise ValueError(f"study {path}: setting '{name}' has no group")
+    if not isinstance(study.get("set") or {}, dict):
+        raise ValueError(f"study {path}: set must be a mapping of dotted scene overrides")
+    try:
+        base_scene(study)
+    except SceneError as exc:
+        raise ValueError(f"study {path}: its scene with its set does not load: {exc}") from None
     return study
+
+
+def first_seeds(study, k):
+    """The study with every seed list (the study's and each setting's own) cut to its first k
+    seeds: a study run in phases of k seeds, declared before any is run (never chosen after
+    seeing the values)."""
+    if k is None:
+        return study
+    if not (isinstance(k, int) and k >= 2):
+        raise ValueError(f"--first-seeds must be an integer >= 2, got {k!r}")
+    out = copy.deepcopy(study)
+    out["seeds"] = {key: list(v)[:k] for key, v in study["seeds"].items()}
+    for s in out["settings"].values():
+        for key in ("seeds", "liggghts_seeds"):
+            if s.get(key):
+                s[key] = list(s[key])[:k]
+    return out
 
 
 def knobs_of(study, name):
@@ -66,9 +90,20 @@ def scene_path(study):
     return p if p.is_absolute() else ROOT / p
 
 
+def study_overrides(study):
+    """The study's own dotted scene overrides (`set`: e.g. a dip-map point's outlet, rolling
+    resistance, construction), under every setting's knobs."""
+    return dict(study.get("set") or {})
+
+
+def base_scene(study):
+    """The study's scene: its scene file with the study's `set`."""
+    return load_scene(scene_path(study), study_overrides(study))
+
+
 def resolved_scene(study, name, seed):
-    base = load_scene(scene_path(study))
-    over = setting_overrides(base, knobs_of(study, name))
+    base = base_scene(study)
+    over = {**study_overrides(study), **setting_overrides(base, knobs_of(study, name))}
     over["seed"] = seed
     return load_scene(scene_path(study), over)
 
@@ -82,7 +117,7 @@ def cpu_seconds():
 def record_refusal(study, name, engine, seed, out_dir, exc):
     """A setting scene.load refuses (e.g. dt above the dense-packing limit) is a result: a failed
     run directory whose reason is the refusal, written before any step."""
-    base = load_scene(scene_path(study))
+    base = base_scene(study)
     over = setting_overrides(base, knobs_of(study, name))
     scene = apply_overrides(base, dict(over, seed=seed))
     reason = f"refused: {exc}"
@@ -150,7 +185,7 @@ def run_records(study, runs_root, engines=ENGINES, only_tried=True):
 
 
 def resolved_particle_count(study, name):
-    return load_scene(scene_path(study))["particles"]["count"]
+    return base_scene(study)["particles"]["count"]
 
 
 def setting_row(study, name, engine, recs):
