@@ -118,7 +118,9 @@ properties:
       type: object
       additionalProperties: false
       properties:
-        dashpot: {enum: [explicit, implicit, null]}
+        dashpot: {enum: [explicit, implicit, implicit_onset, null]}
+        dashpot_sweeps: {type: [integer, "null"], minimum: 1,
+                         description: "symmetric sweeps of an implicit dashpot per step (null: the scene's)"}
         dt_bound_fraction: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1,
                             description: "null: the variant's own numerics.dt_s"}
   compare_engines: {type: array, items: {type: string},

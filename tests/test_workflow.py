@@ -81,3 +81,25 @@ def test_a_config_override_alone_keeps_the_default_study(project_copy):
     assert r.returncode == 0, r.stderr[-3000:]
     assert "runs/liggghts/mono_h27/seed1" in r.stdout + r.stderr
     assert "runs/ours/" not in r.stdout + r.stderr
+
+
+def test_engine_numerics_sets_the_scheme_its_sweeps_and_dt_of_every_pile(project_copy, tmp_path):
+    """engine_numerics (dashpot, dashpot_sweeps, dt_bound_fraction) reaches each pile's command:
+    the onset scheme, 3 sweeps, and 0.4 of the smoke scene's onset bound (5.27916e-05 s, the
+    pair tangential spring's 2/omega: 2.11166e-05 s)."""
+    overlay = tmp_path / "fast.yaml"
+    overlay.write_text("engine_numerics:\n  ours: {dashpot: implicit_onset, dashpot_sweeps: 3, "
+                       "dt_bound_fraction: 0.4}\n")
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
+                  "config/tiny_study.yaml", str(overlay))
+    assert r.returncode == 0, r.stderr[-3000:]
+    cmds = [line for line in (r.stdout + r.stderr).splitlines() if "rundir.submit" in line]
+    assert cmds, (r.stdout + r.stderr)[-3000:]
+    for c in cmds:
+        assert "--set numerics.dashpot=implicit_onset --set numerics.dashpot_sweeps=3 " \
+               "--set numerics.dt_s=2.11166e-05" in c, c
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("engine_numerics:\n  ours: {dashpot_sweeps: 0}\n")
+    r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/tiny_study.yaml",
+                  str(bad))
+    assert r.returncode != 0 and "dashpot_sweeps" in r.stdout + r.stderr

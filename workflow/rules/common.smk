@@ -108,7 +108,7 @@ def runs_name(name):
 def pile_settings(name, engine):
     """The dotted scene overrides of a variant's piles on an engine, in order: the variant's own
     `set`, the study-wide `set_all` (e.g. --config engine=liggghts 'set_all={particles.inertia:
-    sphere}'), `engine_set`'s entry for the engine, then `engine_numerics`'s (dashpot, and dt as
+    sphere}'), `engine_set`'s entry for the engine, then `engine_numerics`'s (dashpot, its sweeps, and dt as
     a fraction of the variant's own stability bound: scene.derived.dt_at_bound_fraction_s), so
     each engine runs at its own setting of equal error (config/config.yaml)."""
     from scene.derived import dt_at_bound_fraction_s
@@ -118,6 +118,8 @@ def pile_settings(name, engine):
     numerics = config.get("engine_numerics", {}).get(engine, {})
     if numerics.get("dashpot") is not None:
         sets["numerics.dashpot"] = numerics["dashpot"]
+    if numerics.get("dashpot_sweeps") is not None:
+        sets["numerics.dashpot_sweeps"] = numerics["dashpot_sweeps"]
     if numerics.get("dt_bound_fraction") is not None:
         # the bound under the final dashpot scheme; the variant's own dt is replaced
         scene = load_scene(v["scene"], {**sets, "numerics.dt_s": 1e-9})
