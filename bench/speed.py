@@ -37,6 +37,8 @@ note gives the speed against the first count.  Threads need idle cores: on a loa
 thread that waits for the CPU stalls every step's synchronisation (wall time, not CPU time,
 is what to read; run it at normal priority with the load below 1).  The piles run at the
 first --threads count (numerics.threads; LIGGGHTS ignores it and runs serially).
+--order random: the same block with its particles shuffled in memory (no re-sort within the
+timed steps): what the engine's cell order (engine.system.remove_and_sort) is worth.
 """
 import argparse
 import math
@@ -56,7 +58,7 @@ if str(ROOT) not in sys.path:
 
 from bench import write_table                               # noqa: E402
 from engine import adapter                                  # noqa: E402
-from engine.api import run_particles                        # noqa: E402
+from engine.api import SORT_EVERY_STEPS, run_particles      # noqa: E402
 from geometry.pile import Segment                           # noqa: E402
 from rundir.contract import failed_record_dir, read_run_info  # noqa: E402
 from scene.derived import diameter_range_m, sphere_mass_kg  # noqa: E402
@@ -213,12 +215,21 @@ def settled_block(n, scene, settle_s=0.05, dt_s=2.11e-5):
     return p, walls
 
 
+def shuffled(particles, seed=11):
+    """The particles in a random order (memory order unrelated to position: what the cell order
+    of engine.system.remove_and_sort saves)."""
+    order = np.random.default_rng(seed).permutation(len(particles["x_m"]))
+    return {k: np.asarray(v)[order] for k, v in particles.items()}
+
+
 def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, start=None,
-                threads=1):
+                threads=1, order="cell"):
     """ns/particle-step of the settling block (time-stepping only, after warmup steps);
     start: (particles, walls) to start from instead of the fresh block; threads: the step's
     (engine.team; 1 the serial kernels)."""
     p, walls = settling_block(n) if start is None else (dict(start[0]), start[1])
+    if order == "random":
+        p = shuffled(p)
     dt = scene["numerics"]["dt_s"] if dt_s is None else dt_s
     args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)
     clip = scene["contact"]["clip_attractive_normal"]
@@ -232,6 +243,7 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
     out["steps"] -= warmup_steps
     tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
     tag += f" threads {threads}" if threads != 1 else ""
+    tag += " random order" if order == "random" else ""
     return {"case": f"block N={n}{tag}", "engine": "ours", "n_particles": n, "skin_m": None,
             "simulated_time_s": steps * dt, "steps": out["steps"],
             "wall_time_s": out["wall_time_s"], "process_time_s": None, "cpu_time_s": cpu,
@@ -260,7 +272,7 @@ def scaling_rows(args):
             for v, (dp, dt) in enumerate(variants):
                 for th in args.threads:
                     runs[v, th].append(scaling_row(n, args.warmup_steps, steps, scene, dp, dt,
-                                                   start, th))
+                                                   start, th, args.order))
         size_rows = {}
         for key, rs in runs.items():
             rs.sort(key=lambda r: r["ns_per_particle_step"])
@@ -319,12 +331,19 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, nargs="+", default=[1],
                     help="N-scaling at each of these thread counts (numerics.threads; "
                          "alternating within each round)")
+    ap.add_argument("--order", choices=["cell", "random"], default="cell",
+                    help="N-scaling: the block's particles in cell order (as the engine keeps "
+                         "them, re-sorted every engine.api.SORT_EVERY_STEPS) or shuffled (the "
+                         "timed steps must end before the first re-sort)")
     ap.add_argument("--implicit-dt", type=float, default=2.11e-5,
                     help="dt of the implicit dashpot's fast rows [s]")
     ap.add_argument("--skin-diameters", type=float, nargs="+", default=[DEFAULT_SKIN_DIAMETERS],
                     help="Verlet skin(s) of both engines, x the largest diameter")
     ap.add_argument("--out", default=str(ROOT / "results/bench/speed.csv"))
     args = ap.parse_args(argv)
+    if args.order == "random" and args.warmup_steps + max(args.steps) > SORT_EVERY_STEPS:
+        ap.error(f"--order random: warm-up and timed steps must stay below the re-sort every "
+                 f"{SORT_EVERY_STEPS} steps")
 
     adapter.warm_up()             # load the compiled kernels before anything is timed
     rows = []
