@@ -69,7 +69,7 @@ SCENES = {"smoke_mono": ROOT / "config/scenes/smoke_mono.yaml",
 COLUMNS = ["case", "engine", "n_particles", "skin_m", "simulated_time_s", "steps",
            "wall_time_s", "process_time_s", "cpu_time_s", "ns_per_particle_step",
            "process_ns_per_particle_step", "ratio_liggghts_over_ours",
-           "process_ratio_liggghts_over_ours", "note"]
+           "process_ratio_liggghts_over_ours", "cpu_ns_per_particle_step", "note"]
 DEFAULT_SKIN_DIAMETERS = 0.2          # ours' default skin (engine.system); LIGGGHTS' is 0.25
 WINDOW_END = "did not settle"         # the expected end of a run cut to a window
 
@@ -236,10 +236,9 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
     # the warm-up steps run on the same arrays as the timed ones (their pages touched, the
     # lists built): only the timed steps' cost is per particle-step
     total = (warmup_steps + steps) * dt
-    c0 = time.process_time()
     out = run_particles(p, *args, total, total, clip_attractive_normal=clip, dashpot=dashpot,
                         threads=threads, untimed_s=warmup_steps * dt)
-    cpu = time.process_time() - c0
+    cpu = out["cpu_time_s"]
     out["steps"] -= warmup_steps
     tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
     tag += f" threads {threads}" if threads != 1 else ""
@@ -250,7 +249,8 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
             "ns_per_particle_step": out["wall_time_s"] * 1e9 / (out["steps"] * n),
             "process_ns_per_particle_step": None, "ratio_liggghts_over_ours": None,
             "process_ratio_liggghts_over_ours": None,
-            "note": f"after {warmup_steps} untimed steps; cpu_time_s includes setup"}
+            "cpu_ns_per_particle_step": cpu * 1e9 / (out["steps"] * n),
+            "note": f"after {warmup_steps} untimed steps"}
 
 
 def scaling_rows(args):
@@ -298,7 +298,8 @@ def scaling_rows(args):
 def print_table(rows):
     w = max([16] + [len(r["case"]) + 2 for r in rows])
     head = f"{'case':<{w}}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'step [s]':>10}" \
-           f"{'ns/p-step':>11}{'ratio':>7}{'proc [s]':>10}{'ns/p-step':>11}{'ratio':>7}  note"
+           f"{'ns/p-step':>11}{'ratio':>7}{'proc [s]':>10}{'ns/p-step':>11}{'ratio':>7}" \
+           f"{'cpu ns/p':>10}  note"
     print(head)
     print("-" * len(head))
     f = lambda v, fmt: format(v, fmt) if v is not None else ""   # noqa: E731
@@ -308,7 +309,8 @@ def print_table(rows):
               f"{r['ns_per_particle_step']:>11.1f}{f(r['ratio_liggghts_over_ours'], '.1f'):>7}"
               f"{f(r['process_time_s'], '.2f'):>10}"
               f"{f(r['process_ns_per_particle_step'], '.1f'):>11}"
-              f"{f(r['process_ratio_liggghts_over_ours'], '.1f'):>7}  {r['note']}")
+              f"{f(r['process_ratio_liggghts_over_ours'], '.1f'):>7}"
+              f"{f(r.get('cpu_ns_per_particle_step'), '.1f'):>10}  {r['note']}")
 
 
 def main(argv=None):

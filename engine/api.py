@@ -30,8 +30,9 @@ round(record_interval_s / dt_s) steps and at the last step:
   wall_force_N (n_rec, n_walls, 2): total force (Fx, Fz) the particles exert on each wall;
   overlap_max_m (n_rec,): largest overlap of any contact over the steps since the previous
       record (at t = 0: of the initial state);
-  steps (int), wall_time_s (time-stepping only, without the first untimed_s of the run: a
-  benchmark's warm-up on the same arrays, their memory already touched).
+  steps (int), wall_time_s and cpu_time_s (the process's CPU time, every thread) of the
+  time-stepping only, without the first untimed_s of the run (a benchmark's warm-up on the
+  same arrays, their memory already touched).
 Velocities are full-step (velocity Verlet) values.  Particles keep their input order.
 
 Refusals: a contact field it does not know; a dt at or above the stability bound of the
@@ -192,25 +193,27 @@ def run_particles(particles, walls, contact, inertia, gravity_m_s2, dt_s, t_end_
         sysm.stats[0] = 0.0
 
     record()
-    wall = 0.0
+    wall = cpu = 0.0
     last_sort = 0
     while sysm.step < n_steps:
         nxt = min(n_steps, (sysm.step // rec_every + 1) * rec_every)
         if sysm.step < n_untimed:
             nxt = min(nxt, n_untimed)
         timed = sysm.step >= n_untimed
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         sysm.advance(nxt - sysm.step)
         if sysm.step - last_sort >= SORT_EVERY_STEPS:
             sysm.remove_and_sort()
             last_sort = sysm.step
         if timed:
             wall += time.perf_counter() - t0
+            cpu += time.process_time() - c0
         if sysm.step % rec_every == 0 or sysm.step == n_steps:
             record()
     out = {k: np.array(v) for k, v in records.items()}
     out["steps"] = sysm.step
     out["wall_time_s"] = wall
+    out["cpu_time_s"] = cpu
     return out
 
 
