@@ -1,0 +1,35 @@
+# The dip answer at the one fast setting, laid over config/dip_map.yaml: the map (20 points x 20
+# seeds) with its conditions, the four N = 5000 points (funnel and rain, mu_r = 0 and 0.3) at 20
+# seeds each, and N = 10^4 at mu_r = 0.3 (funnel and rain) at 12 seeds each.
+#
+#   ./run snakemake --cores 2 --keep-going --configfile config/dip_map.yaml config/dip_answer.yaml -- \
+#       results/figures/ours/dip_map.png results/ours/dip_map_contrasts.csv \
+#       results/ours/dip_conditions/{large_mur0,large_mur0p3,xl_mur0p3}.csv
+#
+# Numerics: the onset scheme at 0.4 of each variant's own bound with 3 sweeps (the fast presets'
+# setting), checked against the explicit reference on the map's multi-sized points at mu_r = 0
+# and 0.3, funnel and rain (validation/speed_error/dip/, docs/results/speed_error.md).
+#
+# Seeds, declared before any pile of this setting ran: 1-20 at every map point and N = 5000
+# point, 1-12 at N = 10^4.  A seed that clogs at this setting is recorded as a failed seed of its
+# variant (failed_seeds, docs/seeds.md) and counted in its clog rate; no seed is replaced after
+# its point's values are seen.  The map's replaced seeds (its failed_seeds at the older setting)
+# stay tried: a listed seed that settles here rejoins its ensemble.
+engine_numerics:
+  ours: {dashpot: implicit_onset, dashpot_sweeps: 3, dt_bound_fraction: 0.4}
+variants:
+  large_funnel_multi_mur0: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]}
+  large_rain_multi_mur0: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]}
+  large_funnel_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]}
+  large_rain_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]}
+  # N = 10^4: the N = 5000 funnel with its height doubled again (0.3 m: the same fill), a 0.8 m
+  # base (the footprint grows as sqrt(N): about 395 mm from the 279 mm at 5000), 30 s at most;
+  # the rain: 22000 released, its base 4 mm less than that footprint (0.39 m), the rain 34 mm
+  # wider than the base, as in the map
+  xl_funnel_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 10000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.3, geometry.base_length_m: 0.8, end.max_time_s: 30.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  xl_rain_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 22000, geometry.base_length_m: 0.39, construction.rain_width_m: 0.424, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+dip_conditions:
+  xl_mur0p3:
+    title: "N = 10^4, multi, mu_r = 0.3: rain control against the rising funnel"
+    variants: [xl_rain_multi_mur0p3, xl_funnel_multi_mur0p3]
+    labels: ["rain, N 10^4", "funnel, N 10^4"]
