@@ -1,0 +1,143 @@
+"""One setting for several piles: the verdict of candidate settings over several speed-error
+studies (each a pile of its own, e.g. the dip map's points, validation/speed_error/dip/).
+
+    python -m validation.speed_error.verdict \\
+        --table "funnel, mu_r 0.3=results/speed_error_dip/funnel_multi_mur0p3/speed_error.csv" \\
+        --table "rain, mu_r 0.3=results/speed_error_dip/rain_multi_mur0p3/speed_error.csv" \\
+        --out results/speed_error_dip/verdict.csv
+
+Per pile and setting (each speed_error.csv from `python -m validation.speed_error study`): the
+settled piles, the particle-steps saved against the reference, and every quantity (compare.py:
+the mean profile, D, apex force, height, angle, lost grains, the clog rate, ...) whose error is
+above its noise floor.  The noise floor is the 95 % Welch CI half width of the difference of two
+independent ensembles, so each quantity alone is "above" with probability 0.05 when the setting
+changes nothing (tests/test_speed_error_verdict.py draws that null).  Over m quantities and k
+piles a setting would then show about 0.05 m k exceedances by chance alone, so the verdict is
+family-wise: each test's p value (Student's t at the smaller ensemble's size - 1 degrees of
+freedom, p_value) goes through Holm's step-down over all the setting's tests at 5 %; "within noise" =
+no test rejected.  Rows: pile, setting, ok/runs, particle-step ratio, exceedances (error %
+(noise %)), the smallest Holm-adjusted p, the verdict; and one row per setting over every pile.
+"""
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from validation.speed_error.compare import LABELS
+
+LEVEL = 0.05
+Z95 = 1.959963984540054
+
+
+def p_value(error, noise, dof=math.inf):
+    """Two-sided p of a difference whose 95 % half width is noise: t = error / noise x the
+    95 % quantile of Student's t with dof degrees of freedom (Welch's dof is not in the table:
+    the smaller ensemble's size - 1, its lower bound, keeps p from being too small in the tails
+    where Holm's thresholds are)."""
+    if not (math.isfinite(error) and math.isfinite(noise)) or noise <= 0:
+        return math.nan
+    if not math.isfinite(dof):
+        return math.erfc(Z95 * error / noise / math.sqrt(2.0))
+    from scipy import stats
+    t = error / noise * stats.t.ppf(0.975, dof)
+    return float(2.0 * stats.t.sf(t, dof))
+
+
+def holm_adjusted(ps):
+    """Holm's step-down adjusted p values (same order as ps; NaN stays NaN)."""
+    idx = [i for i, p in enumerate(ps) if math.isfinite(p)]
+    order = sorted(idx, key=lambda i: ps[i])
+    m = len(order)
+    out = [math.nan] * len(ps)
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * ps[i]))
+        out[i] = running
+    return out
+
+
+def setting_rows(tables, settings, engine="ours"):
+    """(rows, overall): one row per (pile, setting) and one per setting."""
+    rows, overall = [], []
+    for setting in settings:
+        tests = []                       # (pile, quantity, error, noise, p)
+        per_pile = []
+        for pile, t in tables.items():
+            g = t[(t["setting"] == setting) & (t["engine"] == engine)]
+            if g.empty:
+                raise ValueError(f"{pile}: no setting {setting!r} of {engine} in its table")
+            r0 = g.iloc[0]
+            ref = t[(t["setting"] == "reference") & (t["engine"] == engine)]
+            n_ref = int(ref["n_ok"].iloc[0]) if len(ref) else int(r0["n_ok"])
+            dof = max(1, min(int(r0["n_ok"]), n_ref) - 1)
+            for _, r in g.iterrows():
+                tests.append((pile, r["quantity"], float(r["error"]), float(r["noise_floor"]),
+                              p_value(float(r["error"]), float(r["noise_floor"]), dof)))
+            per_pile.append((pile, r0))
+        adj = holm_adjusted([t[4] for t in tests])
+        for pile, r0 in per_pile:
+            mine = [(t, a) for t, a in zip(tests, adj) if t[0] == pile]
+            above = [f"{LABELS.get(t[1], t[1])} {100 * t[2]:.2g} ({100 * t[3]:.2g})"
+                     for t, _ in mine if math.isfinite(t[2]) and math.isfinite(t[3])
+                     and t[2] > t[3]]
+            rejected = [LABELS.get(t[1], t[1]) for t, a in mine if math.isfinite(a) and a < LEVEL]
+            p_min = min((a for _, a in mine if math.isfinite(a)), default=math.nan)
+            fails = "" if pd.isna(r0["failures"]) else f" ({r0['failures']})"
+            rows.append({"pile": pile, "setting": setting,
+                         "settled": f"{int(r0['n_ok'])} of {int(r0['n_runs'])}{fails}",
+                         "fewer_particle_steps": float(r0["step_ratio_vs_reference"]),
+                         "above_noise": "; ".join(above) or "none",
+                         "holm_p_min": p_min,
+                         "verdict": ("differs: " + ", ".join(rejected)) if rejected
+                         else "within noise"})
+        rejected_all = [f"{t[0]}: {LABELS.get(t[1], t[1])}" for t, a in zip(tests, adj)
+                        if math.isfinite(a) and a < LEVEL]
+        n_above = sum(1 for t in tests if math.isfinite(t[2]) and math.isfinite(t[3])
+                      and t[2] > t[3])
+        n_tests = sum(1 for t in tests if math.isfinite(t[4]))
+        overall.append({"pile": "every pile", "setting": setting,
+                        "settled": f"{n_tests} tests",
+                        "fewer_particle_steps": float("nan"),
+                        "above_noise": f"{n_above} of {n_tests} above noise "
+                                       f"(by chance alone about {LEVEL * n_tests:.1f})",
+                        "holm_p_min": min((a for a in adj if math.isfinite(a)),
+                                          default=math.nan),
+                        "verdict": ("differs: " + "; ".join(rejected_all)) if rejected_all
+                        else "within noise (family-wise 5 %)"})
+    return rows, overall
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--table", action="append", required=True, metavar="PILE=CSV",
+                    help="a pile's speed_error.csv (repeat)")
+    ap.add_argument("--settings", default=None,
+                    help="comma-separated candidates (default: every setting but the reference)")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    tables = {}
+    for spec in args.table:
+        pile, sep, path = spec.partition("=")
+        if not sep or not Path(path).is_file():
+            print(f"error: --table {spec!r}: want PILE=CSV with an existing file", file=sys.stderr)
+            return 2
+        tables[pile] = pd.read_csv(path)
+    first = next(iter(tables.values()))
+    settings = args.settings.split(",") if args.settings else \
+        [s for s in dict.fromkeys(first["setting"]) if s != "reference"]
+    try:
+        rows, overall = setting_rows(tables, settings)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    out = pd.DataFrame(rows + overall)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    out.to_csv(args.out, index=False)
+    print(out.to_string(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
