@@ -1,0 +1,140 @@
+"""The dip answer in one table and one figure: D of the funnel and of the rain control at each
+pile size N and rolling resistance mu_r, funnel minus rain, and D against N.
+
+    python -m postprocess.dip_answer \\
+        --point '1000|0.3|FUNNEL/dip_profile.csv|RAIN/dip_profile.csv' \\
+        --point '5000|0.3|...|...' [...] --out verdicts.csv --out-md verdicts.md \\
+        --figure-stem d_vs_n
+
+Each point: the nominal grains N, mu_r, and the tidy tables (seed, x_over_L, force_N) that
+`postprocess.dip` writes for the funnel pile and its rain control.  Per point: D of each with
+Fieller's 95 % CI and its verdict (postprocess.dip.verdict: dip, no dip, not resolved at this
+power), the seeds behind each, and D(funnel) - D(rain) with its percentile bootstrap CI
+(postprocess.dip.dip_difference; "differ" when it excludes 0: Vanel's test, a dip the rain
+lacks).  The figure: D against N (log axis) for each mu_r, funnel and rain with their intervals,
+and funnel - rain below.  One-line error on a bad point, before any output is written.
+"""
+import argparse
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from postprocess.dip import check_tidy, dip_difference, dip_index, verdict  # noqa: E402
+from postprocess.figures import save_figure  # noqa: E402
+from rundir.cli import one_line, read_table  # noqa: E402
+
+
+def parse_point(text):
+    """'N|MU_R|FUNNEL|RAIN' -> (N, mu_r, funnel path, rain path)."""
+    parts = text.split("|")
+    if len(parts) != 4:
+        raise ValueError(f"--point wants N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE, got '{text}'")
+    try:
+        n, mu = int(parts[0]), float(parts[1])
+    except ValueError:
+        raise ValueError(f"--point '{text}': N must be an integer and MU_R a number") from None
+    if n <= 0 or mu < 0:
+        raise ValueError(f"--point '{text}': N must be positive and MU_R >= 0")
+    return n, mu, parts[2], parts[3]
+
+
+def answer_table(points):
+    """points: [(N, mu_r, funnel table, rain table)] -> one row per point, sorted by mu_r, N."""
+    rows = []
+    for n, mu, funnel, rain in points:
+        check_tidy(funnel)
+        check_tidy(rain)
+        f, r = dip_index(funnel), dip_index(rain)
+        d = dip_difference(funnel, rain)
+        rows.append({"N": n, "mu_r": mu,
+                     "D_funnel": f["D"], "funnel_ci_low": f["ci_low"],
+                     "funnel_ci_high": f["ci_high"], "funnel_seeds": f["n_seeds"],
+                     "funnel_verdict": verdict(f),
+                     "D_rain": r["D"], "rain_ci_low": r["ci_low"], "rain_ci_high": r["ci_high"],
+                     "rain_seeds": r["n_seeds"], "rain_verdict": verdict(r),
+                     "funnel_minus_rain": d["D_difference"], "diff_ci_low": d["ci_low"],
+                     "diff_ci_high": d["ci_high"],
+                     "funnel_minus_rain_verdict": "differ" if d["ci_low"] > 0 or d["ci_high"] < 0
+                     else "no difference resolved"})
+    return pd.DataFrame(rows).sort_values(["mu_r", "N"]).reset_index(drop=True)
+
+
+def answer_markdown(df):
+    lines = ["| N | mu_r | funnel D [95 % CI] (seeds) | rain D [95 % CI] (seeds) | "
+             "funnel - rain [95 % CI] |", "|---|---|---|---|---|"]
+    for r in df.itertuples():
+        lines.append(
+            f"| {r.N} | {r.mu_r:g} | {r.D_funnel:+.3f} [{r.funnel_ci_low:+.3f}, "
+            f"{r.funnel_ci_high:+.3f}] ({r.funnel_seeds}): {r.funnel_verdict} | "
+            f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}] ({r.rain_seeds}): "
+            f"{r.rain_verdict} | {r.funnel_minus_rain:+.3f} [{r.diff_ci_low:+.3f}, "
+            f"{r.diff_ci_high:+.3f}]: {r.funnel_minus_rain_verdict} |")
+    return "\n".join(lines) + "\n"
+
+
+def d_vs_n_figure(df, out_stem):
+    """D against N per mu_r (funnel, rain) and funnel - rain, with 95 % intervals."""
+    mus = sorted(df["mu_r"].unique())
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True,
+                             gridspec_kw={"height_ratios": [2, 1]})
+    style = {"funnel": ("o", "-"), "rain": ("s", "--")}
+    for k, mu in enumerate(mus):
+        g = df[df["mu_r"] == mu]
+        color = f"C{k}"
+        for kind in ("funnel", "rain"):
+            d = g[f"D_{kind}"]
+            err = [d - g[f"{kind}_ci_low"], g[f"{kind}_ci_high"] - d]
+            marker, line = style[kind]
+            # the rain drawn a little to the right: its interval not on top of the funnel's
+            x = g["N"] * (1.04 if kind == "rain" else 1.0)
+            axes[0].errorbar(x, d, yerr=err, marker=marker, ls=line, color=color,
+                             capsize=3, label=f"{'rising funnel' if kind == 'funnel' else 'rain control'}, mu_r = {mu:g}")
+        diff = g["funnel_minus_rain"]
+        axes[1].errorbar(g["N"], diff, yerr=[diff - g["diff_ci_low"], g["diff_ci_high"] - diff],
+                         marker="o", color=color, capsize=3, label=f"mu_r = {mu:g}")
+    for ax in axes:
+        ax.axhline(0.0, color="0.5", lw=0.8)
+        ax.set_xscale("log")
+    axes[0].set_ylabel("dip index D (dimensionless)")
+    axes[1].set_ylabel("D(funnel) - D(rain)")
+    axes[1].set_xlabel("pile size N (grains of the funnel pile; its rain control is as wide)")
+    axes[0].set_title("Stress dip against pile size: dip index D with 95 % CI (Fieller),\n"
+                      "funnel minus rain with its bootstrap 95 % CI", fontsize=10)
+    axes[0].legend(fontsize=7)
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    return save_figure(fig, out_stem)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--point", action="append", required=True,
+                    help="N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE (repeat)")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--out-md")
+    ap.add_argument("--figure-stem")
+    args = ap.parse_args(argv)
+    try:
+        specs = [parse_point(p) for p in args.point]
+        points = [(n, mu, read_table(f), read_table(r))
+                  for n, mu, f, r in specs]
+        df = answer_table(points)
+    except (ValueError, OSError) as exc:
+        print(f"error: {one_line(exc)}", file=sys.stderr)
+        return 2
+    df.to_csv(args.out, index=False)
+    if args.out_md:
+        with open(args.out_md, "w") as fh:
+            fh.write(answer_markdown(df))
+    if args.figure_stem:
+        d_vs_n_figure(df, args.figure_stem)
+    print(answer_markdown(df))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

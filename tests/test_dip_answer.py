@@ -1,0 +1,61 @@
+"""The dip answer's table and figure (postprocess.dip_answer): hand-computed ensembles."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from postprocess.dip_answer import answer_table, main, parse_point
+from postprocess.dip_power import bin_centres
+
+
+def table_of(profiles):
+    x = bin_centres()
+    return pd.DataFrame([{"seed": s, "x_over_L": xi, "force_N": fi}
+                         for s, f in profiles.items() for xi, fi in zip(x, f)])
+
+
+def notched(depth, scale=1.0):
+    """A flat profile whose apex window (|x| < 0.1 L) is `depth` low: D = depth exactly."""
+    x = bin_centres()
+    return scale * np.where(np.abs(x) < 0.1, 1.0 - depth, 1.0)
+
+
+def ensemble(depths):
+    # seeds of different loads (scale) and dips: D = 1 - mean(A) / mean(F)
+    return table_of({k + 1: notched(d, 1.0 + 0.1 * k) for k, d in enumerate(depths)})
+
+
+def test_each_point_gets_both_indices_their_difference_and_verdicts():
+    funnel = ensemble([0.2, 0.3, 0.25, 0.35])
+    rain = ensemble([0.0, 0.02, -0.02, 0.01])
+    df = answer_table([(5000, 0.3, funnel, rain), (1000, 0.3, rain, rain)])
+    assert list(df["N"]) == [1000, 5000]                     # sorted by N within mu_r
+    big = df.iloc[1]
+    # A = sum(s (1 - d)) / 4 over scales 1.0, 1.1, 1.2, 1.3; F = mean scale = 1.15
+    a = np.mean([1.0 * 0.8, 1.1 * 0.7, 1.2 * 0.75, 1.3 * 0.65])
+    assert big["D_funnel"] == pytest.approx(1 - a / 1.15, abs=1e-12)
+    assert big["funnel_verdict"] == "dip" and big["funnel_seeds"] == 4
+    assert big["funnel_minus_rain"] == pytest.approx(big["D_funnel"] - big["D_rain"], abs=1e-12)
+    assert big["funnel_minus_rain_verdict"] == "differ"
+    same = df.iloc[0]
+    assert same["funnel_minus_rain"] == pytest.approx(0.0, abs=1e-12)
+    assert same["funnel_minus_rain_verdict"] == "no difference resolved"
+
+
+def test_the_command_writes_table_markdown_and_figure_and_refuses_a_bad_point(tmp_path, capsys):
+    f, r = tmp_path / "f.csv", tmp_path / "r.csv"
+    ensemble([0.2, 0.3, 0.25, 0.35]).to_csv(f, index=False)
+    ensemble([0.0, 0.02, -0.02, 0.01]).to_csv(r, index=False)
+    out = tmp_path / "v.csv"
+    assert main(["--point", f"1000|0.3|{f}|{r}", "--point", f"5000|0.3|{f}|{r}",
+                 "--point", f"1000|0|{r}|{r}", "--out", str(out),
+                 "--out-md", str(tmp_path / "v.md"), "--figure-stem",
+                 str(tmp_path / "d_vs_n")]) == 0
+    assert len(pd.read_csv(out)) == 3
+    assert (tmp_path / "d_vs_n.png").stat().st_size > 0
+    assert "| 5000 | 0.3 |" in (tmp_path / "v.md").read_text()
+    assert main(["--point", f"many|0.3|{f}|{r}", "--out", str(tmp_path / "w.csv")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "N must be an integer" in err
+    assert not (tmp_path / "w.csv").exists()
+    with pytest.raises(ValueError, match="N\\|MU_R"):
+        parse_point("1000|0.3|f.csv")
