@@ -76,6 +76,17 @@ properties:
           mu_r: {type: array, items: {type: number, minimum: 0}}
           # explicit [series, mu_r] points instead of the product of series and mu_r
           points: {type: array, items: {type: array, minItems: 2, maxItems: 2}}
+  # the answer's verdict table and D against N (workflow/rules/dip.smk, rule dip_answer)
+  dip_answer:
+    type: object
+    additionalProperties: false
+    required: [points]
+    properties:
+      points:
+        type: array
+        minItems: 1
+        description: "[N, mu_r, funnel variant, rain variant]: one row of the verdict table, one point of D against N"
+        items: {type: array, minItems: 4, maxItems: 4}
   # coarse-grained stress fields of groups of variants (workflow/rules/stress.smk)
   stress_fields:
     type: object

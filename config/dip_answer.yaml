@@ -3,8 +3,10 @@
 # seeds each, and N = 10^4 at mu_r = 0.3 (funnel and rain) at 12 seeds each.
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/dip_map.yaml config/dip_answer.yaml -- \
-#       results/figures/ours/dip_map.png results/ours/dip_map_contrasts.csv \
-#       results/ours/dip_conditions/{large_mur0,large_mur0p3,xl_mur0p3}.csv
+#       results/ours/dip_answer/verdicts.csv results/figures/ours/dip_map.png \
+#       results/ours/dip_map_contrasts.csv
+# -> results/ours/dip_answer/verdicts.{csv,md} (D of funnel and rain, funnel - rain, at each N
+# and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure and contrasts.
 #
 # Numerics: the onset scheme at 0.4 of each variant's own bound with 3 sweeps (the fast presets'
 # setting), checked against the explicit reference on the map's multi-sized points at mu_r = 0
@@ -33,3 +35,11 @@ dip_conditions:
     title: "N = 10^4, multi, mu_r = 0.3: rain control against the rising funnel"
     variants: [xl_rain_multi_mur0p3, xl_funnel_multi_mur0p3]
     labels: ["rain, N 10^4", "funnel, N 10^4"]
+# the verdict table and D against N: [N, mu_r, funnel variant, rain variant]
+dip_answer:
+  points:
+    - [1000, 0.0, map_funnel_multi_mur0, map_rain_multi_mur0]
+    - [1000, 0.3, map_funnel_multi_mur0p3, map_rain_multi_mur0p3]
+    - [5000, 0.0, large_funnel_multi_mur0, large_rain_multi_mur0]
+    - [5000, 0.3, large_funnel_multi_mur0p3, large_rain_multi_mur0p3]
+    - [10000, 0.3, xl_funnel_multi_mur0p3, xl_rain_multi_mur0p3]

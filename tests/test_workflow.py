@@ -103,3 +103,25 @@ def test_engine_numerics_sets_the_scheme_its_sweeps_and_dt_of_every_pile(project
     r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/tiny_study.yaml",
                   str(bad))
     assert r.returncode != 0 and "dashpot_sweeps" in r.stdout + r.stderr
+
+
+def test_the_answer_config_plans_its_verdict_table_from_every_point(project_copy, tmp_path):
+    """config/dip_answer.yaml over config/dip_map.yaml: one dip_answer job whose command reads
+    the funnel and rain profile of each of its five points, the piles at the onset scheme; a
+    point naming an unknown variant is refused before any job."""
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
+                  "config/dip_map.yaml", "config/dip_answer.yaml", "--",
+                  "results/ours/dip_answer/verdicts.csv")
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = r.stdout + r.stderr
+    cmd = [line for line in out.splitlines() if "postprocess.dip_answer" in line]
+    assert len(cmd) == 1 and cmd[0].count("--point") == 5, cmd
+    assert "10000|0.3|results/tables/ours/xl_funnel_multi_mur0p3/dip_profile.csv|" \
+           "results/tables/ours/xl_rain_multi_mur0p3/dip_profile.csv" in cmd[0]
+    piles = [line for line in out.splitlines() if "rundir.submit" in line]
+    assert piles and all("numerics.dashpot=implicit_onset" in p for p in piles)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("dip_answer:\n  points:\n    - [1000, 0.3, no_such_variant, map_rain_multi_mur0p3]\n")
+    r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/dip_map.yaml",
+                  "config/dip_answer.yaml", str(bad), "--", "results/ours/dip_answer/verdicts.csv")
+    assert r.returncode != 0 and "no_such_variant" in r.stdout + r.stderr

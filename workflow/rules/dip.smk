@@ -90,6 +90,8 @@ def dip_targets():
             targets.append(f"results/{ENGINE}/dip_map_contrasts.csv")
     # the map's point against itself with one condition changed (dip_conditions)
     targets += [f"results/{ENGINE}/dip_conditions/{name}.csv" for name in config.get("dip_conditions", {})]
+    if "dip_answer" in config:
+        targets.append(f"results/{ENGINE}/dip_answer/verdicts.csv")
     # a study on several engines (compare_engines): each variant's D on each, and the difference
     if config.get("compare_engines"):
         targets += [f"results/engines/{v}/dip_engines.csv" for v in config["variants"]]
@@ -209,6 +211,42 @@ rule dip_map_contrasts:
     shell:
         "python -m postprocess.dip_compare {params.pairs} --title 'D(a) - D(b) at each mu_r' "
         "--out {output.csv} --out-md {output.md} > {log} 2>&1"
+
+
+def answer_points():
+    """[(N, mu_r, funnel variant, rain variant)] of dip_answer, each variant checked."""
+    points = []
+    for n, mu, funnel, rain in config["dip_answer"]["points"]:
+        for v in (funnel, rain):
+            variant(v)                               # a one-line error for an unknown one
+        points.append((int(n), float(mu), funnel, rain))
+    return points
+
+
+rule dip_answer:
+    """The answer in one table and one figure: D of funnel and rain at each N and mu_r, funnel
+    - rain, and D against N (postprocess.dip_answer)."""
+    input:
+        profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv"
+                            for _, _, a, b in answer_points() for v in (a, b)],
+        code=POSTPROCESS_CODE,
+    output:
+        csv="results/{engine}/dip_answer/verdicts.csv",
+        md="results/{engine}/dip_answer/verdicts.md",
+        png=report("results/{engine}/dip_answer/d_vs_n.png", category="Stress dip",
+                   caption="../report/dip_answer.rst"),
+        pdf="results/{engine}/dip_answer/d_vs_n.pdf",
+    params:
+        points=lambda w: " ".join(
+            "--point " + shlex.quote(f"{n}|{mu}|results/tables/{w.engine}/{a}/dip_profile.csv|"
+                                     f"results/tables/{w.engine}/{b}/dip_profile.csv")
+            for n, mu, a, b in answer_points()),
+        stem=lambda w, output: output.png[:-len(".png")],
+    log:
+        "logs/dip/answer/{engine}.log",
+    shell:
+        "python -m postprocess.dip_answer {params.points} --out {output.csv} --out-md {output.md} "
+        "--figure-stem {params.stem} > {log} 2>&1"
 
 
 rule dip_power:
