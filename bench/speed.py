@@ -66,7 +66,7 @@ from scene.load import load_scene                           # noqa: E402
 
 SCENES = {"smoke_mono": ROOT / "config/scenes/smoke_mono.yaml",
           "paper_mono": ROOT / "config/scenes/paper_mono.yaml"}
-COLUMNS = ["case", "engine", "n_particles", "skin_m", "simulated_time_s", "steps",
+COLUMNS = ["case", "scheme", "threads", "order", "engine", "n_particles", "skin_m", "simulated_time_s", "steps",
            "wall_time_s", "process_time_s", "cpu_time_s", "ns_per_particle_step",
            "process_ns_per_particle_step", "ratio_liggghts_over_ours",
            "process_ratio_liggghts_over_ours", "cpu_ns_per_particle_step", "note"]
@@ -243,7 +243,9 @@ def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, st
     tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
     tag += f" threads {threads}" if threads != 1 else ""
     tag += " random order" if order == "random" else ""
-    return {"case": f"block N={n}{tag}", "engine": "ours", "n_particles": n, "skin_m": None,
+    scheme = "explicit" if dashpot == "explicit" else f"{dashpot}, dt {dt:.3g} s"
+    return {"case": f"block N={n}{tag}", "scheme": scheme, "threads": threads,
+            "order": order, "engine": "ours", "n_particles": n, "skin_m": None,
             "simulated_time_s": steps * dt, "steps": out["steps"],
             "wall_time_s": out["wall_time_s"], "process_time_s": None, "cpu_time_s": cpu,
             "ns_per_particle_step": out["wall_time_s"] * 1e9 / (out["steps"] * n),
