@@ -161,7 +161,7 @@ def main(argv=None):
             rows += paired_goal("smoke", "config/scenes/fast_smoke.yaml", off,
                                 "config/scenes/smoke_mono.yaml", off, seeds, [1], args.threads,
                                 work)
-            lines += summary("smoke", rows)
+            lines += summary("smoke", rows) + summary("smoke", rows, "cpu_s")
         if "paper" in args.only:
             seeds = args.seeds or [101, 102, 103]
             common = ["particles.inertia=sphere", "numerics.snapshots=false"]
@@ -171,7 +171,7 @@ def main(argv=None):
                                 "config/scenes/paper_mono.yaml",
                                 common + ["numerics.dt_s=1e-6"], seeds, args.ranks,
                                 args.threads, work)
-            lines += summary("paper", rows)
+            lines += summary("paper", rows) + summary("paper", rows, "cpu_s")
         if "large5000" in args.only:
             sets = ["numerics.snapshots=false", "particles.count=5000",
                     "geometry.funnel_outlet_width_m=0.030", "geometry.funnel_height_m=0.15",
