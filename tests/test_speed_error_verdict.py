@@ -7,8 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from validation.speed_error.compare import welch_half_width
-from validation.speed_error.verdict import holm_adjusted, p_value, setting_rows
+from validation.speed_error.verdict import (holm_adjusted, main, null_draws,
+                                            p_value, setting_rows)
 
 
 def test_an_error_at_its_noise_floor_has_p_0_05():
@@ -27,13 +27,7 @@ def test_holm_adjusts_step_down_and_keeps_the_order():
     assert math.isnan(out[0]) and out[1] == 0.5
 
 
-def null_exceedances(rng, n_a, n_b, shift_sd=0.0, draws=4000):
-    a = rng.normal(0.0, 1.0, (draws, n_a))
-    b = rng.normal(shift_sd, 1.0, (draws, n_b))
-    err = np.abs(a.mean(1) - b.mean(1))
-    hw = np.array([welch_half_width(x.std(ddof=1), n_a, y.std(ddof=1), n_b)
-                   for x, y in zip(a, b)])
-    return err, hw
+null_exceedances = null_draws
 
 
 def test_the_noise_floor_rule_is_right_5_percent_of_the_time_on_a_null_and_has_power():
@@ -84,3 +78,13 @@ def test_a_quantity_far_above_noise_makes_the_setting_differ_and_one_at_the_floo
     assert overall[0]["above_noise"].startswith("2 of 4 above noise")
     with pytest.raises(ValueError, match="no setting 'slow'"):
         setting_rows(tables, ["slow"])
+
+
+def test_the_calibration_command_writes_its_table(tmp_path):
+    out = tmp_path / "cal.csv"
+    assert main(["--calibrate", "--out", str(out)]) == 0
+    cal = pd.read_csv(out)
+    assert len(cal) == 5
+    holm = cal[cal["case"].str.contains("Holm")]["rate"].iloc[0]
+    assert holm <= 0.09
+    assert main(["--out", str(tmp_path / "x.csv")]) == 2

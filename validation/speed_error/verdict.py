@@ -5,6 +5,7 @@ studies (each a pile of its own, e.g. the dip map's points, validation/speed_err
         --table "funnel, mu_r 0.3=results/speed_error_dip/funnel_multi_mur0p3/speed_error.csv" \\
         --table "rain, mu_r 0.3=results/speed_error_dip/rain_multi_mur0p3/speed_error.csv" \\
         --out results/speed_error_dip/verdict.csv
+    python -m validation.speed_error.verdict --calibrate --out results/speed_error_dip/calibration.csv
 
 Per pile and setting (each speed_error.csv from `python -m validation.speed_error study`): the
 settled piles, the particle-steps saved against the reference, and every quantity (compare.py:
@@ -23,6 +24,7 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from validation.speed_error.compare import LABELS
@@ -56,6 +58,45 @@ def holm_adjusted(ps):
         running = max(running, min(1.0, (m - rank) * ps[i]))
         out[i] = running
     return out
+
+
+def null_draws(rng, n_a, n_b, shift_sd=0.0, draws=4000):
+    """|difference of means| and its Welch 95 % half width for draws pairs of ensembles of
+    n_a and n_b values from unit normals, the second shifted by shift_sd."""
+    from validation.speed_error.compare import welch_half_width
+    a = rng.normal(0.0, 1.0, (draws, n_a))
+    b = rng.normal(shift_sd, 1.0, (draws, n_b))
+    err = np.abs(a.mean(1) - b.mean(1))
+    hw = np.array([welch_half_width(x.std(ddof=1), n_a, y.std(ddof=1), n_b)
+                   for x, y in zip(a, b)])
+    return err, hw
+
+
+def calibration(n=10, tests=36, families=600, seed=5):
+    """The rule on synthetic ensembles of n against n with a known answer: its false-positive
+    rate per test and per family of `tests` null tests (raw, and Holm at the smaller
+    ensemble's size - 1 degrees of freedom), and its power per test against shifts of one and
+    two standard deviations."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    err, hw = null_draws(rng, n, n)
+    rows.append({"case": f"null, one test ({n} against {n} seeds)",
+                 "rate": float(np.mean(err > hw)), "expected": LEVEL})
+    raw = holm = 0
+    for _ in range(families):
+        err, hw = null_draws(rng, n, n, draws=tests)
+        raw += bool(np.any(err > hw))
+        holm += any(p < LEVEL for p in holm_adjusted([p_value(e, h, n - 1)
+                                                      for e, h in zip(err, hw)]))
+    rows.append({"case": f"null, {tests} tests: any above noise", "rate": raw / families,
+                 "expected": 1 - (1 - LEVEL) ** tests})
+    rows.append({"case": f"null, {tests} tests: any rejected by Holm", "rate": holm / families,
+                 "expected": LEVEL})
+    for shift in (1.0, 2.0):
+        err, hw = null_draws(rng, n, n, shift_sd=shift)
+        rows.append({"case": f"power, one test, shift {shift:g} sd", "rate": float(np.mean(err > hw)),
+                     "expected": float("nan")})
+    return pd.DataFrame(rows)
 
 
 def setting_rows(tables, settings, engine="ours"):
@@ -111,12 +152,23 @@ def setting_rows(tables, settings, engine="ours"):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--table", action="append", required=True, metavar="PILE=CSV",
+    ap.add_argument("--calibrate", action="store_true",
+                    help="only the rule's null calibration (false-positive rates, power)")
+    ap.add_argument("--table", action="append", metavar="PILE=CSV",
                     help="a pile's speed_error.csv (repeat)")
     ap.add_argument("--settings", default=None,
                     help="comma-separated candidates (default: every setting but the reference)")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
+    if args.calibrate:
+        cal = calibration()
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        cal.to_csv(args.out, index=False)
+        print(cal.to_string(index=False))
+        return 0
+    if not args.table:
+        print("error: --table PILE=CSV is needed (or --calibrate)", file=sys.stderr)
+        return 2
     tables = {}
     for spec in args.table:
         pile, sep, path = spec.partition("=")
