@@ -29,7 +29,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from engine import kernels as K
 from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
@@ -105,6 +104,7 @@ def build_system(scene):
 
 
 # -- tables of the contract -----------------------------------------------------------------------
+# each a dict of columns (rundir.contract.table_columns): a pile's run is written without pandas
 
 def particle_columns(s, mass=True):
     """The particles table's columns in id order, a dict of arrays (mass False: a snapshot's
@@ -118,15 +118,15 @@ def particle_columns(s, mass=True):
     return cols
 
 
-def particles_frame(s):
-    return pd.DataFrame(particle_columns(s))
+def particles_table(s):
+    return particle_columns(s)
 
 
-def snapshot_frame(s):
+def snapshot_table(s):
     return particle_columns(s, mass=False)
 
 
-def base_contacts_frame(s):
+def base_contacts_table(s):
     """Particle-base contacts now: force of the particle on the base (fn_N > 0 pushes down,
     ft_N its x component), contact point = closest base point."""
     k = next(i for i, w in enumerate(s.walls) if w.name == "base")
@@ -137,9 +137,8 @@ def base_contacts_frame(s):
                  s.z - wall.z0_m) < s.radius))
     touching = touching[np.argsort(s.pid[touching])]
     x_c = np.clip(s.x[touching], min(wall.x0_m, wall.x1_m), max(wall.x0_m, wall.x1_m))
-    return pd.DataFrame({
-        "particle_id": s.pid[touching], "x_m": x_c,
-        "fn_N": f[touching, 2], "ft_N": -f[touching, 1], "radius_m": s.radius[touching]})
+    return {"particle_id": s.pid[touching], "x_m": x_c,
+            "fn_N": f[touching, 2], "ft_N": -f[touching, 1], "radius_m": s.radius[touching]}
 
 
 def heap_rest(s, ke_limit_J):
@@ -161,16 +160,22 @@ def contact_force_balance(s):
             "n_contacts_with_other_walls": int(np.count_nonzero(s.wall_f[:, others, 2]))}
 
 
-def pair_contacts_frame(s):
+def pair_contacts_table(s):
     """Touching pairs, id_i < id_j, with the force on id_i (a pair stored the other way round
     flips its force)."""
     i, j, cx, cz, fn, ft, fx, fz = s.pair_contact_forces()
     a, b = s.pid[i], s.pid[j]
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     sign = np.where(a <= b, 1.0, -1.0)
-    df = pd.DataFrame({"id_i": lo, "id_j": hi, "x_m": cx, "z_m": cz, "fn_N": fn, "ft_N": ft,
-                       "fx_N": sign * fx, "fz_N": sign * fz})
-    return df.sort_values(["id_i", "id_j"]).reset_index(drop=True)
+    order = np.lexsort((hi, lo))                    # by id_i, then id_j
+    cols = {"id_i": lo, "id_j": hi, "x_m": cx, "z_m": cz, "fn_N": fn, "ft_N": ft,
+            "fx_N": sign * fx, "fz_N": sign * fz}
+    return {c: col[order] for c, col in cols.items()}
+
+
+def timeseries_columns(rows):
+    """The time series' rows (dicts of numbers) as a dict of columns."""
+    return {c: np.array([r[c] for r in rows]) for c in rows[0]}
 
 
 # -- the run --------------------------------------------------------------------------------------
@@ -254,7 +259,7 @@ def run(scene, out_dir, quiet=False):
         rows.append({"t_s": s.t, "kinetic_energy_J": s.kinetic_energy(),
                      "n_in_funnel": n_in_funnel(), "n_lost": s.n_removed})
         if snapshots_on:
-            snaps.append((s.t, snapshot_frame(s)))
+            snaps.append((s.t, snapshot_table(s)))
             vtk_points.append(snapshot_point_data(s))
 
     def fail(reason, **diag):
@@ -322,6 +327,6 @@ def run(scene, out_dir, quiet=False):
         for k, points in enumerate(vtk_points):
             path = Path(write_snapshot_vtu(Path(vtk_dir) / f"{k:05d}", points))
             vtk_files[path.name] = path
-        return write_run(out_dir, info, scene.plain(), particles_frame(s), base_contacts_frame(s),
-                         timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
-                         pair_contacts=pair_contacts_frame(s), snapshot_files=vtk_files)
+        return write_run(out_dir, info, scene.plain(), particles_table(s), base_contacts_table(s),
+                         timeseries=timeseries_columns(rows), snapshots=snaps if snapshots_on else None,
+                         pair_contacts=pair_contacts_table(s), snapshot_files=vtk_files)

@@ -39,6 +39,8 @@ import sys
 import numpy as np
 from numba import njit
 
+from engine.numba_cache import lean_cache_loads
+
 
 class _RefuseScipyLinalg(importlib.abc.MetaPathFinder):
     """An import finder that refuses scipy.linalg (see import_numba_np_without_blas_probe)."""
@@ -65,6 +67,7 @@ def import_numba_np_without_blas_probe():
 
 
 import_numba_np_without_blas_probe()
+lean_cache_loads()
 
 # columns of the particle state P (N, 8)
 X, Z, VX, VZ, W, R, INV_M, INV_I = 0, 1, 2, 3, 4, 5, 6, 7

@@ -46,7 +46,6 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import yaml
 
 CONTRACT_VERSION = 1
@@ -235,6 +234,11 @@ def table_columns(df):
     return list(df.keys()) if isinstance(df, dict) else list(df.columns)
 
 
+def table_rows(df):
+    """The row count of a table (a DataFrame or a dict of columns)."""
+    return len(next(iter(df.values()), ())) if isinstance(df, dict) else len(df)
+
+
 def in_columns(df, columns):
     """df with exactly these columns in this order (itself when it has them already)."""
     columns = list(columns)
@@ -257,6 +261,7 @@ def write_csv(df, path):
     plain = (all(a.dtype.kind in "iubf" for a in arrays)
              and not any(a.dtype.kind == "f" and np.isnan(a).any() for a in arrays))
     if not plain:
+        import pandas as pd     # only here: a pile's own tables are plain numbers
         pd.DataFrame(df).to_csv(path, index=False)
         return
     columns = [a.tolist() for a in arrays]
@@ -271,8 +276,9 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
 
     run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
     wall_time_s; the rest of RUN_JSON_FIELDS is filled here.  particles, base_contacts,
-    timeseries, pair_contacts: DataFrames with the contract's columns.  snapshots: list of (t_s,
-    table): a DataFrame or a dict of columns (table_columns).
+    timeseries, pair_contacts: tables with the contract's columns, each a DataFrame or a dict of
+    columns (table_columns; pandas is then not loaded for plain numbers).  snapshots: list of
+    (t_s, table).
     extra_files: {file name in the run directory: existing source path}, copied verbatim (engine
     logs and the like); a name may not shadow a contract file.  snapshot_files: the same for
     snapshots/ (the engine's VTK files of the snapshots).
@@ -297,19 +303,20 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
         if snapshots:
             snap_dir = tmp / "snapshots"
             snap_dir.mkdir()
-            rows = []
+            times = []
             for k, (t, df) in enumerate(snapshots):
                 _check_columns(df, SNAPSHOT_COLUMNS, "snapshot")
                 write_csv(in_columns(df, SNAPSHOT_COLUMNS), snap_dir / f"{k:05d}.csv")
-                rows.append({"snapshot": k, "t_s": t})
-            pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
+                times.append(t)
+            write_csv({"snapshot": np.arange(len(times)), "t_s": np.asarray(times)},
+                      snap_dir / "index.csv")
         for folder, files in ((tmp, extra_files), (tmp / "snapshots", snapshot_files)):
             for name, source in (files or {}).items():
                 if Path(name).name != name or name == "run.json" or (folder / name).exists():
                     raise RunDirError(f"extra file name '{name}' is not a plain new file name")
                 folder.mkdir(exist_ok=True)
                 shutil.copyfile(source, folder / name)
-        info = complete_run_info(run_info, scene, n_particles=len(particles))
+        info = complete_run_info(run_info, scene, n_particles=table_rows(particles))
         write_run_json(tmp, info)
         commit_dir(tmp, out_dir)
     except OSError as exc:
@@ -543,6 +550,7 @@ class RunFiles:
         wrong row count or missing columns)."""
         data = self.read(name)
         path = self.dir / name
+        import pandas as pd
         try:
             df = pd.read_csv(io.BytesIO(data))
         except (ValueError, UnicodeDecodeError) as exc:    # pandas' EmptyDataError, ParserError

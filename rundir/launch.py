@@ -22,6 +22,10 @@ than the run's estimated output is refused before any work too (--allow-low-disk
 check); if writing still finds no room, the error line names where the pile's final state was
 kept (rundir/salvage.py).  Every other failure is one line as well (rundir/cli.py).
 """
+import gc
+
+if __name__ == "__main__":
+    gc.disable()        # no collections during the start-up: see start_up_done
 import argparse
 import importlib
 import os
@@ -115,6 +119,17 @@ def check_writable(out):
                          f"({exc.strerror}); choose another --out") from None
 
 
+def start_up_done():
+    """Freeze the objects made so far and turn garbage collection back on, where the command
+    line turned it off.  The start-up (imports, the engine's adapter, compiled kernels) makes
+    some 10^5 objects that live to the end; every full collection walks each of them again,
+    and the interpreter's collections at exit did too: 0.2-0.3 s of CPU of a fresh smoke pile
+    (python -m bench.startup --breakdown).  Frozen, they are never walked again."""
+    if not gc.isenabled() and __name__ == "__main__":
+        gc.freeze()
+        gc.enable()
+
+
 def main(argv=None):
     """The command line; every failure is one line on stderr (rundir/cli.py)."""
     return run_main(launch_main, argv)
@@ -158,6 +173,7 @@ def launch_main(argv=None):
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return 2
     interrupt_on_termination()
+    start_up_done()
     try:
         launch(args.engine, scene, args.out, quiet=args.quiet,
                failed_dir=failed_record_dir(args.out), deck=args.deck)
