@@ -5,14 +5,23 @@ through rundir.worker).
     .venv/bin/python -m bench.startup [--scene config/scenes/fast_smoke.yaml] [--repeat 5]
     .venv/bin/python -m bench.startup --importtime      # also the slowest imports of a fresh one
     .venv/bin/python -m bench.startup --compare ../other-checkout   # its fresh runs alternate too
+    .venv/bin/python -m bench.startup --breakdown       # and what the start-up consists of
 
 Alternates fresh and warm runs (--repeat of each) and prints the medians of CPU time (user +
 system: on a shared machine wall time also counts the waits for a core) and of wall time, and
 the start-up = fresh - warm.  --compare TREE: fresh runs of another checkout of the project
-(its own compiled kernels) alternate with these, "fresh TREE" rows.  Writes
-results/bench/startup.csv (--out).  A measurement, not a test.
+(its own compiled kernels) alternate with these, "fresh TREE" rows.  --breakdown: a third
+process alternates with them, bench.startup_stages (the same pile, its parts timed: the imports
+of numpy, numba, the kernels' modules and the rest of the launch path; the scene's load and
+checks, numba's cache load, the pile, the run-directory write; the interpreter's start and
+exit), and the warm runs time the same parts; it prints their medians [CPU ms] and writes them
+to startup_parts.csv beside --out.  Writes results/bench/startup.csv (--out: each run's CPU and
+wall time).  Python's bytecode: a fresh process compiles the project's modules anew where
+PYTHONDONTWRITEBYTECODE is set (the header line says so); --bytecode runs the fresh processes
+without it, as Python runs by default (.pyc files in __pycache__).  A measurement, not a test.
 """
 import argparse
+import json
 import os
 import resource
 import statistics
@@ -23,40 +32,71 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+INTERPRETER = "interpreter start and exit"
 
 
-def fresh_run(scene, out_dir, engine="ours", tree=ROOT):
-    """(cpu_s, wall_s) of a fresh launch process (its rusage) in the checkout tree."""
+def child(cmd, tree, env=None):
+    """(cpu_s, wall_s, stdout) of a fresh process (its rusage, its reaped children included)."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "rundir.launch", "--engine", engine,
-                             "--scene", str(Path(scene).resolve()), "--out", str(out_dir),
-                             "--quiet"],
-                            cwd=tree, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    if proc.returncode != 0:
-        sys.exit(f"error: the fresh run failed: {proc.stderr.read().decode().strip()}")
-    return usage.ru_utime + usage.ru_stime, wall
+    with tempfile.TemporaryFile() as err:
+        proc = subprocess.Popen(cmd, cwd=tree, stdout=subprocess.PIPE, stderr=err, env=env)
+        out = proc.stdout.read()
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        proc.stdout.close()
+        if proc.returncode != 0:
+            err.seek(0)
+            sys.exit(f"error: the fresh run {' '.join(cmd[1:3])} failed: "
+                     f"{err.read().decode().strip()}")
+    return usage.ru_utime + usage.ru_stime, wall, out.decode()
 
 
-def warm_run(main, scene, out_dir, engine="ours"):
-    """(cpu_s, wall_s) of rundir.launch.main in this process (already warm)."""
+def fresh_run(scene, out_dir, engine="ours", tree=ROOT, env=None):
+    """(cpu_s, wall_s) of a fresh launch process in the checkout tree."""
+    cpu, wall, _ = child([sys.executable, "-m", "rundir.launch", "--engine", engine, "--scene",
+                          str(Path(scene).resolve()), "--out", str(out_dir), "--quiet"],
+                         tree, env)
+    return cpu, wall
+
+
+def stage_run(scene, out_dir, env=None):
+    """(cpu_s, wall_s, {part: CPU ms}) of a fresh bench.startup_stages process; its
+    interpreter's start and exit: the rusage beyond the parts' sum."""
+    env = dict(os.environ if env is None else env, PYTHONPATH=str(ROOT))
+    cpu, wall, out = child([sys.executable, str(ROOT / "bench" / "startup_stages.py"),
+                            str(Path(scene).resolve()), str(out_dir)], ROOT, env)
+    parts = json.loads(out.strip().splitlines()[-1])
+    parts[INTERPRETER] = 1000.0 * cpu - sum(parts.values())
+    return cpu, wall, parts
+
+
+def warm_run(run):
+    """(cpu_s, wall_s, run()'s value) of run() in this process (already warm)."""
     r0 = resource.getrusage(resource.RUSAGE_SELF)
     t0 = time.perf_counter()
-    code = main(["--engine", engine, "--scene", str(scene), "--out", str(out_dir), "--quiet"])
+    value = run()
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_SELF)
-    if code != 0:
-        sys.exit(f"error: the warm run failed (exit {code})")
-    return (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime), wall
+    return (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime), wall, value
 
 
-def slowest_imports(scene, out_dir, top=15):
+def launch_warm(main, scene, out_dir, engine="ours"):
+    """A function running rundir.launch's main on the pile in this process."""
+    def run():
+        code = main(["--engine", engine, "--scene", str(scene), "--out", str(out_dir),
+                     "--quiet"])
+        if code != 0:
+            sys.exit(f"error: the warm run failed (exit {code})")
+    return run
+
+
+def slowest_imports(scene, out_dir, top=15, env=None):
     """The top cumulative import times [ms] of a fresh launch (python -X importtime)."""
     proc = subprocess.run([sys.executable, "-X", "importtime", "-m", "rundir.launch",
                            "--engine", "ours", "--scene", str(scene), "--out", str(out_dir),
-                           "--quiet"], cwd=ROOT, capture_output=True, text=True, check=True)
+                           "--quiet"], cwd=ROOT, capture_output=True, text=True, check=True,
+                          env=env)
     rows = []
     for line in proc.stderr.splitlines():
         if line.startswith("import time:") and "|" in line:
@@ -68,32 +108,66 @@ def slowest_imports(scene, out_dir, top=15):
     return sorted(rows, reverse=True)[:top]
 
 
+def parts_table(fresh_parts, warm_parts):
+    """[(part, fresh ms, warm ms, fresh - warm ms)], medians over the runs, in the fresh
+    process's order, and a total row."""
+    rows = []
+    for part in fresh_parts[0]:
+        fresh = statistics.median(p[part] for p in fresh_parts)
+        warm = statistics.median(p.get(part, 0.0) for p in warm_parts)
+        rows.append((part, fresh, warm, fresh - warm))
+    rows.append(("total", sum(r[1] for r in rows), sum(r[2] for r in rows),
+                 sum(r[3] for r in rows)))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", default="config/scenes/fast_smoke.yaml")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--importtime", action="store_true")
+    ap.add_argument("--breakdown", action="store_true",
+                    help="also time the start-up's parts (bench.startup_stages)")
+    ap.add_argument("--bytecode", action="store_true",
+                    help="fresh processes without PYTHONDONTWRITEBYTECODE (Python's default)")
     ap.add_argument("--compare", metavar="TREE", help="another checkout whose fresh runs alternate")
     ap.add_argument("--out", default="results/bench/startup.csv")
     args = ap.parse_args(argv)
     os.chdir(ROOT)
     sys.path.insert(0, str(ROOT))
+    env = None
+    if args.bytecode:
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    bytecode = "PYTHONDONTWRITEBYTECODE" not in (os.environ if env is None else env)
     from rundir.launch import main as launch_main
-    rows = []
+    from bench.startup_stages import stage_times
+    rows, fresh_parts, warm_parts = [], [], []
     with tempfile.TemporaryDirectory(prefix="stressdip-startup-") as tmp:
         tmp = Path(tmp)
-        warm_run(launch_main, args.scene, tmp / "w0")          # warm this process up
+        warm_run(launch_warm(launch_main, args.scene, tmp / "w0"))      # warm this process up
+        if args.bytecode:
+            fresh_run(args.scene, tmp / "b0", env=env)                  # writes the .pyc files
         for k in range(args.repeat):
             if args.compare:
                 rows.append((f"fresh {args.compare}",
-                             *fresh_run(args.scene, tmp / f"c{k}", tree=Path(args.compare))))
-            rows.append(("fresh", *fresh_run(args.scene, tmp / f"f{k}")))
-            rows.append(("warm", *warm_run(launch_main, args.scene, tmp / f"w{k + 1}")))
-        imports = slowest_imports(args.scene, tmp / "imp") if args.importtime else []
+                             *fresh_run(args.scene, tmp / f"c{k}", tree=Path(args.compare),
+                                        env=env)))
+            rows.append(("fresh", *fresh_run(args.scene, tmp / f"f{k}", env=env)))
+            if args.breakdown:
+                cpu, wall, parts = stage_run(args.scene, tmp / f"s{k}", env)
+                rows.append(("fresh, parts timed", cpu, wall))
+                fresh_parts.append(parts)
+                cpu, wall, parts = warm_run(lambda: stage_times(args.scene, tmp / f"w{k + 1}"))
+                warm_parts.append(parts)
+            else:
+                cpu, wall, _ = warm_run(launch_warm(launch_main, args.scene, tmp / f"w{k + 1}"))
+            rows.append(("warm", cpu, wall))
+        imports = slowest_imports(args.scene, tmp / "imp", env=env) if args.importtime else []
     med = {kind: (statistics.median(r[1] for r in rows if r[0] == kind),
                   statistics.median(r[2] for r in rows if r[0] == kind))
            for kind in dict.fromkeys(r[0] for r in rows)}
-    print(f"{args.scene}: medians of {args.repeat} alternating runs")
+    print(f"{args.scene}: medians of {args.repeat} alternating runs; python bytecode "
+          f"{'cached (.pyc)' if bytecode else 'not written (PYTHONDONTWRITEBYTECODE): compiled anew'}")
     print(f"{'':30s} {'cpu_s':>8s} {'wall_s':>8s}")
     for kind, (cpu, wall) in med.items():
         print(f"{kind:30s} {cpu:8.3f} {wall:8.3f}")
@@ -101,10 +175,21 @@ def main(argv=None):
         if kind.startswith("fresh"):
             print(f"{'start-up (' + kind + ' - warm)':30s} {med[kind][0] - med['warm'][0]:8.3f} "
                   f"{med[kind][1] - med['warm'][1]:8.3f}")
-    for ms, name in imports:
-        print(f"  import {name.strip():40s} {ms:7.1f} ms (cumulative)")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    if fresh_parts:
+        table = parts_table(fresh_parts, warm_parts)
+        print(f"\nthe parts [CPU ms, medians]   {'fresh':>8s} {'warm':>8s} {'start-up':>9s}")
+        for part, fresh, warm, diff in table:
+            print(f"  {part:36s} {fresh:8.1f} {warm:8.1f} {diff:9.1f}")
+        parts_out = out.with_name(out.stem + "_parts.csv")
+        with open(parts_out, "w") as f:
+            f.write("part,fresh_cpu_ms,warm_cpu_ms,startup_cpu_ms\n")
+            for part, fresh, warm, diff in table:
+                f.write(f"{part},{fresh:.1f},{warm:.1f},{diff:.1f}\n")
+        print(f"wrote {parts_out}")
+    for ms, name in imports:
+        print(f"  import {name.strip():40s} {ms:7.1f} ms (cumulative)")
     with open(out, "w") as f:
         f.write("kind,cpu_s,wall_s\n")
         for kind, cpu, wall in rows:

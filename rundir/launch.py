@@ -23,13 +23,32 @@ check); if writing still finds no room, the error line names where the pile's fi
 kept (rundir/salvage.py).  Every other failure is one line as well (rundir/cli.py).
 """
 import gc
-
-if __name__ == "__main__":
-    gc.disable()        # no collections during the start-up: see start_up_done
-import argparse
-import importlib
 import os
 import sys
+
+
+def import_numpy_with_one_blas_thread():
+    """Import numpy with its OpenBLAS at one thread: the threads it starts otherwise, which no
+    pile uses (nothing on a pile's path calls BLAS), cost 30-40 ms of CPU at import (measured on
+    2 cores).  The variable is taken back at once: a deck engine's processes get the caller's
+    environment.  Nothing changes where numpy is loaded already or the variable is set."""
+    if "numpy" in sys.modules or "OPENBLAS_NUM_THREADS" in os.environ:
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    try:
+        import numpy  # noqa: F401
+    finally:
+        del os.environ["OPENBLAS_NUM_THREADS"]
+
+
+# the command line's start-up: no garbage collection until start_up_done, numpy's BLAS at one
+# thread
+COLLECTOR_OFF_FOR_START_UP = __name__ == "__main__"
+if COLLECTOR_OFF_FOR_START_UP:
+    gc.disable()
+    import_numpy_with_one_blas_thread()
+import argparse
+import importlib
 import tempfile
 from pathlib import Path
 
@@ -125,7 +144,9 @@ def start_up_done():
     some 10^5 objects that live to the end; every full collection walks each of them again,
     and the interpreter's collections at exit did too: 0.2-0.3 s of CPU of a fresh smoke pile
     (python -m bench.startup --breakdown).  Frozen, they are never walked again."""
-    if not gc.isenabled() and __name__ == "__main__":
+    global COLLECTOR_OFF_FOR_START_UP
+    if COLLECTOR_OFF_FOR_START_UP:
+        COLLECTOR_OFF_FOR_START_UP = False
         gc.freeze()
         gc.enable()
 

@@ -25,12 +25,11 @@ import copy
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-import jsonschema
-
 from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_time_s, damping_ratio,
                            diameter_range_m, lightest_particle_bounds_s, neighbor_skin_of,
                            restitution_coefficient, sphere_mass_kg)
 from scene.protocol import StepSchedule, gate_open_time_s, step_schedule
+from scene import schema_check
 from scene.schema import SCENE_SCHEMA, SceneError
 
 # A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
@@ -160,6 +159,14 @@ def _field(path):
 
 
 def check_schema(scene):
+    """SceneError naming the first bad field (jsonschema's errors, sorted by path).  A valid
+    scene is told by scene.schema_check, which needs no jsonschema (a fresh pile's start-up)."""
+    try:
+        if schema_check.is_valid(scene, SCENE_SCHEMA):
+            return
+    except schema_check.Unsupported:
+        pass
+    import jsonschema
     validator = jsonschema.Draft202012Validator(SCENE_SCHEMA)
     errors = sorted(validator.iter_errors(scene), key=lambda e: list(e.absolute_path))
     if errors:

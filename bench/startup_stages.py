@@ -1,0 +1,89 @@
+"""The parts of a pile's start-up, timed in one fresh process (bench.startup --breakdown runs it).
+
+    python -m bench.startup_stages SCENE OUT_DIR
+
+does what `python -m rundir.launch --engine ours --scene SCENE --out OUT_DIR --quiet` does (the
+garbage collector off until the pile starts, as there), in this order, and prints one JSON line
+{part: CPU ms}: import numpy, import numba, import the kernels' modules (engine.kernels and
+engine.team: numba's dispatchers are made), import the rest of the launch path (rundir.launch,
+engine.adapter and what they import), then launch_main with its parts timed apart (stage_times):
+the scene's load and checks, numba's cache load (the kernels' first calls: engine.adapter.
+warm_up), the pile and the run-directory write.  This module imports nothing else before its
+first mark; the interpreter's own start and exit are what the caller's rusage has beyond the sum.
+"""
+import gc
+import time
+
+CPU0 = time.process_time()
+gc.disable()
+
+
+def timed(times, part, fn):
+    """fn, adding the CPU time [ms] of each call to times[part]."""
+    def wrapper(*args, **kwargs):
+        t0 = time.process_time()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            times[part] = times.get(part, 0.0) + 1000.0 * (time.process_time() - t0)
+    return wrapper
+
+
+def stage_times(scene, out_dir):
+    """{part: CPU ms} of rundir.launch.launch_main(--engine ours ...) in this process: "scene
+    load and checks", "cache load (first kernel calls)", "run-directory write" and "pile" (the
+    rest: the steps, the checks of rest, the tables).  The functions timed are wrapped where
+    launch_main and the adapter look them up, once per process."""
+    import engine.adapter as A
+    import rundir.launch as L
+    times = {}
+    if not hasattr(L, "_stage_times"):
+        for mod, name, part in ((L, "load_resolved", "scene load and checks"),
+                                (L, "preflight", "scene load and checks"),
+                                (L, "check_fits", "scene load and checks"),
+                                (A, "check", "scene load and checks"),
+                                (A, "warm_up", "cache load (first kernel calls)"),
+                                (A, "write_run", "run-directory write")):
+            setattr(mod, name, timed(L.__dict__.setdefault("_stage_times", {}), part,
+                                     getattr(mod, name)))
+    L._stage_times.clear()
+    t0 = time.process_time()
+    code = L.launch_main(["--engine", "ours", "--scene", str(scene), "--out", str(out_dir),
+                          "--quiet"])
+    total = 1000.0 * (time.process_time() - t0)
+    if code != 0:
+        raise SystemExit(f"error: the run failed (exit {code})")
+    times.update(L._stage_times)
+    times["pile"] = total - sum(times.values())
+    return times
+
+
+def main():
+    import sys
+    scene, out_dir = sys.argv[1:3]
+    marks = {}
+    last = [CPU0]
+
+    def mark(part):
+        now = time.process_time()
+        marks[part] = 1000.0 * (now - last[0])
+        last[0] = now
+
+    import numpy  # noqa: F401
+    mark("import numpy")
+    import numba  # noqa: F401
+    mark("import numba")
+    import engine.kernels  # noqa: F401
+    import engine.team  # noqa: F401
+    mark("import engine.kernels, engine.team")
+    import engine.adapter  # noqa: F401
+    import rundir.launch
+    mark("import the rest of the launch path")
+    rundir.launch.COLLECTOR_OFF_FOR_START_UP = True       # as under python -m rundir.launch
+    marks.update(stage_times(scene, out_dir))
+    import json
+    print(json.dumps(marks))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+"""A fresh `python -m rundir.launch` of a pile by our engine loads only what the pile needs."""
+import json
+import os
+import subprocess
+import sys
+
+# what a pile of ours never needs: tables are written without pandas, a valid scene is told
+# without jsonschema (scene.schema_check), numba's BLAS probe and its compiler's registries
+# stay unloaded (engine.numba_cache), and nothing of the analysis or the workflow
+NOT_LOADED = ("pandas", "matplotlib", "scipy.linalg", "jsonschema", "snakemake", "postprocess",
+              "numba.np.npyimpl", "numba.typed.typeddict")
+
+RUN_AS_MAIN = """
+import gc, json, os, runpy, sys
+sys.argv = ["rundir.launch", *sys.argv[1:]]
+try:
+    runpy.run_module("rundir.launch", run_name="__main__")
+except SystemExit as exc:
+    code = exc.code
+print(json.dumps({"code": code, "modules": sorted(sys.modules), "gc_enabled": gc.isenabled(),
+                  "frozen": gc.get_freeze_count(),
+                  "blas_variable_left": "OPENBLAS_NUM_THREADS" in os.environ}))
+"""
+
+
+def test_a_fresh_pile_of_ours_loads_nothing_it_does_not_need(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    proc = subprocess.run([sys.executable, "-c", RUN_AS_MAIN, "--engine", "ours", "--scene",
+                           "config/scenes/fast_smoke.yaml", "--out", str(tmp_path / "run"),
+                           "--quiet"], capture_output=True, text=True, timeout=600, env=env)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert out["code"] == 0 and (tmp_path / "run" / "run.json").is_file()
+    loaded = [m for m in out["modules"]
+              if any(m == name or m.startswith(name + ".") for name in NOT_LOADED)]
+    assert loaded == []
+    assert "numpy" in out["modules"] and "engine.team" in out["modules"]
+    # the start-up ran without collections; the pile and the exit with them again, over the
+    # objects made since (the start-up's are frozen)
+    assert out["gc_enabled"] and out["frozen"] > 10000
+    assert not out["blas_variable_left"]
