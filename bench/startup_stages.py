@@ -3,13 +3,15 @@
     python -m bench.startup_stages SCENE OUT_DIR
 
 does what `python -m rundir.launch --engine ours --scene SCENE --out OUT_DIR --quiet` does (the
-garbage collector off until the pile starts, as there), in this order, and prints one JSON line
+garbage collector off until the pile starts and numpy's BLAS at one thread, as there), in this
+order, and prints one JSON line
 {part: CPU ms}: import numpy, import numba, import the kernels' modules (engine.kernels and
 engine.team: numba's dispatchers are made), import the rest of the launch path (rundir.launch,
 engine.adapter and what they import), then launch_main with its parts timed apart (stage_times):
 the scene's load and checks, numba's cache load (the kernels' first calls: engine.adapter.
 warm_up), the pile and the run-directory write.  This module imports nothing else before its
-first mark; the interpreter's own start and exit are what the caller's rusage has beyond the sum.
+first mark and ends as rundir.launch does (exit_without_teardown); the interpreter's own start
+and exit are what the caller's rusage has beyond the sum.
 """
 import gc
 import time
@@ -69,7 +71,13 @@ def main():
         marks[part] = 1000.0 * (now - last[0])
         last[0] = now
 
+    import os
+    blas = "OPENBLAS_NUM_THREADS" not in os.environ    # as rundir.launch imports numpy
+    if blas:
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
     import numpy  # noqa: F401
+    if blas:
+        del os.environ["OPENBLAS_NUM_THREADS"]
     mark("import numpy")
     import numba  # noqa: F401
     mark("import numba")
@@ -83,6 +91,7 @@ def main():
     marks.update(stage_times(scene, out_dir))
     import json
     print(json.dumps(marks))
+    rundir.launch.exit_without_teardown(0)                 # as python -m rundir.launch ends
 
 
 if __name__ == "__main__":

@@ -32,42 +32,14 @@ Data layout, for speed: one row of 8 float64 per particle (one cache line) holdi
 a contact or a step reads, a row of 4 for the force and torque, pair and candidate indices as
 uint32 (numba then skips its negative-index wraparound code).
 """
-import importlib.abc
 import math
-import sys
 
 import numpy as np
 from numba import njit
 
 from engine.numba_cache import lean_cache_loads
 
-
-class _RefuseScipyLinalg(importlib.abc.MetaPathFinder):
-    """An import finder that refuses scipy.linalg (see import_numba_np_without_blas_probe)."""
-
-    def find_spec(self, name, path=None, target=None):
-        if name == "scipy.linalg":
-            raise ImportError("scipy.linalg is not loaded for numba's BLAS probe")
-        return None
-
-
-def import_numba_np_without_blas_probe():
-    """Import numba's NumPy implementations (which numba loads at the first compile or cache
-    load) with their BLAS probe failing fast: the probe imports scipy.linalg, 0.2-0.3 s of CPU
-    of a pile's start-up (measured), and its one use there is np.correlate's inner product,
-    which no kernel calls.  Nothing changes where scipy.linalg is loaded already."""
-    if "numba.np.arraymath" in sys.modules or "scipy.linalg" in sys.modules:
-        return
-    finder = _RefuseScipyLinalg()
-    sys.meta_path.insert(0, finder)
-    try:
-        importlib.import_module("numba.np.arraymath")
-    finally:
-        sys.meta_path.remove(finder)
-
-
-import_numba_np_without_blas_probe()
-lean_cache_loads()
+lean_cache_loads()      # loading the kernels' machine code loads none of numba's compiler
 
 # columns of the particle state P (N, 8)
 X, Z, VX, VZ, W, R, INV_M, INV_I = 0, 1, 2, 3, 4, 5, 6, 7

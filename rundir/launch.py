@@ -215,5 +215,21 @@ def launch_main(argv=None):
     return 0
 
 
+def exit_without_teardown(status):
+    """End the command line's process with status once its run is written: the output streams
+    flushed and the exit handlers run (atexit, weakref finalizers: the engine's threads), but
+    not the interpreter's teardown of every module and object the start-up made, 25-40 ms of
+    CPU of a fresh smoke pile (python -m bench.startup --breakdown) for nothing: every file
+    of the run is closed and renamed into place before main returns."""
+    import atexit
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):         # a closed pipe: what was lost stays lost
+            pass
+    atexit._run_exitfuncs()
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_without_teardown(main())

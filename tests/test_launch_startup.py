@@ -8,18 +8,15 @@ import sys
 # without jsonschema (scene.schema_check), numba's BLAS probe and its compiler's registries
 # stay unloaded (engine.numba_cache), and nothing of the analysis or the workflow
 NOT_LOADED = ("pandas", "matplotlib", "scipy.linalg", "jsonschema", "snakemake", "postprocess",
-              "numba.np.npyimpl", "numba.typed.typeddict")
+              "numba.np.arraymath", "numba.np.npyimpl", "numba.typed.typeddict")
 
 RUN_AS_MAIN = """
-import gc, json, os, runpy, sys
+import atexit, gc, json, os, runpy, sys
 sys.argv = ["rundir.launch", *sys.argv[1:]]
-try:
-    runpy.run_module("rundir.launch", run_name="__main__")
-except SystemExit as exc:
-    code = exc.code
-print(json.dumps({"code": code, "modules": sorted(sys.modules), "gc_enabled": gc.isenabled(),
-                  "frozen": gc.get_freeze_count(),
-                  "blas_variable_left": "OPENBLAS_NUM_THREADS" in os.environ}))
+atexit.register(lambda: print(json.dumps({
+    "modules": sorted(sys.modules), "gc_enabled": gc.isenabled(),
+    "frozen": gc.get_freeze_count(), "blas_variable_left": "OPENBLAS_NUM_THREADS" in os.environ})))
+runpy.run_module("rundir.launch", run_name="__main__")
 """
 
 
@@ -29,8 +26,9 @@ def test_a_fresh_pile_of_ours_loads_nothing_it_does_not_need(tmp_path):
                            "config/scenes/fast_smoke.yaml", "--out", str(tmp_path / "run"),
                            "--quiet"], capture_output=True, text=True, timeout=600, env=env)
     assert proc.returncode == 0, proc.stderr
+    # the exit handlers ran (exit_without_teardown): they printed the state at the end
     out = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert out["code"] == 0 and (tmp_path / "run" / "run.json").is_file()
+    assert (tmp_path / "run" / "run.json").is_file()
     loaded = [m for m in out["modules"]
               if any(m == name or m.startswith(name + ".") for name in NOT_LOADED)]
     assert loaded == []
