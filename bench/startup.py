@@ -15,10 +15,12 @@ process alternates with them, bench.startup_stages (the same pile, its parts tim
 of numpy, numba, the kernels' modules and the rest of the launch path; the scene's load and
 checks, numba's cache load, the pile, the run-directory write; the interpreter's start and
 exit), and the warm runs time the same parts; it prints their medians [CPU ms] and writes them
-to startup_parts.csv beside --out.  Writes results/bench/startup.csv (--out: each run's CPU and
-wall time).  Python's bytecode: a fresh process compiles the project's modules anew where
-PYTHONDONTWRITEBYTECODE is set (the header line says so); --bytecode runs the fresh processes
-without it, as Python runs by default (.pyc files in __pycache__).  A measurement, not a test.
+to startup_parts.csv beside --out, and what loading each jitted function's machine code from
+numba's cache cost (startup_loads.csv).  Writes results/bench/startup.csv (--out: each run's
+CPU and wall time).  Python's bytecode: where PYTHONDONTWRITEBYTECODE is set (the header line says so)
+a fresh process compiles every module without a current .pyc anew; --bytecode runs the fresh
+processes without it, as Python runs by default (.pyc files written to __pycache__ and read).
+A measurement, not a test.
 """
 import argparse
 import json
@@ -61,24 +63,32 @@ def fresh_run(scene, out_dir, engine="ours", tree=ROOT, env=None):
 
 
 def stage_run(scene, out_dir, env=None):
-    """(cpu_s, wall_s, {part: CPU ms}) of a fresh bench.startup_stages process; its
-    interpreter's start and exit: the rusage beyond the parts' sum."""
+    """(cpu_s, wall_s, {part: CPU ms}, {jitted function: CPU ms of its cache load}) of a fresh
+    bench.startup_stages process; its interpreter's start and exit: the rusage beyond the
+    parts' sum."""
     env = dict(os.environ if env is None else env, PYTHONPATH=str(ROOT))
     cpu, wall, out = child([sys.executable, str(ROOT / "bench" / "startup_stages.py"),
                             str(Path(scene).resolve()), str(out_dir)], ROOT, env)
-    parts = json.loads(out.strip().splitlines()[-1])
+    record = json.loads(out.strip().splitlines()[-1])
+    parts = record["parts"]
     parts[INTERPRETER] = 1000.0 * cpu - sum(parts.values())
-    return cpu, wall, parts
+    return cpu, wall, parts, record["cache loads"]
+
+
+def cpu_self_and_children():
+    """CPU seconds of this process and of its reaped children (a fresh run's rusage counts its
+    children too: the run's git calls)."""
+    return sum(r.ru_utime + r.ru_stime for r in (resource.getrusage(resource.RUSAGE_SELF),
+                                                 resource.getrusage(resource.RUSAGE_CHILDREN)))
 
 
 def warm_run(run):
     """(cpu_s, wall_s, run()'s value) of run() in this process (already warm)."""
-    r0 = resource.getrusage(resource.RUSAGE_SELF)
+    c0 = cpu_self_and_children()
     t0 = time.perf_counter()
     value = run()
     wall = time.perf_counter() - t0
-    r1 = resource.getrusage(resource.RUSAGE_SELF)
-    return (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime), wall, value
+    return cpu_self_and_children() - c0, wall, value
 
 
 def launch_warm(main, scene, out_dir, engine="ours"):
@@ -141,7 +151,7 @@ def main(argv=None):
     bytecode = "PYTHONDONTWRITEBYTECODE" not in (os.environ if env is None else env)
     from rundir.launch import main as launch_main
     from bench.startup_stages import stage_times
-    rows, fresh_parts, warm_parts = [], [], []
+    rows, fresh_parts, warm_parts, fresh_loads = [], [], [], []
     with tempfile.TemporaryDirectory(prefix="stressdip-startup-") as tmp:
         tmp = Path(tmp)
         warm_run(launch_warm(launch_main, args.scene, tmp / "w0"))      # warm this process up
@@ -154,9 +164,10 @@ def main(argv=None):
                                         env=env)))
             rows.append(("fresh", *fresh_run(args.scene, tmp / f"f{k}", env=env)))
             if args.breakdown:
-                cpu, wall, parts = stage_run(args.scene, tmp / f"s{k}", env)
+                cpu, wall, parts, loads = stage_run(args.scene, tmp / f"s{k}", env)
                 rows.append(("fresh, parts timed", cpu, wall))
                 fresh_parts.append(parts)
+                fresh_loads.append(loads)
                 cpu, wall, parts = warm_run(lambda: stage_times(args.scene, tmp / f"w{k + 1}"))
                 warm_parts.append(parts)
             else:
@@ -166,8 +177,9 @@ def main(argv=None):
     med = {kind: (statistics.median(r[1] for r in rows if r[0] == kind),
                   statistics.median(r[2] for r in rows if r[0] == kind))
            for kind in dict.fromkeys(r[0] for r in rows)}
-    print(f"{args.scene}: medians of {args.repeat} alternating runs; python bytecode "
-          f"{'cached (.pyc)' if bytecode else 'not written (PYTHONDONTWRITEBYTECODE): compiled anew'}")
+    how = ("written and read (.pyc)" if bytecode else
+           "not written (PYTHONDONTWRITEBYTECODE): a module without a current .pyc is compiled")
+    print(f"{args.scene}: medians of {args.repeat} alternating runs; python bytecode {how}")
     print(f"{'':30s} {'cpu_s':>8s} {'wall_s':>8s}")
     for kind, (cpu, wall) in med.items():
         print(f"{kind:30s} {cpu:8.3f} {wall:8.3f}")
@@ -184,10 +196,21 @@ def main(argv=None):
             print(f"  {part:36s} {fresh:8.1f} {warm:8.1f} {diff:9.1f}")
         parts_out = out.with_name(out.stem + "_parts.csv")
         with open(parts_out, "w") as f:
-            f.write("part,fresh_cpu_ms,warm_cpu_ms,startup_cpu_ms\n")
+            f.write("part,fresh process [ms of CPU],warm pile [ms of CPU],start-up [ms of CPU]\n")
             for part, fresh, warm, diff in table:
                 f.write(f"{part},{fresh:.1f},{warm:.1f},{diff:.1f}\n")
         print(f"wrote {parts_out}")
+        loads = [(name, statistics.median(run.get(name, 0.0) for run in fresh_loads))
+                 for name in fresh_loads[0]]
+        print("\nnumba's cache loads, in the order of the first calls [CPU ms, medians; the "
+              "first holds the runtime's set-up]")
+        for name, ms in loads + [("all", sum(ms for _, ms in loads))]:
+            print(f"  {name:36s} {ms:8.1f}")
+        loads_out = out.with_name(out.stem + "_loads.csv")
+        with open(loads_out, "w") as f:
+            f.write("jitted function,cache load in a fresh process [ms of CPU]\n")
+            f.writelines(f"{name},{ms:.1f}\n" for name, ms in loads)
+        print(f"wrote {loads_out}")
     for ms, name in imports:
         print(f"  import {name.strip():40s} {ms:7.1f} ms (cumulative)")
     with open(out, "w") as f:

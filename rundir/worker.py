@@ -89,7 +89,7 @@ def prepare():
     its warm_up hook loads (rundir.engines; ours: the serial and the team's compiled kernels,
     the team's threads joined again, so that the worker is single-threaded when it forks)."""
     import importlib
-    importlib.import_module("rundir.launch")    # scene, contract, preflight, pandas, numpy
+    importlib.import_module("rundir.launch")    # scene, contract, preflight, numpy
     from rundir.engines import warm_up_engines
     warm_up_engines()
 
