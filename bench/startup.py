@@ -23,6 +23,7 @@ processes without it, as Python runs by default (.pyc files written to __pycache
 A measurement, not a test.
 """
 import argparse
+import csv
 import json
 import os
 import resource
@@ -118,6 +119,13 @@ def slowest_imports(scene, out_dir, top=15, env=None):
     return sorted(rows, reverse=True)[:top]
 
 
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
 def parts_table(fresh_parts, warm_parts):
     """[(part, fresh ms, warm ms, fresh - warm ms)], medians over the runs, in the fresh
     process's order, and a total row."""
@@ -195,10 +203,9 @@ def main(argv=None):
         for part, fresh, warm, diff in table:
             print(f"  {part:36s} {fresh:8.1f} {warm:8.1f} {diff:9.1f}")
         parts_out = out.with_name(out.stem + "_parts.csv")
-        with open(parts_out, "w") as f:
-            f.write("part,fresh process [ms of CPU],warm pile [ms of CPU],start-up [ms of CPU]\n")
-            for part, fresh, warm, diff in table:
-                f.write(f"{part},{fresh:.1f},{warm:.1f},{diff:.1f}\n")
+        write_csv(parts_out, ["part", "fresh process [ms of CPU]", "warm pile [ms of CPU]",
+                              "start-up [ms of CPU]"],
+                  [(part, *(f"{ms:.1f}" for ms in row)) for part, *row in table])
         print(f"wrote {parts_out}")
         loads = [(name, statistics.median(run.get(name, 0.0) for run in fresh_loads))
                  for name in fresh_loads[0]]
@@ -207,9 +214,8 @@ def main(argv=None):
         for name, ms in loads + [("all", sum(ms for _, ms in loads))]:
             print(f"  {name:36s} {ms:8.1f}")
         loads_out = out.with_name(out.stem + "_loads.csv")
-        with open(loads_out, "w") as f:
-            f.write("jitted function,cache load in a fresh process [ms of CPU]\n")
-            f.writelines(f"{name},{ms:.1f}\n" for name, ms in loads)
+        write_csv(loads_out, ["jitted function", "cache load in a fresh process [ms of CPU]"],
+                  [(name, f"{ms:.1f}") for name, ms in loads])
         print(f"wrote {loads_out}")
     for ms, name in imports:
         print(f"  import {name.strip():40s} {ms:7.1f} ms (cumulative)")

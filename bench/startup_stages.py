@@ -108,7 +108,7 @@ def main():
     mark("import numba")
     import engine.kernels  # noqa: F401
     import engine.team  # noqa: F401
-    mark("import engine.kernels, engine.team")
+    mark("import engine.kernels and engine.team")
     import engine.adapter  # noqa: F401
     import rundir.launch
     mark("import the rest of the launch path")
