@@ -4,6 +4,6 @@ command: python -m bench.startup --breakdown --bytecode --repeat 7 --compare OTH
 source: results/bench/startup_loads.csv
 measured:
   date: '2026-12-24'
-  git_revision: 07e3ee5
-  machine: 2 vCPUs, AMD EPYC, shared (load 4-5)
+  git_revision: b6ae143
+  machine: 2 vCPUs, AMD EPYC, shared (load 5)
 origin: copied
