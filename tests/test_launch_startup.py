@@ -21,6 +21,8 @@ runpy.run_module("rundir.launch", run_name="__main__")
 
 
 def test_a_fresh_pile_of_ours_loads_nothing_it_does_not_need(tmp_path):
+    from engine.adapter import warm_up
+    warm_up(1)          # the kernels compiled and cached (a compile loads numba's compiler)
     env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
     proc = subprocess.run([sys.executable, "-c", RUN_AS_MAIN, "--engine", "ours", "--scene",
                            "config/scenes/fast_smoke.yaml", "--out", str(tmp_path / "run"),
