@@ -79,6 +79,9 @@ def run_process(engine, scene, seed, out_dir, sets, ranks=1):
     err = proc.stderr.read().decode().strip()
     info_path = Path(out_dir) / "run.json"
     if not info_path.is_file():
+        # a run that failed (a clog) is recorded beside its would-be directory (rundir.contract)
+        info_path = Path(str(out_dir) + ".failed") / "run.json"
+    if not info_path.is_file():
         sys.exit(f"error: {engine} seed {seed} left no run.json (exit "
                  f"{os.waitstatus_to_exitcode(status)}): {err.splitlines()[-1] if err else ''}")
     return usage.ru_utime + usage.ru_stime, wall, json.loads(info_path.read_text())
