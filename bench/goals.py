@@ -24,7 +24,11 @@ its wall time; the engine's own stepping time comes from run.json.  A seed whose
 settle (a clog) is left out of its engine's median and counted.  Seeds: the goal rows' own
 (default 101-103 for the paper pile, 101-105 for the smoke pile), never used by a study.  A
 measurement, not a test: read the load average it prints (shared cores stretch wall times; CPU
-times less so).
+times less so).  --summary-of CSV...: one row per goal (results/bench/goals_summary.csv): the
+medians of both engines, the ratios of wall and of CPU medians, and whether the goal is met,
+judged by the CPU ratio (wall times on a shared machine carry the neighbours' load); the 10^5
+pile's LIGGGHTS time is its window's scaled by simulated time, an underestimate (the window's
+grains are still falling, with fewer contacts than the settling pile).
 """
 import argparse
 import json
@@ -136,6 +140,65 @@ def summary(goal, rows, what="wall_s"):
     return out
 
 
+GOALS = {"smoke": ("fresh process, ratio of the medians", 20.0),
+         "paper": ("whole pile, ratio of the medians", 30.0),
+         "large5000": ("CPU of one pile, s", 120.0),
+         "large1e5": ("to rest; LIGGGHTS projected from its window", None)}
+
+
+def summary_rows(rows):
+    """One row per goal: ours' and LIGGGHTS' medians (wall and CPU, settled piles), the ratios
+    at LIGGGHTS' best rank count, the goal and whether it is met."""
+    import statistics as st
+    out = []
+    for goal, (what, target) in GOALS.items():
+        g = [r for r in rows if r["goal"] == goal]
+        if not g:
+            continue
+        ours = [r for r in g if r["engine"] == "ours" and r["status"] == "ok"]
+        lg_all = [r for r in g if r["engine"] == "liggghts"]
+        row = {"goal": goal, "measure": what, "ours_settled": f"{len(ours)} of "
+               f"{sum(r['engine'] == 'ours' for r in g)}",
+               "ours_wall_s": st.median(float(r["wall_s"]) for r in ours) if ours else None,
+               "ours_cpu_s": st.median(float(r["cpu_s"]) for r in ours) if ours else None}
+        if goal == "large1e5" and ours and lg_all:
+            lg = lg_all[0]
+            sim_l = float(lg["simulated_time_s"]) or float("nan")
+            scale = float(ours[0]["simulated_time_s"]) / sim_l
+            row.update(liggghts_ranks=lg["ranks"], liggghts_settled="window",
+                       liggghts_wall_s=float(lg["wall_s"]) * scale,
+                       liggghts_cpu_s=float(lg["cpu_s"]) * scale)
+        elif lg_all:
+            best = None
+            for rk in sorted({r["ranks"] for r in lg_all}):
+                ok = [r for r in lg_all if r["ranks"] == rk and r["status"] == "ok"]
+                if ok:
+                    m = st.median(float(r["wall_s"]) for r in ok)
+                    if best is None or m < best[1]:
+                        best = (rk, m, ok)
+            if best:
+                rk, m, ok = best
+                row.update(liggghts_ranks=rk, liggghts_settled=f"{len(ok)} of "
+                           f"{sum(r['ranks'] == rk for r in lg_all)}", liggghts_wall_s=m,
+                           liggghts_cpu_s=st.median(float(r["cpu_s"]) for r in ok))
+        if row.get("liggghts_wall_s") and row["ours_wall_s"]:
+            row["ratio_wall"] = row["liggghts_wall_s"] / row["ours_wall_s"]
+            row["ratio_cpu"] = row["liggghts_cpu_s"] / row["ours_cpu_s"]
+        row["goal_value"] = target
+        if target is not None and row["ours_cpu_s"] is not None:
+            # on a shared machine wall times carry the neighbours' load: the CPU ratio decides
+            value = row["ours_cpu_s"] if goal == "large5000" else row.get("ratio_cpu")
+            row["met"] = None if value is None else (value <= target if goal == "large5000"
+                                                     else value >= target)
+        out.append(row)
+    return out
+
+
+SUMMARY_COLUMNS = ["goal", "measure", "ours_settled", "ours_wall_s", "ours_cpu_s",
+                   "liggghts_ranks", "liggghts_settled", "liggghts_wall_s", "liggghts_cpu_s",
+                   "ratio_wall", "ratio_cpu", "goal_value", "met"]
+
+
 def print_row(r):
     print(f"{r['goal']:10s} {r['engine']:9s} seed {r['seed']:>4} ranks {str(r['ranks']):>4} "
           f"{r['status']:7s} cpu {r['cpu_s']:9.2f} s wall {r['wall_s']:9.2f} s "
@@ -154,7 +217,24 @@ def main(argv=None):
     ap.add_argument("--liggghts-window-s", type=float, default=0.01,
                     help="simulated seconds LIGGGHTS runs of the 10^5-grain pile")
     ap.add_argument("--out", default=str(ROOT / "results/bench/goals.csv"))
+    ap.add_argument("--summary-of", nargs="+", metavar="CSV",
+                    help="only summarize these goal tables (this command's --out files) into "
+                         "--summary-out")
+    ap.add_argument("--summary-out", default=str(ROOT / "results/bench/goals_summary.csv"))
     args = ap.parse_args(argv)
+    if args.summary_of:
+        import csv
+        rows = []
+        for path in args.summary_of:
+            with open(path, newline="") as f:
+                rows += list(csv.DictReader(f))
+        for r in rows:
+            r["ranks"] = int(r["ranks"]) if r.get("ranks") else None
+        out = summary_rows(rows)
+        for r in out:
+            print(r)
+        print(f"written {write_table(args.summary_out, SUMMARY_COLUMNS, out)}")
+        return 0
     rows, lines = [], []
     with tempfile.TemporaryDirectory(prefix="stressdip-goals-") as tmp:
         work = Path(tmp)
