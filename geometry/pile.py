@@ -80,7 +80,7 @@ def funnel_lattice_sites(scene):
     clear of both plates and the gate."""
     rs = resolve(scene)
     g = rs["geometry"]
-    d_max = rs.diameter_max_m
+    d_max = rs.grain_extent_max_m           # a clump's circumscribed diameter
     r = d_max / 2
     s = INITIAL_SPACING_DIAMETERS * d_max
     a = math.radians(g["funnel_wall_angle_deg"])
@@ -106,7 +106,7 @@ def rain_lattice_sites(scene):
     """Rows of release sites over the rain width, from the rain height upward."""
     rs = resolve(scene)
     c = rs["construction"]
-    s = c["rain_spacing_diameters"] * rs.diameter_max_m
+    s = c["rain_spacing_diameters"] * rs.grain_extent_max_m
     n = rs["particles"]["count"]
     per_row = max(1, int(c["rain_width_m"] // s))
     xs = (np.arange(per_row) - (per_row - 1) / 2) * s
@@ -131,7 +131,7 @@ def check_fits(scene):
     if cap < n:
         raise SceneError(
             f"scene field particles.count: the funnel holds at most {cap} particles of "
-            f"diameter {rs.diameter_max_m:.3g} m (geometry.funnel_height_m = "
+            f"diameter {rs.grain_extent_max_m:.3g} m (geometry.funnel_height_m = "
             f"{rs['geometry']['funnel_height_m']} m), but count is {n}")
 
 
@@ -140,7 +140,9 @@ def initial_particles(scene, seed):
 
     Positions: lowest lattice sites of the funnel (or the rain rows), with a seeded jitter small
     enough to keep every pair apart; diameters drawn from the scene's distribution.  Particles
-    start at rest.  The same seed gives the same particles in every engine.
+    start at rest.  Clumps (scene particles.shape): the positions are their centres of mass
+    (the lattice spaced by their circumscribed diameter) and theta_rad their orientations,
+    uniform in [0, 2 pi) from the same generator.  The same seed gives the same particles in every engine.
     """
     rs = resolve(scene)
     rng = np.random.default_rng(seed)
@@ -151,13 +153,17 @@ def initial_particles(scene, seed):
     else:
         sites = rain_lattice_sites(rs)
     # jitter within the lattice's clearance breaks the lattice's symmetry
-    clearance = (INITIAL_SPACING_DIAMETERS - 1.0) * rs.diameter_max_m
+    clearance = (INITIAL_SPACING_DIAMETERS - 1.0) * rs.grain_extent_max_m
     jitter = rng.uniform(-0.1 * clearance, 0.1 * clearance, sites.shape)
     sites = sites + jitter
     order = rng.permutation(n)          # which diameter sits at which site
-    return {
+    out = {
         "id": np.arange(1, n + 1),
         "x_m": sites[:, 0],
         "z_m": sites[:, 1],
         "diameter_m": d[order],
     }
+    if rs.clump is not None:
+        # drawn after everything else: round grains keep their draws
+        out["theta_rad"] = rng.uniform(0.0, 2.0 * math.pi, n)
+    return out

@@ -151,7 +151,8 @@ def wall_tangential_rolling_mode(kt_N_m, ct_kg_s, m_kg, kappa):
     return lam * m_mode, ct_kg_s * (p1 + p2) ** 2, m_mode
 
 
-def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None, dashpot="explicit"):
+def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None, dashpot="explicit",
+                          contact_mass_kg=None, normal_mass_kg=None):
     """Timestep bound of every contact mode of a particle of mass m (I = kappa m r^2), for the
     laws present: pp (particle-particle) and pw (particle-wall) law dicts, None when absent.
 
@@ -164,12 +165,22 @@ def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None, dashpot="explicit"):
     (w_i - w_j, decoupled from the tangential mode, which turns both the same way) with
     r_eff = r/2 and inertia I/2: k/m_eff = kt / (2 kappa m), undamped; on a wall it couples with
     the tangential spring (wall_tangential_rolling_mode), which replaces the tangential mode.
+
+    A clump (scene.shapes.ClumpShape): contact_mass_kg, the smallest effective mass of the
+    grain at a point of its surface in any direction (1 / (1/m + rho^2 / I), rho its farthest
+    surface point), is the mass of the tangential modes, and normal_mass_kg (ClumpShape.
+    normal_mass_kg: the arm of a normal is at most the farthest member centre, and p members
+    on one wall press as p springs) that of the normal modes; kappa then makes kappa m r^2
+    the clump's inertia with r its largest member's radius (the rolling spring's modes).
     """
     m_t = m_kg * kappa / (1.0 + kappa)
+    m_n = m_kg
+    if contact_mass_kg is not None:
+        m_t, m_n = contact_mass_kg, normal_mass_kg
     bounds = {}
     if pp is not None:
         bounds["particle-particle normal"] = normal_dt_bound_s(pp["kn_N_m"], pp["cn_kg_s"],
-                                                               m_kg / 2.0, dashpot)
+                                                               m_n / 2.0, dashpot)
         if pp["kt_N_m"] > 0:
             bounds["particle-particle tangential"] = leapfrog_dt_bound_s(
                 pp["kt_N_m"], pp["ct_kg_s"], m_t / 2.0)
@@ -177,21 +188,28 @@ def contact_mode_bounds_s(m_kg, kappa, pp=None, pw=None, dashpot="explicit"):
                 bounds["particle-particle rolling"] = leapfrog_dt_bound_s(
                     pp["kt_N_m"], 0.0, 2.0 * kappa * m_kg)
     if pw is not None:
-        bounds["particle-wall normal"] = normal_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m_kg,
+        bounds["particle-wall normal"] = normal_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], m_n,
                                                            dashpot)
         if pw["kt_N_m"] > 0 and rolling_friction(pw) > 0:
+            m_w = m_kg if contact_mass_kg is None else contact_mass_kg * (1.0 + kappa) / kappa
             bounds["particle-wall tangential and rolling"] = leapfrog_dt_bound_s(
-                *wall_tangential_rolling_mode(pw["kt_N_m"], pw["ct_kg_s"], m_kg, kappa))
+                *wall_tangential_rolling_mode(pw["kt_N_m"], pw["ct_kg_s"], m_w, kappa))
         elif pw["kt_N_m"] > 0:
             bounds["particle-wall tangential"] = leapfrog_dt_bound_s(pw["kt_N_m"],
                                                                      pw["ct_kg_s"], m_t)
     return bounds
 
 
-def lightest_particle_bounds_s(d_min_m, density_kg_m3, inertia, pp, pw, dashpot):
+def lightest_particle_bounds_s(d_min_m, density_kg_m3, inertia, pp, pw, dashpot, clump=None):
     """Timestep bound of every contact mode for the lightest particle (the tightest case):
     contact_mode_bounds_s of the sphere mass of the smallest diameter d_min_m, moment of
-    inertia `inertia` (sphere or disc).  Returns {mode: bound_s}."""
+    inertia `inertia` (sphere or disc); clump (a scene.shapes.ClumpShape): the union's mass
+    and inertia of a grain of size d_min_m and its contact mass.  Returns {mode: bound_s}."""
+    if clump is not None:
+        return contact_mode_bounds_s(float(clump.mass_kg(d_min_m, density_kg_m3)),
+                                     clump.rolling_kappa(), pp, pw, dashpot,
+                                     float(clump.contact_mass_kg(d_min_m, density_kg_m3)),
+                                     float(clump.normal_mass_kg(d_min_m, density_kg_m3)))
     return contact_mode_bounds_s(sphere_mass_kg(d_min_m, density_kg_m3), INERTIA_FACTOR[inertia],
                                  pp, pw, dashpot)
 
@@ -200,10 +218,12 @@ def stability_bounds_s(scene):
     """lightest_particle_bounds_s of a scene dict: for trial scenes that are not (yet) valid,
     e.g. the tools that pick dt from the bound (a resolved scene has ResolvedScene.
     stability_bounds_s)."""
+    from scene.shapes import clump_shape
     p = scene["particles"]
     return lightest_particle_bounds_s(diameter_range_m(scene)[0], p["density_kg_m3"],
                                       p["inertia"], scene["contact"]["particle_particle"],
-                                      scene["contact"]["particle_wall"], dashpot_scheme(scene))
+                                      scene["contact"]["particle_wall"], dashpot_scheme(scene),
+                                      clump_shape(p.get("shape", {"kind": "disc"})))
 
 
 # a dt given as a fraction of the bound is printed (run.json, decks) with this many significant

@@ -32,6 +32,7 @@ from scene.derived import (IMPLICIT_DASHPOTS, INERTIA_FACTOR, contact_time_s, da
                            restitution_coefficient, sphere_mass_kg)
 from scene.protocol import StepSchedule, gate_open_time_s, step_schedule
 from scene.schema import SCENE_SCHEMA, SceneError
+from scene.shapes import ClumpShape, members_of
 
 # A hexagonal packing on the base has a stiffest collective dashpot mode whose leapfrog bound is
 # 0.70 of the per-contact bound (0.6994 for blocks of 72 to 400 particles of the paper's law,
@@ -97,6 +98,11 @@ class ResolvedScene:
     mass_min_kg: float          # sphere mass of the smallest diameter (the stability bounds')
     mean_mass_kg: float         # sphere mass of the mean diameter (contact times, damping)
     inertia_factor: float       # I = inertia_factor m r^2 (scene.derived.INERTIA_FACTOR)
+    # grain shape: None for round grains, else the clump's geometry (scene.shapes.ClumpShape:
+    # members re-centred, the union's volume and inertia in units of d); masses above are
+    # then the union's
+    clump: object
+    grain_extent_max_m: float   # the largest grain's circumscribed diameter (the lattices')
     # contact and numerics
     dashpot: str                # numerics.dashpot: explicit or implicit
     contact_time_pp_s: float    # undamped pi sqrt(m_eff / kn), mean particles, m_eff = m/2
@@ -189,6 +195,7 @@ def check_fields(scene):
         for k in ("rain_width_m", "rain_height_m"):
             if k not in c:
                 raise SceneError(f"scene field construction.{k} is missing (needed by method rain)")
+    check_shape(scene)
     if scene["geometry"]["slab_thickness_m"] < hi:
         raise SceneError(f"scene field geometry.slab_thickness_m ({scene['geometry']['slab_thickness_m']}"
                          f" m) is thinner than the largest particle ({hi} m)")
@@ -199,6 +206,27 @@ def check_fields(scene):
     if e["min_time_s"] >= e["max_time_s"]:
         raise SceneError(f"scene field end.min_time_s ({e['min_time_s']} s) must be below "
                          f"end.max_time_s ({e['max_time_s']} s)")
+
+
+def check_shape(scene):
+    """particles.shape: a valid disc or clump (scene.shapes.members_of), and for a clump
+    what our engine's rigid bodies support (the explicit dashpot, one thread, the union's
+    inertia)."""
+    p = scene["particles"]
+    if members_of(p.get("shape", {"kind": "disc"})) is None:
+        return
+    if p["inertia"] != "sphere":
+        raise SceneError("scene field particles.inertia must be sphere for a clump (its "
+                         "inertia is the union of its member spheres'; disc is for round "
+                         "grains)")
+    num = scene["numerics"]
+    if num.get("dashpot", "explicit") != "explicit":
+        raise SceneError(f"scene field numerics.dashpot: clumps run with the explicit dashpot "
+                         f"only (the implicit sweep's effective masses are those of round "
+                         f"grains), got {num['dashpot']}")
+    if num.get("threads", 1) != 1:
+        raise SceneError(f"scene field numerics.threads: clumps run on one thread (the rigid "
+                         f"bodies' step is serial), got {num['threads']}")
 
 
 def dense_packing_fraction(dashpot):
@@ -238,14 +266,24 @@ def derive(scene):
     pp, pw = full["contact"]["particle_particle"], full["contact"]["particle_wall"]
     d_min, d_max = diameter_range_m(full)
     d_mean = 0.5 * (d_min + d_max)
-    m = sphere_mass_kg(d_mean, p["density_kg_m3"])
+    members = members_of(p["shape"])
+    clump = None if members is None else ClumpShape(members)
+    if clump is None:
+        m = sphere_mass_kg(d_mean, p["density_kg_m3"])
+        m_min = sphere_mass_kg(d_min, p["density_kg_m3"])
+        extent = d_max
+    else:
+        m = float(clump.mass_kg(d_mean, p["density_kg_m3"]))
+        m_min = float(clump.mass_kg(d_min, p["density_kg_m3"]))
+        extent = 2.0 * clump.reach_d * d_max
     bounds = lightest_particle_bounds_s(d_min, p["density_kg_m3"], p["inertia"], pp, pw,
-                                        num["dashpot"])
+                                        num["dashpot"], clump)
     return ResolvedScene(
         scene=freeze(scene), full=freeze(full),
         diameter_min_m=d_min, diameter_max_m=d_max, mean_diameter_m=d_mean,
-        mass_min_kg=sphere_mass_kg(d_min, p["density_kg_m3"]), mean_mass_kg=m,
+        mass_min_kg=m_min, mean_mass_kg=m,
         inertia_factor=INERTIA_FACTOR[p["inertia"]],
+        clump=clump, grain_extent_max_m=extent,
         dashpot=num["dashpot"],
         contact_time_pp_s=contact_time_s(pp["kn_N_m"], m / 2.0),
         contact_time_pw_s=contact_time_s(pw["kn_N_m"], m),

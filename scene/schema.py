@@ -66,6 +66,18 @@ DIAMETER = {
     ]
 }
 
+SHAPE = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["kind"],
+    "properties": {
+        "kind": {"enum": ["disc", "clump"]},
+        "members": {"type": "array",
+                    "items": {"type": "array", "items": {"type": "number"}}},
+        "preset": {"type": "string"},
+    },
+}
+
 SCENE_SCHEMA = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
     "title": "stressdip scene",
@@ -90,6 +102,13 @@ SCENE_SCHEMA = {
                 # moment of inertia: sphere I = 2/5 m r^2 (what LIGGGHTS/YADE give), disc 1/2 m r^2.
                 "inertia": described({"enum": ["sphere", "disc"]},
                                      "moment of inertia: sphere 2/5 m r^2 or disc 1/2 m r^2"),
+                "shape": described(
+                    SHAPE, "grain shape (scene.shapes): {kind: disc} a round grain; {kind: "
+                           "clump, members: [[x_over_d, z_over_d, diameter_over_d], ...]} or "
+                           "{kind: clump, preset: dimer | trimer | pentagon} a rigid body of "
+                           "overlapping discs in units of the grain's size d, turned at random; "
+                           "mass and inertia those of the union of the members' spheres",
+                    default={"kind": "disc"}),
             },
         },
         "contact": {
