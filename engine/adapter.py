@@ -32,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from engine import kernels as K
+from engine.clumps import ClumpSystem
 from engine.system import ContactLaw, SimulationFailure, System, WallSchedule
 from geometry.pile import initial_particles, wall_segments
 from engine.vtk_output import snapshot_point_data, write_snapshot_vtu
@@ -73,7 +74,8 @@ def check(scene):
 
 
 def build_system(scene):
-    """The System of a scene at t = 0 (particles, walls and their schedule, contact laws)."""
+    """The System of a scene at t = 0 (particles, walls and their schedule, contact laws); a
+    ClumpSystem (engine.clumps) when the scene's grains are clumps."""
     scene = resolve(scene)
     p, num = scene["particles"], scene["numerics"]
     dt = num["dt_s"]
@@ -91,6 +93,16 @@ def build_system(scene):
         gate_open_s=t_open,
         rise_m_s=float(scene["construction"].get("funnel_rise_speed_m_s", 0.0)) if funnel
         else 0.0)
+    if scene.clump is not None:
+        c, rho = scene.clump, p["density_kg_m3"]
+        return ClumpSystem(
+            init["x_m"], init["z_m"], init["theta_rad"], np.zeros(n), np.zeros(n), np.zeros(n),
+            d, c.mass_kg(d, rho), c.inertia_kg_m2(d, rho), init["id"], c.members, walls,
+            schedule, ContactLaw.from_scene(scene["contact"]["particle_particle"]),
+            ContactLaw.from_scene(scene["contact"]["particle_wall"]),
+            scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
+            reach_d=c.reach_d, skin_m=scene.neighbor_skin_m,
+            max_overlap_fraction=num["max_overlap_fraction"])
     return System(
         init["x_m"], init["z_m"], np.zeros(n), np.zeros(n), np.zeros(n), d / 2,
         sphere_mass_kg(d, p["density_kg_m3"]), init["id"], scene.inertia_factor,
@@ -106,16 +118,33 @@ def build_system(scene):
 
 # -- tables of the contract -----------------------------------------------------------------------
 
+def grains(s):
+    """The grains of a system: itself for round grains, a ClumpSystem's grain view
+    (engine.clumps.Grains: centres of mass, orientations, circumscribed radii)."""
+    return s.grains() if isinstance(s, ClumpSystem) else s
+
+
 def particle_columns(s, mass=True):
     """The particles table's columns in id order, a dict of arrays (mass False: a snapshot's
-    columns, rundir.contract.table_columns)."""
+    columns, rundir.contract.table_columns); s: a System or a clumps' Grains view (which adds
+    theta_rad)."""
     order = np.argsort(s.pid)
     cols = {"id": s.pid[order], "x_m": s.x[order], "z_m": s.z[order],
             "radius_m": s.radius[order]}
     if mass:
         cols["mass_kg"] = s.mass[order]
     cols.update(vx_m_s=s.vx[order], vz_m_s=s.vz[order], omega_y_rad_s=s.w[order])
+    if hasattr(s, "theta"):
+        cols["theta_rad"] = s.theta[order]
     return cols
+
+
+def clump_members_frame(s):
+    """A ClumpSystem's member discs now (rundir.contract.CLUMP_MEMBER_COLUMNS), by grain id
+    and member number."""
+    order = np.lexsort((s.member_no, s.pid))
+    return pd.DataFrame({"particle_id": s.pid[order], "member": s.member_no[order],
+                         "x_m": s.x[order], "z_m": s.z[order], "radius_m": s.radius[order]})
 
 
 def particles_frame(s):
@@ -128,14 +157,15 @@ def snapshot_frame(s):
 
 def base_contacts_frame(s):
     """Particle-base contacts now: force of the particle on the base (fn_N > 0 pushes down,
-    ft_N its x component), contact point = closest base point."""
+    ft_N its x component), contact point = closest base point (clumps: one row per member
+    disc on the base, particle_id its grain's, radius_m the member's)."""
     k = next(i for i, w in enumerate(s.walls) if w.name == "base")
     wall = s.walls[k]
     f = s.wall_f[:, k, :]
     touching = np.flatnonzero(((s.wall_mask >> k) & 1).astype(bool) & (
         np.hypot(s.x - np.clip(s.x, min(wall.x0_m, wall.x1_m), max(wall.x0_m, wall.x1_m)),
                  s.z - wall.z0_m) < s.radius))
-    touching = touching[np.argsort(s.pid[touching])]
+    touching = touching[np.argsort(s.pid[touching], kind="stable")]
     x_c = np.clip(s.x[touching], min(wall.x0_m, wall.x1_m), max(wall.x0_m, wall.x1_m))
     return pd.DataFrame({
         "particle_id": s.pid[touching], "x_m": x_c,
@@ -143,12 +173,14 @@ def base_contacts_frame(s):
 
 
 def heap_rest(s, ke_limit_J):
-    """scene.protocol.heap_at_rest on the system's current contacts."""
+    """scene.protocol.heap_at_rest on the system's current contacts (s: a System or a
+    clumps' Grains view, whose touches_wall_each asks its members)."""
     i, j = s.pair_contacts()[:2]
     n_pair = np.bincount(i, minlength=s.n) + np.bincount(j, minlength=s.n)
+    on_wall = (s.touches_wall_each() if hasattr(s, "touches_wall_each") else
+               (s.z < s.radius) | (s.wall_normal_force_each() != 0))
     return heap_at_rest(s.kinetic_energy_each(), 0.5 * s.mass * s.vz ** 2,
-                        heap_cluster(i, j, s.x, s.z), n_pair,
-                        (s.z < s.radius) | (s.wall_normal_force_each() != 0), ke_limit_J)
+                        heap_cluster(i, j, s.x, s.z), n_pair, on_wall, ke_limit_J)
 
 
 def contact_force_balance(s):
@@ -163,7 +195,7 @@ def contact_force_balance(s):
 
 def pair_contacts_frame(s):
     """Touching pairs, id_i < id_j, with the force on id_i (a pair stored the other way round
-    flips its force)."""
+    flips its force); clumps: one row per touching pair of member discs, ids their grains'."""
     i, j, cx, cz, fn, ft, fx, fz = s.pair_contact_forces()
     a, b = s.pid[i], s.pid[j]
     lo, hi = np.minimum(a, b), np.maximum(a, b)
@@ -246,7 +278,7 @@ def run(scene, out_dir, quiet=False):
     wall = 0.0
 
     def n_in_funnel():
-        return int(np.count_nonzero(in_funnel_mask(scene, s.t, s.z)))
+        return int(np.count_nonzero(in_funnel_mask(scene, s.t, grains(s).z)))
 
     def record():
         if rows and rows[-1]["t_s"] == s.t:
@@ -254,7 +286,7 @@ def run(scene, out_dir, quiet=False):
         rows.append({"t_s": s.t, "kinetic_energy_J": s.kinetic_energy(),
                      "n_in_funnel": n_in_funnel(), "n_lost": s.n_removed})
         if snapshots_on:
-            snaps.append((s.t, snapshot_frame(s)))
+            snaps.append((s.t, snapshot_frame(grains(s))))
             vtk_points.append(snapshot_point_data(s))
 
     def fail(reason, **diag):
@@ -282,7 +314,7 @@ def run(scene, out_dir, quiet=False):
             # then out of time
             if s.step == next_check or s.step >= n_max:
                 next_check += n_check
-                rest = heap_rest(s, ke_limit)
+                rest = heap_rest(grains(s), ke_limit)
                 calm = calm + 1 if rest[0] and s.step >= n_min else 0
                 jammed, funnel_since = funnel_clogged(n_in_funnel(), s.step, funnel_since,
                                                       clog_steps)
@@ -306,22 +338,24 @@ def run(scene, out_dir, quiet=False):
         fail("did not settle", kind="protocol", heap_ke_per_particle_J=ke_heap,
              n_airborne=airborne, ke_limit_J=ke_limit)
     # at rest with particles in the funnel, or status "clogged" (funnel_clogged needs some)
-    stuck = in_funnel_mask(scene, s.t, s.z)
+    g = grains(s)
+    stuck = in_funnel_mask(scene, s.t, g.z)
     if stuck.any():
         fail("clogged", kind="protocol", n_in_funnel=int(np.count_nonzero(stuck)),
              funnel_count_unchanged_since_s=funnel_since[1] * dt if funnel_since else None,
              heap_at_rest=bool(rest[0]) if rest else None,
-             particle_ids=[int(i) for i in s.pid[stuck][:50]])
+             particle_ids=[int(i) for i in g.pid[stuck][:50]])
 
     info.update(status="ok", reason=None, steps=s.step, simulated_time_s=s.t,
                 wall_time_s=wall, n_lost=s.n_removed, neighbor_list_builds=int(s.stats[2]),
                 **contact_force_balance(s))
-    assert s.n + s.n_removed == n_total
+    assert g.n + s.n_removed == n_total
     with tempfile.TemporaryDirectory(prefix="stressdip-vtk-") as vtk_dir:
         vtk_files = {}
         for k, points in enumerate(vtk_points):
             path = Path(write_snapshot_vtu(Path(vtk_dir) / f"{k:05d}", points))
             vtk_files[path.name] = path
-        return write_run(out_dir, info, scene.plain(), particles_frame(s), base_contacts_frame(s),
+        return write_run(out_dir, info, scene.plain(), particles_frame(g), base_contacts_frame(s),
                          timeseries=pd.DataFrame(rows), snapshots=snaps if snapshots_on else None,
-                         pair_contacts=pair_contacts_frame(s), snapshot_files=vtk_files)
+                         pair_contacts=pair_contacts_frame(s), snapshot_files=vtk_files,
+                         clump_members=clump_members_frame(s) if g is not s else None)

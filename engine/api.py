@@ -209,3 +209,80 @@ def _rows_of(ids, pid):
     """Input row of each current particle (ids unique)."""
     srt = np.argsort(ids, kind="stable")
     return srt[np.searchsorted(ids[srt], pid)]
+
+
+GRAIN_FIELDS = ("x_m", "z_m", "theta_rad", "vx_m_s", "vz_m_s", "omega_y_rad_s", "mass_kg",
+                "inertia_kg_m2")
+
+
+def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
+               record_interval_s, clip_attractive_normal=True,
+               max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None):
+    """Rigid clumps (engine.clumps) between static segment walls, as run_particles runs
+    discs: grains, a dict of equal-length arrays GRAIN_FIELDS (centre of mass, orientation,
+    velocities, the union's mass and inertia about y; optional id); layout_m (n_members, 3):
+    the members' x, z about the centre of mass and diameter [m], the same for every grain
+    (scene.shapes.ClumpShape.members times d).  Explicit dashpot, one thread.  Returns
+    run_particles' records of the grains (x_m ... omega_y_rad_s their centres of mass, plus
+    theta_rad; wall_fn_N summed over each grain's members), kinetic_energy_J and
+    angular_momentum_kg_m2_s (about the origin, y) per record, steps, wall_time_s.
+    InputError for bad input or a dt at or above the clumps' stability bound (the contact
+    masses of scene.derived.contact_mode_bounds_s)."""
+    from engine.clumps import ClumpSystem
+    for f in GRAIN_FIELDS:
+        if f not in grains:
+            raise InputError(f"grains.{f} is missing")
+    g = {f: np.asarray(grains[f], dtype=np.float64) for f in GRAIN_FIELDS}
+    n = len(g["x_m"])
+    if n == 0 or any(a.shape != (n,) or not np.all(np.isfinite(a)) for a in g.values()):
+        raise InputError(f"grains fields must be 1-D arrays of {n} finite values")
+    if np.any(g["mass_kg"] <= 0) or np.any(g["inertia_kg_m2"] <= 0):
+        raise InputError("grains.mass_kg and grains.inertia_kg_m2 must be positive")
+    layout = np.asarray(layout_m, dtype=np.float64)
+    if layout.ndim != 2 or layout.shape[1] != 3 or len(layout) == 0 or np.any(layout[:, 2] <= 0):
+        raise InputError("layout_m must be rows of (x_m, z_m, diameter_m), diameters positive")
+    pp, pw = contact_laws(contact)
+    m = float(g["mass_kg"].min())
+    i_y = float(g["inertia_kg_m2"][np.argmin(g["mass_kg"])])
+    reach = float(np.max(np.hypot(layout[:, 0], layout[:, 1]) + 0.5 * layout[:, 2]))
+    arm = float(np.max(np.hypot(layout[:, 0], layout[:, 1])))
+    r_big = 0.5 * float(layout[:, 2].max())
+    check_dt(dt_s, contact_mode_bounds_s(
+        m, i_y / (m * r_big ** 2), contact["particle_particle"] if n > 1 else None,
+        contact["particle_wall"] if walls else None, "explicit",
+        1.0 / (1.0 / m + reach ** 2 / i_y), min(1.0 / (1.0 / m + arm ** 2 / i_y), m / len(layout))))
+    ids = np.asarray(grains.get("id", np.arange(1, n + 1)), dtype=np.int64)
+    # the layout in units of d = 1 m: member_layout scales it by the grain size
+    s = ClumpSystem(g["x_m"], g["z_m"], g["theta_rad"], g["vx_m_s"], g["vz_m_s"],
+                    g["omega_y_rad_s"], np.ones(n), g["mass_kg"], g["inertia_kg_m2"], ids,
+                    layout, walls, WallSchedule.static(len(walls)), pp, pw,
+                    clip_attractive_normal, gravity_vector(gravity_m_s2), dt_s, skin_m=skin_m,
+                    max_overlap_fraction=max_overlap_fraction)
+    rec_every = max(1, int(round(record_interval_s / dt_s)))
+    n_steps = int(round(t_end_s / dt_s))
+    keys = ("x_m", "z_m", "theta_rad", "vx_m_s", "vz_m_s", "omega_y_rad_s", "wall_fn_N")
+    records = {k: [] for k in ("t_s", "kinetic_energy_J", "angular_momentum_kg_m2_s") + keys}
+
+    def record():
+        view = s.grains()
+        at = np.argsort(view.pid)
+        records["t_s"].append(s.t)
+        records["kinetic_energy_J"].append(s.kinetic_energy())
+        records["angular_momentum_kg_m2_s"].append(s.angular_momentum())
+        for key, arr in (("x_m", view.x), ("z_m", view.z), ("theta_rad", view.theta),
+                         ("vx_m_s", view.vx), ("vz_m_s", view.vz), ("omega_y_rad_s", view.w),
+                         ("wall_fn_N", view.wall_normal_force_each())):
+            records[key].append(np.array(arr[at]))
+
+    record()
+    wall = 0.0
+    while s.step < n_steps:
+        nxt = min(n_steps, (s.step // rec_every + 1) * rec_every)
+        t0 = time.perf_counter()
+        s.advance(nxt - s.step)
+        wall += time.perf_counter() - t0
+        record()
+    out = {k: np.array(v) for k, v in records.items()}
+    out["steps"] = s.step
+    out["wall_time_s"] = wall
+    return out

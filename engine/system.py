@@ -111,6 +111,7 @@ class System:
     (reported in diagnostics); inertia_factor: I = factor m r^2; walls: geometry.pile.Segment
     list (positions at t = 0); schedule: WallSchedule; gravity (gx, gz) [m/s^2].
     """
+    per_particle = PER_PARTICLE         # the arrays remove_and_sort permutes (a subclass adds)
 
     def __init__(self, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, radius_m, mass_kg, ids,
                  inertia_factor, walls, schedule, pp, pw, clip_attractive_normal, gravity_m_s2,
@@ -342,7 +343,7 @@ class System:
         order = kept[np.lexsort((cx, cz))]
         if len(gone) == 0 and np.array_equal(order, np.arange(n)):
             return
-        for name in PER_PARTICLE:
+        for name in self.per_particle:
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
         new_of_old = np.full(n, -1, np.int64)
         new_of_old[order] = np.arange(len(order))

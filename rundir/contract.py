@@ -8,6 +8,7 @@ A run directory holds
     particles.csv         final particle states (PARTICLE_COLUMNS)
     pair_contacts.csv     optional: particle-particle contacts at the final state (PAIR_CONTACT_COLUMNS)
     timeseries.csv        optional: kinetic energy and particle counts in time (TIMESERIES_COLUMNS)
+    clump_members.csv     clump grains only: the member discs at the final state (CLUMP_MEMBER_COLUMNS)
     snapshots/NNNNN.csv   optional: particle states at output instants (SNAPSHOT_COLUMNS), with
                           snapshots/index.csv (snapshot, t_s)
     snapshots/NNNNN.vt*   optional: the same snapshots as the engine's own VTK output, for
@@ -90,6 +91,22 @@ TIMESERIES_COLUMNS = {
 
 SNAPSHOT_COLUMNS = {k: PARTICLE_COLUMNS[k] for k in
                     ("id", "x_m", "z_m", "radius_m", "vx_m_s", "vz_m_s", "omega_y_rad_s")}
+
+# Clump grains (scene particles.shape kind clump): particles.csv and the snapshots hold one row
+# per grain (x_m, z_m its centre of mass, radius_m its circumscribed radius) and add this
+# column; base and pair contacts hold one row per member disc in contact (particle ids, id_i,
+# id_j: the grains'; base radius_m: the member's); clump_members.csv lists the member discs.
+CLUMP_PARTICLE_COLUMNS = {
+    "theta_rad": "orientation of the grain: its member layout turned by theta about y [rad]",
+}
+
+CLUMP_MEMBER_COLUMNS = {
+    "particle_id": "grain id (as in particles.csv)",
+    "member": "member number within its grain (0-based, the order of the scene's members)",
+    "x_m": "member disc centre x [m]",
+    "z_m": "member disc centre z [m]",
+    "radius_m": "member disc radius [m]",
+}
 
 RUN_JSON_FIELDS = {
     "contract_version": "integer version of this contract",
@@ -265,8 +282,14 @@ def write_csv(df, path):
         f.writelines(",".join(map(str, row)) + "\n" for row in zip(*columns))
 
 
+def with_clump_columns(df, columns):
+    """columns, and the clump columns (CLUMP_PARTICLE_COLUMNS) that df has."""
+    return list(columns) + [c for c in CLUMP_PARTICLE_COLUMNS if c in table_columns(df)]
+
+
 def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=None,
-              snapshots=None, pair_contacts=None, extra_files=None, snapshot_files=None):
+              snapshots=None, pair_contacts=None, extra_files=None, snapshot_files=None,
+              clump_members=None):
     """Write a complete run directory atomically.
 
     run_info: dict with at least engine, status, seed, dt_s, steps, simulated_time_s,
@@ -275,7 +298,8 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
     table): a DataFrame or a dict of columns (table_columns).
     extra_files: {file name in the run directory: existing source path}, copied verbatim (engine
     logs and the like); a name may not shadow a contract file.  snapshot_files: the same for
-    snapshots/ (the engine's VTK files of the snapshots).
+    snapshots/ (the engine's VTK files of the snapshots).  clump_members: the member discs of
+    clump grains (CLUMP_MEMBER_COLUMNS), whose particles and snapshots add theta_rad.
     With no room on disk (ENOSPC, EDQUOT, EFBIG) nothing is left in place and NoRoomError says,
     in one line, where the pile's final state was kept (rundir.salvage writes it again).
     """
@@ -286,7 +310,8 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
     try:
         tmp = staging_dir(out_dir)
         (tmp / "scene.yaml").write_text(yaml.safe_dump(scene, sort_keys=False))
-        write_csv(in_columns(particles, PARTICLE_COLUMNS), tmp / "particles.csv")
+        write_csv(in_columns(particles, with_clump_columns(particles, PARTICLE_COLUMNS)),
+                  tmp / "particles.csv")
         write_csv(in_columns(base_contacts, BASE_CONTACT_COLUMNS), tmp / "base_contacts.csv")
         if timeseries is not None:
             _check_columns(timeseries, TIMESERIES_COLUMNS, "time series")
@@ -294,13 +319,17 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
         if pair_contacts is not None:
             _check_columns(pair_contacts, PAIR_CONTACT_COLUMNS, "pair contacts table")
             write_csv(in_columns(pair_contacts, PAIR_CONTACT_COLUMNS), tmp / "pair_contacts.csv")
+        if clump_members is not None:
+            _check_columns(clump_members, CLUMP_MEMBER_COLUMNS, "clump members table")
+            write_csv(in_columns(clump_members, CLUMP_MEMBER_COLUMNS), tmp / "clump_members.csv")
         if snapshots:
             snap_dir = tmp / "snapshots"
             snap_dir.mkdir()
             rows = []
             for k, (t, df) in enumerate(snapshots):
                 _check_columns(df, SNAPSHOT_COLUMNS, "snapshot")
-                write_csv(in_columns(df, SNAPSHOT_COLUMNS), snap_dir / f"{k:05d}.csv")
+                write_csv(in_columns(df, with_clump_columns(df, SNAPSHOT_COLUMNS)),
+                          snap_dir / f"{k:05d}.csv")
                 rows.append({"snapshot": k, "t_s": t})
             pd.DataFrame(rows).to_csv(snap_dir / "index.csv", index=False)
         for folder, files in ((tmp, extra_files), (tmp / "snapshots", snapshot_files)):
@@ -320,7 +349,7 @@ def write_run(out_dir, run_info, scene, particles, base_contacts, timeseries=Non
         state = dict(run_info=run_info, scene=scene, particles=particles,
                      base_contacts=base_contacts, timeseries=timeseries, snapshots=snapshots,
                      pair_contacts=pair_contacts, extra_files=extra_files,
-                     snapshot_files=snapshot_files)
+                     snapshot_files=snapshot_files, clump_members=clump_members)
         raise no_room_error(out_dir, exc, state) from None
     except BaseException:
         if tmp is not None:

@@ -38,7 +38,8 @@ def write_state(state_path, out_dir):
                          state["base_contacts"], timeseries=state["timeseries"],
                          snapshots=state["snapshots"], pair_contacts=state["pair_contacts"],
                          extra_files=sources["extra_files"] or None,
-                         snapshot_files=sources["snapshot_files"] or None)
+                         snapshot_files=sources["snapshot_files"] or None,
+                         clump_members=state.get("clump_members"))
 
 
 def main(argv=None):
