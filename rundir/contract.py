@@ -614,7 +614,7 @@ def open_run(run_dir, require_ok=True):
 
 def read_run(run_dir, require_ok=True):
     """Load a run directory: {info, scene, particles, base_contacts, timeseries (or None),
-    pair_contacts (or None), dir}.  Every recorded file is looked at (its size) and every file
+    pair_contacts (or None), dir, and clump_members for clump grains}.  Every recorded file is looked at (its size) and every file
     read is checked by its sha256: RunFileError (one line) for a missing, cut or altered one."""
     info, files = open_run(run_dir, require_ok)
     files.check_sizes()
@@ -623,8 +623,11 @@ def read_run(run_dir, require_ok=True):
     base = files.table("base_contacts.csv", BASE_CONTACT_COLUMNS)
     ts = files.table("timeseries.csv") if files.has("timeseries.csv") else None
     pc = files.table("pair_contacts.csv") if files.has("pair_contacts.csv") else None
-    return {"info": info, "scene": scene, "particles": particles, "base_contacts": base,
-            "timeseries": ts, "pair_contacts": pc, "dir": files.dir}
+    out = {"info": info, "scene": scene, "particles": particles, "base_contacts": base,
+           "timeseries": ts, "pair_contacts": pc, "dir": files.dir}
+    if files.has("clump_members.csv"):
+        out["clump_members"] = files.table("clump_members.csv", CLUMP_MEMBER_COLUMNS)
+    return out
 
 
 def read_snapshots(run_dir):

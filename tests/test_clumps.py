@@ -123,3 +123,171 @@ def test_clump_scene_derives_the_union_mass_and_its_bounds():
         leapfrog_dt_bound_s(pw["kn_N_m"], pw["cn_kg_s"], rs.mass_min_kg / 2))
     with pytest.raises(SceneError, match="stability bound"):
         load_scene(SMOKE, {"particles.shape": {"kind": "clump", "preset": "dimer"}})
+
+
+# -- the engine: rigid bodies -------------------------------------------------------------------
+
+from engine.api import InputError, run_clumps  # noqa: E402
+from validation import cases as C  # noqa: E402
+from validation import clumps as CL  # noqa: E402
+from validation import measure as M  # noqa: E402
+from validation.analytic import collinear_union_moments  # noqa: E402
+from validation.runners import ours  # noqa: E402
+
+
+def test_collinear_closed_form_matches_the_quadrature():
+    v, xc, i_y = collinear_union_moments([0.0, 0.5], [0.5, 0.25])
+    vq, xq, zq, iq = union_moments([[0.0, 0.0, 1.0], [0.5, 0.0, 0.5]])
+    assert vq == pytest.approx(v, rel=QUAD_TOL)
+    assert xq == pytest.approx(xc, rel=QUAD_TOL)
+    assert iq == pytest.approx(i_y, rel=QUAD_TOL)
+    # one sphere: exactly 4/3 pi r^3 and 2/5 m r^2
+    v1, _, i1 = collinear_union_moments([0.0], [1.0])
+    assert v1 == pytest.approx(4 / 3 * math.pi, rel=1e-14)
+    assert i1 == pytest.approx(0.4 * v1, rel=1e-14)
+
+
+@pytest.fixture(scope="module")
+def case9():
+    """The suite's case-9 scenarios."""
+    return [s for s in C.suite(quick=True) if s.case == CL.CASE]
+
+
+def run_case(s):
+    traj = ours.run_clumps(s)
+    return traj, CL.measured(s, traj, M)
+
+
+def test_case9_has_every_test(case9):
+    assert sorted({s.params["test"] for s in case9}) == sorted(
+        ["rest", "rocking", "free", "collision", "incline", "tipping", "drop"])
+
+
+def by_test(case9, test):
+    return [s for s in case9 if s.params["test"] == test]
+
+
+def test_a_dimer_at_rest_presses_with_the_union_weight(case9):
+    s, = by_test(case9, "rest")
+    # the dimer's mass: two spheres minus their lens (closed form, not the quadrature)
+    R, sep = 0.5 * s.params["radius_m"] * 2, 0.5 * 2 * s.params["radius_m"]
+    lens = math.pi * (4 * R + sep) * (2 * R - sep) ** 2 / 12
+    m = 2500.0 * (2 * 4 / 3 * math.pi * R ** 3 - lens)
+    assert s.params["mass_kg"] == pytest.approx(m, rel=1e-12)
+    _, got = run_case(s)
+    assert got["base_force_N"] == pytest.approx(m * s.params["gravity_m_s2"], rel=1e-9)
+
+
+def test_rocking_period_gives_the_union_inertia(case9):
+    s, = by_test(case9, "rocking")
+    _, got = run_case(s)
+    # the leapfrog's own phase error (w dt)^2 / 24 at this dt is 1.1e-3
+    w_dt = 2 * math.pi / s.params["period_s"] * s.dt_s
+    assert got["rocking_period_s"] == pytest.approx(s.params["period_s"] * (1 - w_dt ** 2 / 24),
+                                                    rel=2e-4)
+
+
+def test_free_clump_and_elastic_collision_conserve_energy_and_momentum(case9):
+    s, = by_test(case9, "free")
+    _, got = run_case(s)
+    assert got["clump_energy_change"] < 1e-12
+    assert got["clump_angular_momentum_change"] < 1e-14
+    s, = by_test(case9, "collision")
+    traj, got = run_case(s)
+    e, _ = CL.energy_and_momentum(s, traj)
+    assert np.min(e) < 0.9 * e[0]              # they did collide (energy in the springs)
+    assert got["clump_energy_change"] < 1e-4
+    assert got["clump_angular_momentum_change"] < 1e-8
+
+
+def test_dimer_stays_below_the_friction_angle_and_slides_above(case9):
+    stays, slides = sorted(by_test(case9, "incline"), key=lambda s: s.sweep_value)
+    _, got = run_case(stays)
+    assert got["incline_displacement_m"] < 1e-3 * stays.params["radius_m"]
+    _, got = run_case(slides)
+    p = slides.params
+    want = p["gravity_m_s2"] * (math.sin(p["angle_rad"]) - p["friction"] * math.cos(p["angle_rad"]))
+    assert got["incline_acceleration_m_s2"] == pytest.approx(want, rel=1e-9)
+
+
+def test_tall_clump_tips_only_above_width_over_height(case9):
+    below, above = sorted(by_test(case9, "tipping"), key=lambda s: s.sweep_value)
+    tb, got = run_case(below)
+    assert got["clump_tipped"] == 0.0
+    assert np.max(np.abs(CL.rotation_rad(tb))) < 1e-3
+    ta, got = run_case(above)
+    assert got["clump_tipped"] == 1.0
+    assert abs(above.params["tan_critical"] - 0.2) < 1e-12
+
+
+def test_dropped_dimer_comes_to_rest_lying_flat(case9):
+    s, = by_test(case9, "drop")
+    _, got = run_case(s)
+    assert got["clump_rest_angle_rad"] < 1e-6
+    assert got["base_force_N"] == pytest.approx(s.params["mass_kg"] * s.params["gravity_m_s2"],
+                                                rel=1e-6)
+
+
+def test_run_clumps_refuses_a_dt_above_the_clump_bound(case9):
+    s, = by_test(case9, "rest")
+    kw = CL.run_kwargs(s)
+    kw["dt_s"] = 20 * s.dt_s
+    with pytest.raises(InputError, match="stability bound"):
+        run_clumps(**kw)
+
+
+# -- piles of clumps and the other engines ----------------------------------------------------------
+
+TINY_DIMERS = {"particles.count": 8, "geometry.base_length_m": 0.08,
+               "end.kinetic_energy_per_particle_J": 1e-11, "numerics.snapshots": True,
+               "particles.shape": {"kind": "clump", "preset": "dimer"}, "numerics.dt_s": 8e-7}
+
+
+@pytest.fixture(scope="module")
+def dimer_pile(tmp_path_factory):
+    from engine import adapter
+    scene = load_scene(SMOKE, TINY_DIMERS)
+    return scene, adapter.run(scene, tmp_path_factory.mktemp("dimers") / "run", quiet=True)
+
+
+def test_a_tiny_dimer_pile_runs_to_rest_and_writes_a_valid_run(dimer_pile):
+    from rundir.contract import read_run, verify_run
+    scene, out = dimer_pile
+    run = read_run(out)
+    assert run["info"]["status"] == "ok"
+    verify_run(out)
+    p, base, members = run["particles"], run["base_contacts"], run["clump_members"]
+    rs = load_resolved(SMOKE, TINY_DIMERS)
+    assert len(p) + run["info"]["n_lost"] == 8
+    assert "theta_rad" in p.columns
+    assert p.mass_kg.to_numpy() == pytest.approx(rs.mean_mass_kg, rel=1e-12)
+    assert p.radius_m.to_numpy() == pytest.approx(0.75 * 1.4e-3, rel=1e-6)
+    # every grain's two members, placed from its centre of mass and orientation
+    assert len(members) == 2 * len(p)
+    g = members.merge(p, left_on="particle_id", right_on="id", suffixes=("", "_g"))
+    off = np.hypot(g.x_m - g.x_m_g, g.z_m - g.z_m_g)
+    assert off.to_numpy() == pytest.approx(0.25 * 1.4e-3, rel=1e-6)
+    # at rest: the base carries the grains' weight
+    assert base.fn_N.sum() == pytest.approx(p.mass_kg.sum() * 9.8, rel=1e-3)
+    # no contact inside a grain
+    pc = run["pair_contacts"]
+    assert (pc.id_i != pc.id_j).all() and len(pc) > 0
+
+
+def test_a_clump_pile_is_bit_identical_on_rerun(dimer_pile, tmp_path):
+    from engine import adapter
+    scene, out = dimer_pile
+    again = adapter.run(scene, tmp_path / "again", quiet=True)
+    for name in ("particles.csv", "base_contacts.csv", "pair_contacts.csv", "clump_members.csv"):
+        assert (again / name).read_bytes() == (out / name).read_bytes()
+
+
+def test_liggghts_and_yade_adapters_refuse_clumps_in_one_line():
+    from decks.liggghts.render import check as liggghts_check
+    from decks.yade.adapter import check as yade_check
+    scene = load_scene(SMOKE, {"particles.shape": {"kind": "clump", "preset": "dimer"},
+                               "numerics.dt_s": 2e-7, "contact.clip_attractive_normal": True})
+    for check in (liggghts_check, yade_check):
+        with pytest.raises(SceneError) as e:
+            check(scene)
+        assert "particles.shape" in str(e.value) and "\n" not in str(e.value)

@@ -43,6 +43,7 @@ m v_x + (I / R) omega_y is conserved about the contact line, so the rolling spee
 """
 import math
 
+import numpy as np
 from scipy.optimize import brentq
 
 from scene.derived import damped_contact_time_s, damping_ratio, restitution_coefficient
@@ -288,3 +289,39 @@ def rolling_spring_mode(kt_N_m, mass_kg, kappa):
 
 def rolling_spring_period_s(kt_N_m, mass_kg, kappa):
     return 2.0 * math.pi / rolling_spring_mode(kt_N_m, mass_kg, kappa)[0]
+
+
+# ---------------------------------------------------------------- case 9: clumps
+
+def collinear_union_moments(x_m, r_m):
+    """(volume, centroid x, I_y about the centroid per unit density) of the union of spheres
+    with centres on the x axis (x_m) and radii r_m: a solid of revolution about x of section
+    radius a(x), a^2 = max_k (r_k^2 - (x - x_k)^2), so V = int pi a^2, I_y = int (x - x_c)^2
+    pi a^2 + pi a^4 / 4 (the section's own second moment about a diameter).  Between the
+    breakpoints (ends x_k +- r_k and crossings of two profiles) a^2 is one quadratic: Gauss-
+    Legendre with 3 points integrates its polynomials of degree <= 4 exactly (round-off)."""
+    x = np.asarray(x_m, float)
+    r = np.asarray(r_m, float)
+    cuts = list(x - r) + list(x + r)
+    for i in range(len(x)):
+        for j in range(i + 1, len(x)):
+            if x[i] != x[j]:
+                cuts.append((r[i] ** 2 - r[j] ** 2 + x[j] ** 2 - x[i] ** 2) / (2 * (x[j] - x[i])))
+    lo, hi = float((x - r).min()), float((x + r).max())
+    cuts = np.unique(np.clip(cuts, lo, hi))
+    nodes, weights = np.polynomial.legendre.leggauss(3)
+
+    def integral(f):
+        total = 0.0
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            mid = 0.5 * (a + b)
+            k = int(np.argmax(r ** 2 - (mid - x) ** 2))
+            xs = mid + 0.5 * (b - a) * nodes
+            a2 = np.maximum(r[k] ** 2 - (xs - x[k]) ** 2, 0.0)
+            total += 0.5 * (b - a) * float(np.sum(weights * f(xs, a2)))
+        return total
+
+    v = integral(lambda xs, a2: math.pi * a2)
+    xc = integral(lambda xs, a2: math.pi * a2 * xs) / v
+    i_y = integral(lambda xs, a2: math.pi * a2 * (xs - xc) ** 2 + math.pi * a2 ** 2 / 4.0)
+    return v, xc, i_y

@@ -35,8 +35,13 @@ incidence angle, spin, friction of the oblique cases) is set here.
           on an incline with tan(theta) = mu_r / 2 it stays, at tan(theta) = 2 mu_r it rolls at
           g (sin - mu_r cos) / (1 + kappa); below the cap, the rolling spring and the tangential
           spring oscillate at the slow mode's period (validation.analytic.rolling_spring_mode)
+  case 9  rigid clumps (validation/clumps.py): the union's mass and inertia, free flight and
+          an elastic collision conserving energy and angular momentum, a dimer on an incline
+          below and above the friction angle, a tall clump tipping above tan(theta) = b / h,
+          a tilted dimer dropped onto the base
 """
 import math
+import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -44,6 +49,7 @@ from geometry.pile import Segment
 from scene.derived import INERTIA_FACTOR, contact_time_s, sphere_mass_kg
 from scene.load import load_scene
 from validation import analytic as A
+from validation.clumps import clump_cases
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE_SCENE = ROOT / "config" / "scenes" / "smoke_mono.yaml"
@@ -527,6 +533,7 @@ CASE_TITLES = {
     "6": "settled column; grazing impacts gain no energy",
     "7": "convergence in dt",
     "8": "rolling resistance",
+    "9": "rigid clumps",
 }
 
 
@@ -547,6 +554,7 @@ def suite(quick=False):
     out += [grazing_impact(mat, a) for a in grazing]
     out += convergence(mat, quick)
     out += rolling_resistance_cases(mat)
+    out += clump_cases(sys.modules[__name__])
     names = [s.name for s in out]
     dup = {n for n in names if names.count(n) > 1}
     if dup:

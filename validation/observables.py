@@ -13,6 +13,7 @@ the rebound angle in degrees.
 import math
 
 from validation import analytic as A
+from validation import clumps as CL
 from validation import measure as M
 from validation import reference_ode as ode
 from validation.cases import COLUMN_AVERAGE_FRACTION, ROLLING_WINDOW_FRACTION
@@ -35,6 +36,7 @@ QUANTITIES = {
     "incline_acceleration_m_s2": ("m/s^2", "relative"),
     "incline_displacement_m": ("m", "abs / R"),
     "rolling_period_s": ("s", "relative"),
+    **CL.QUANTITIES,
 }
 
 OBLIQUE_QUANTITIES = ("vt_out_m_s", "omega_out_rad_s", "tangential_restitution",
@@ -158,12 +160,16 @@ def reference(s):
         return column_reference(s)
     if s.kind == "rolling_resistance":
         return rolling_resistance_reference(s)
+    if s.kind == "clump":
+        return CL.reference(s)
     raise ValueError(f"unknown scenario kind {s.kind!r}")
 
 
 # ---------------------------------------------------------------- readings
 
 def measured(s, traj):
+    if s.kind == "clump":
+        return CL.measured(s, traj, M)
     r = s.particles["radius_m"]
     if s.kind in ("pair_normal", "wall_normal"):
         if s.kind == "pair_normal":
@@ -215,6 +221,8 @@ def impact_speed_m_s(s):
 def error(s, quantity, ref, meas):
     """(error, kind) of a reading against its reference (QUANTITIES)."""
     kind = QUANTITIES[quantity][1]
+    if kind == "engines compared":          # no reference: agreement.csv compares engines
+        return math.nan, kind
     if not (math.isfinite(meas) and math.isfinite(ref)):
         return math.inf, kind
     diff = abs(meas - ref)

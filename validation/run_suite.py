@@ -39,7 +39,10 @@ ROW_COLUMNS = ["case", "case_title", "scenario", "kind", "variant", "sweep_name"
 
 
 def stability_refusal(s):
-    """Why a scenario's dt cannot be run (above the leapfrog bound), or None."""
+    """Why a scenario's dt cannot be run (above the leapfrog bound), or None.  Clumps: their
+    dt is a fraction of their own bound (validation.clumps.clump_dt_s)."""
+    if s.kind == "clump":
+        return None
     bounds = contact_mode_bounds_s(min(s.particles["mass_kg"]), INERTIA_FACTOR[s.inertia],
                                    s.contact["particle_particle"]
                                    if len(s.particles["mass_kg"]) > 1 else None,

@@ -24,8 +24,8 @@ import numpy as np
 import pandas as pd
 
 # check lives with the deck it guards (render.py), so the render CLI refuses the same scenes
-from decks.liggghts.render import (CONTACT_LAW_DECK, MESH_ORDER, WORK_DECK, check, check_deck,
-                                   deck_sha256, render)
+from decks.liggghts.render import (CLUMP_REASON, CONTACT_LAW_DECK, MESH_ORDER,  # noqa: F401
+                                   WORK_DECK, check, check_deck, deck_sha256, render)
 from decks.liggghts.worklog import LOG, deck_record, end_record, inspect, loop_time_s
 from rundir.contract import EngineFailure, write_run
 from rundir.process import start_engine_process, stop_process_group

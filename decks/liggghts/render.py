@@ -56,12 +56,24 @@ WALL_TYPE = 2
 MESH_ORDER = ("base", "funnel_left", "funnel_right")
 
 
+# LIGGGHTS-PUBLIC 3.8 has fix multisphere (particletemplate/multisphere takes a template's mass
+# and inertia_tensor, and fflag/tflag could hold the bodies in the x-z plane), but its bodies
+# enter a run only through the insertion fixes (insert/pack, insert/stream, insert/rate/region),
+# which place and turn them themselves: the scene's seeded sites and orientations are not
+# rendered into such a deck here
+CLUMP_REASON = ("clump grains (particles.shape kind clump) are not rendered for LIGGGHTS: its "
+                "fix multisphere bodies enter only through insertion fixes that place and turn "
+                "them themselves, not at the scene's seeded sites and orientations")
+
+
 def check(scene):
     """Raise SceneError for what pile.liggghts cannot run, before any work; returns the
     resolved scene."""
     # the scene's own checks first (dt against the stability bound above all): LIGGGHTS runs a
     # dt above it to the end without a word (validation/hard_cases, "dt at the bound")
     scene = resolve(scene)
+    if scene.clump is not None:
+        raise SceneError(f"scene field particles.shape: {CLUMP_REASON}")
     if scene.dashpot != "explicit":
         raise SceneError("scene field numerics.dashpot: LIGGGHTS integrates the dashpot "
                          f"explicitly only; '{scene.dashpot}' is our engine's (engine/README.md)")

@@ -142,10 +142,18 @@ YADE_ROLLING_REASON = (
     "not the law of this deck")
 
 
+# the pile deck (decks/yade/pile.py) builds spheres only
+YADE_CLUMP_REASON = ("clump grains are not built by the YADE pile deck (decks/yade/pile.py "
+                     "makes spheres); the clump verification cases run in "
+                     "decks/yade/verify/contact.py")
+
+
 def check(scene):
     """SceneError for a scene this adapter cannot run exactly in YADE.  It reads the contact,
     particles and numerics sections only, so that the verification runner can check its
     scene-like dicts (validation/runners/yade.py); a ResolvedScene passes as well."""
+    if scene["particles"].get("shape", {"kind": "disc"}).get("kind", "disc") != "disc":
+        raise SceneError(f"scene field particles.shape: {YADE_CLUMP_REASON}")
     if scene.get("numerics", {}).get("dashpot", "explicit") != "explicit":
         raise SceneError("scene field numerics.dashpot: YADE integrates the dashpot "
                          "explicitly only; the implicit schemes are our engine's "

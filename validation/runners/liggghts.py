@@ -48,6 +48,9 @@ DISC_INERTIA_REASON = ("LIGGGHTS 3.8 gives sphere inertia only (fix nve/sphere: 
 def unsupported(scenario):
     if scenario.dashpot != "explicit":
         return "LIGGGHTS integrates the dashpot explicitly only"
+    if scenario.kind == "clump":
+        from decks.liggghts.adapter import CLUMP_REASON
+        return CLUMP_REASON
     if scenario.inertia != "sphere":
         return DISC_INERTIA_REASON
     return None

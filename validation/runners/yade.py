@@ -46,10 +46,16 @@ def scene_like(contact, clip, inertia, density_kg_m3):
             "particles": {"inertia": inertia, "density_kg_m3": density_kg_m3}}
 
 
+# the verification deck builds spheres only (decks/yade/verify/contact.py)
+CLUMP_REASON = "the YADE verification deck builds no clumps"
+
+
 def unsupported(scenario):
     """The pile adapter's own refusal (YADE always clips; series-rule limits)."""
     if scenario.dashpot != "explicit":
         return "YADE integrates the dashpot explicitly only"
+    if scenario.kind == "clump":
+        return CLUMP_REASON
     from decks.yade.adapter import check
     try:
         check(scene_like(scenario.contact, scenario.clip, scenario.inertia, 1.0))
