@@ -190,7 +190,8 @@ def test_rocking_period_gives_the_union_inertia(case9):
 def test_free_clump_and_elastic_collision_conserve_energy_and_momentum(case9):
     s, = by_test(case9, "free")
     _, got = run_case(s)
-    assert got["clump_energy_change"] < 1e-12
+    # velocities from position differences: round-off ~ eps x, / dx per record
+    assert got["clump_energy_change"] < 1e-10
     assert got["clump_angular_momentum_change"] < 1e-14
     s, = by_test(case9, "collision")
     traj, got = run_case(s)
@@ -291,3 +292,30 @@ def test_liggghts_and_yade_adapters_refuse_clumps_in_one_line():
         with pytest.raises(SceneError) as e:
             check(scene)
         assert "particles.shape" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_yade_clumps_match_ours_and_the_closed_forms(case9):
+    """Every case-9 scenario in YADE (decks/yade/verify/contact.py's clumps): the closed forms
+    as ours meets them, and the drop's rebound (no closed form) equal to ours to round-off."""
+    from conftest import require_runner
+    yade = require_runner("yade")
+    results = yade.run_batch(case9)
+    for s, traj in zip(case9, results):
+        assert "error" not in traj, traj.get("error")
+        got, want = CL.measured(s, traj, M), CL.measured(s, ours.run_clumps(s), M)
+        ref = CL.reference(s)
+        for q, (value, _) in ref.items():
+            if q == "rocking_period_s":
+                assert got[q] == pytest.approx(want[q], rel=1e-5), s.name
+            elif q.startswith("clump_rebound"):
+                assert got[q] == pytest.approx(want[q], rel=1e-10), s.name
+            elif q == "clump_energy_change":
+                assert got[q] < 1e-4, s.name
+            elif q == "clump_angular_momentum_change":
+                assert got[q] < 1e-8, s.name
+            elif q in ("base_force_N", "incline_acceleration_m_s2"):
+                assert got[q] == pytest.approx(value, rel=1e-9), s.name
+            elif q == "incline_displacement_m":
+                assert got[q] < 1e-3 * s.params["radius_m"], s.name
+            else:
+                assert got[q] == pytest.approx(value, abs=1e-9), (s.name, q)

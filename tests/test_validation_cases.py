@@ -37,7 +37,11 @@ def test_values_come_from_the_pile_preset(full_suite):
     assert mat.pile_clip == base["contact"]["clip_attractive_normal"]
     kn = {base["contact"][k]["kn_N_m"] for k in ("particle_particle", "particle_wall")}
     for s in full_suite:
-        assert s.particles["mass_kg"][0] == pytest.approx(mat.mass_kg)
+        if s.kind == "clump":
+            # members of the preset's diameter (the mass is their union's: tests/test_clumps.py)
+            assert {dm for _, _, dm in s.params["layout_m"]} == {mat.diameter_m}
+        else:
+            assert s.particles["mass_kg"][0] == pytest.approx(mat.mass_kg)
         for law in s.contact.values():
             assert law["kn_N_m"] in kn
     # the moderate law differs from the preset only in its dashpots

@@ -21,8 +21,12 @@ the smoke preset's springs) made of member discs; the mass and inertia are the u
            contact points, h its centre of mass above them) and tips over above it: read at
            0.8 and 1.2 of that threshold
   drop     a tilted dimer dropped onto the base comes to rest lying flat (orientation 0 mod
-           pi) on its weight; its bounce height has no closed form: engines compared
-           (agreement.csv)
+           pi) on its weight; its velocity and spin in the free flight after the first impact
+           have no closed form: engines compared (agreement.csv).  It starts with the speed
+           of a fall from DROP_HEIGHT_DIAMETERS, APPROACH_STEPS steps of flight above the
+           base (as cases 1-2 do): YADE takes an initial velocity as the half step's, and a
+           long fall under gravity would start the engines' first impacts at other phases of
+           a step (a clipped dashpot's restitution depends on it)
 
 Scenario.kind is "clump"; params hold the layout (members x, z, diameter about the centre of
 mass [m]), orientations, inertias and the test; runners that run clumps (validation.runners:
@@ -66,6 +70,7 @@ TIPPING_TIME_S = 0.1
 DROP_HEIGHT_DIAMETERS = 1.0
 DROP_TILT_RAD = 0.4
 DROP_TIME_S = 0.6
+DROP_READ_AFTER_S = 1.0e-3            # after the first touch: in free flight again
 AVERAGE_FRACTION = 0.1
 
 QUANTITIES = {
@@ -74,7 +79,8 @@ QUANTITIES = {
     "rocking_period_s": ("s", "relative"),
     "clump_tipped": ("-", "abs"),
     "clump_rest_angle_rad": ("rad", "abs"),
-    "clump_bounce_height_m": ("m", "engines compared"),
+    "clump_rebound_vx_m_s": ("m/s", "engines compared"),
+    "clump_rebound_omega_rad_s": ("rad/s", "engines compared"),
 }
 
 
@@ -221,10 +227,18 @@ def clump_cases(cases):
                             TIPPING_TIME_S, angle_rad=angle, tan_critical=tan_c,
                             sweep_name="tan_over_b_h", sweep_value=q))
     # a tilted dimer dropped onto the base
-    z_drop = reach + DROP_HEIGHT_DIAMETERS * mat.diameter_m
+    # the lowest member point above the centre of mass, turned by the tilt
+    low = -float(np.min(math.cos(DROP_TILT_RAD) * lay[:, 1] -
+                        math.sin(DROP_TILT_RAD) * lay[:, 0] - 0.5 * lay[:, 2]))
+    v_in = math.sqrt(2.0 * g * DROP_HEIGHT_DIAMETERS * mat.diameter_m)
+    dt = clump_dt_s(lay, m, i_y, law)
+    t_touch = cases.APPROACH_STEPS * dt
+    # flight of t_touch under gravity from speed v_in down to the base
+    z_drop = low + v_in * t_touch + 0.5 * g * t_touch ** 2
     out.append(scenario(cases, "tilted dimer dropped onto the base", "drop", lay, m, i_y,
-                        reach, [(0.0, z_drop, DROP_TILT_RAD, 0.0, 0.0, 0.0)], [base],
-                        dict(law, friction=1.0), mat, DROP_TIME_S, n=1))
+                        reach, [(0.0, z_drop, DROP_TILT_RAD, 0.0, -v_in, 0.0)], [base],
+                        dict(law, friction=1.0), mat, DROP_TIME_S, n=1,
+                        t_read_s=t_touch + DROP_READ_AFTER_S))
     return out
 
 
@@ -233,15 +247,24 @@ def clump_cases(cases):
 def energy_and_momentum(s, traj):
     """(energy, angular momentum) per record of a trajectory: kinetic + m g z (free flight,
     gravity along -z) and the angular momentum about the origin, y (the collision) or about
-    each centre of mass (free flight)."""
+    each centre of mass (free flight).  Free flight reads the velocities off the positions
+    (between records, at the midpoints: exact for the leapfrog's constant acceleration,
+    whatever the record spacing, and independent of the half step at which an engine reports
+    velocities)."""
     p = s.params
     m = p["mass_kg"]
     inertia = np.asarray(p["inertia_kg_m2"])
     x, z = np.asarray(traj["x_m"]), np.asarray(traj["z_m"])
     vx, vz, w = (np.asarray(traj[k]) for k in ("vx_m_s", "vz_m_s", "omega_y_rad_s"))
-    ke = (0.5 * m * (vx ** 2 + vz ** 2) + 0.5 * inertia * w ** 2).sum(axis=1)
     if p["test"] == "free":
+        dt = np.diff(np.asarray(traj["t_s"]))[:, None]
+        vx, vz = np.diff(x, axis=0) / dt, np.diff(z, axis=0) / dt
+        # the midpoint of a parabola's chord lies g dt_rec^2 / 8 below it
+        z = 0.5 * (z[1:] + z[:-1]) + s.gravity_m_s2 * dt ** 2 / 8.0
+        w = w[1:]
+        ke = (0.5 * m * (vx ** 2 + vz ** 2) + 0.5 * inertia * w ** 2).sum(axis=1)
         return ke + (m * s.gravity_m_s2 * z).sum(axis=1), (inertia * w).sum(axis=1)
+    ke = (0.5 * m * (vx ** 2 + vz ** 2) + 0.5 * inertia * w ** 2).sum(axis=1)
     return ke, (m * (z * vx - x * vz) + inertia * w).sum(axis=1)
 
 
@@ -249,7 +272,7 @@ def rotation_rad(traj):
     """Rotation of grain 0 since the start: theta_rad when the engine reports it, else the
     integral of omega over the records (trapezoids)."""
     if "theta_rad" in traj:
-        th = np.asarray(traj["theta_rad"])[:, 0]
+        th = np.unwrap(np.asarray(traj["theta_rad"])[:, 0])
         return th - th[0]
     t = np.asarray(traj["t_s"])
     w = np.asarray(traj["omega_y_rad_s"])[:, 0]
@@ -288,7 +311,8 @@ def reference(s):
         return {"base_force_N": (p["n"] * p["mass_kg"] * g, "closed form, m g at rest"),
                 "clump_rest_angle_rad": (0.0, "closed form, at rest lying flat: "
                                               "|sin(theta)| = 0"),
-                "clump_bounce_height_m": (math.nan, "no closed form: engines compared")}
+                "clump_rebound_vx_m_s": (math.nan, "no closed form: engines compared"),
+                "clump_rebound_omega_rad_s": (math.nan, "no closed form: engines compared")}
     raise ValueError(f"unknown clump test {test!r}")
 
 
@@ -300,16 +324,12 @@ def measured(s, traj, M):
         out = {"base_force_N": M.base_force_N(traj, AVERAGE_FRACTION)}
         if test == "drop":
             th = p["theta_rad"][0] + rotation_rad(traj)[-1]
-            z = np.asarray(traj["z_m"])[:, 0]
-            fn = np.asarray(traj["wall_fn_N"])[:, 0]
-            touched = np.flatnonzero(fn > 0)
-            if len(touched) == 0:
-                raise ValueError("the dropped clump never reached the base")
+            t = np.asarray(traj["t_s"])
             out["clump_rest_angle_rad"] = abs(math.sin(th))
-            # the highest the centre of mass rises after its first contact, above its
-            # height at that contact
-            first = touched[0]
-            out["clump_bounce_height_m"] = float(z[first:].max() - z[first])
+            # in free flight after the first impact: vx and omega constant
+            for key, name in (("vx_m_s", "clump_rebound_vx_m_s"),
+                              ("omega_y_rad_s", "clump_rebound_omega_rad_s")):
+                out[name] = float(np.interp(p["t_read_s"], t, np.asarray(traj[key])[:, 0]))
         return out
     if test == "rocking":
         t = np.asarray(traj["t_s"])

@@ -46,16 +46,10 @@ def scene_like(contact, clip, inertia, density_kg_m3):
             "particles": {"inertia": inertia, "density_kg_m3": density_kg_m3}}
 
 
-# the verification deck builds spheres only (decks/yade/verify/contact.py)
-CLUMP_REASON = "the YADE verification deck builds no clumps"
-
-
 def unsupported(scenario):
     """The pile adapter's own refusal (YADE always clips; series-rule limits)."""
     if scenario.dashpot != "explicit":
         return "YADE integrates the dashpot explicitly only"
-    if scenario.kind == "clump":
-        return CLUMP_REASON
     from decks.yade.adapter import check
     try:
         check(scene_like(scenario.contact, scenario.clip, scenario.inertia, 1.0))
@@ -157,5 +151,22 @@ def pair_value_mismatch(scenario, pair_values):
     return "; ".join(sorted(set(bad))) or None
 
 
+def clump_input(scenario):
+    """The run input of a case-9 scenario: the grains as particles (centres of mass, the
+    union's masses) and their clumps (decks/yade/verify/contact.py)."""
+    out = run_input(scenario.name, **scenario.run_kwargs())
+    p = scenario.params
+    # YADE takes an initial velocity as the half step's before t = 0 (its leapfrog kicks
+    # first); ours, as LIGGGHTS' fix nve/sphere, as the full step's: v(-dt/2) = v(0) + g dt/2
+    # under gravity along -z gives both the same trajectory
+    half = 0.5 * scenario.dt_s * float(scenario.gravity_m_s2)
+    out["particles"]["vz_m_s"] = [v + half for v in out["particles"]["vz_m_s"]]
+    out["particles"]["inertia_kg_m2"] = list(p["inertia_kg_m2"])
+    out["clumps"] = {"layout_m": p["layout_m"], "theta_rad": list(p["theta_rad"]),
+                     "inertia_kg_m2": list(p["inertia_kg_m2"])}
+    return out
+
+
 def run_batch(scenarios):
-    return run_inputs([run_input(s.name, **s.run_kwargs()) for s in scenarios])
+    return run_inputs([clump_input(s) if s.kind == "clump" else
+                       run_input(s.name, **s.run_kwargs()) for s in scenarios])

@@ -11,11 +11,23 @@ moves_with_funnel}], gravity_m_s2, dt_s, n_steps, record_steps}]}.  Writes OUTPU
 per run (t_s, x_m, z_m, vx_m_s, vz_m_s, omega_y_rad_s, wall_fn_N as (n_rec, N)) and
 OUTPUT_DIR/result.json (per run: steps, setup and loop wall times, pair values found).
 
+Clumps (the suite's case 9): a run with "clumps" {layout_m [[x, z, diameter], ...] about the
+centre of mass, theta_rad, inertia_kg_m2} builds each grain as a YADE clump
+(O.bodies.appendClumped) of member spheres at x_body + R(theta) b_k (R(theta) = [[cos, sin],
+[-sin, cos]] in x-z, the sense of omega_y), held in the x-z plane (blockedDOFs yXZ), with the
+union's mass and its inertia about y set on the clump (on every axis; YADE's own values sum
+the members' volumes);
+the particles are then the grains (centres of mass, velocities, masses) and the records the
+clumps', wall_fn_N summed over each clump's members.  The layouts must have their centre of
+mass at the members' volume centroid (symmetric layouts: every case-9 shape), where YADE puts
+the clump.
+
 Records: at t = 0 and after every record_steps steps.  YADE's leapfrog holds positions at the
 recorded time and velocities half a step earlier; wall_fn_N is each particle's normal force on
 the walls from the last step's InteractionLoop.
 """
 import json
+import math
 import os
 import runpy
 import sys
@@ -31,12 +43,44 @@ PILE_SCRIPT = os.path.join(os.path.dirname(HERE), "pile.py")
 PILE = runpy.run_path(PILE_SCRIPT, init_globals=dict(globals()), run_name="stressdip_yade_pile")
 
 
+def add_clumps(run, mat_id):
+    """The grains of a clump run as YADE clumps (module docstring).  Returns ({clump body id:
+    particle id}, {clump body id: member body ids})."""
+    parts, c = run["particles"], run["clumps"]
+    yade_to_pid, members = {}, {}
+    for k in range(len(parts["id"])):
+        cs, sn = math.cos(c["theta_rad"][k]), math.sin(c["theta_rad"][k])
+        spheres = [utils.sphere((parts["x_m"][k] + cs * ox + sn * oz, 0.0,
+                                 parts["z_m"][k] + cs * oz - sn * ox), 0.5 * dm,
+                                material=mat_id) for ox, oz, dm in c["layout_m"]]
+        cid, mids = O.bodies.appendClumped(spheres)
+        st = O.bodies[cid].state
+        st.mass = parts["mass_kg"][k]
+        # the same value on every principal axis: with rotations blocked NewtonIntegrator
+        # turns the body as a sphere (omega += dt T / I component by component, in the global
+        # frame), so the value on local y would act on global y whatever the clump's frame
+        # (seen: a clump turned 90 deg about x rocked at sqrt(2) the closed form's rate)
+        i_y = c["inertia_kg_m2"][k]
+        st.inertia = Vector3(i_y, i_y, i_y)
+        st.blockedDOFs = "yXZ"
+        yade_to_pid[cid] = parts["id"][k]
+        members[cid] = list(mids)
+        START_ORI[cid] = (Quaternion(st.ori), c["theta_rad"][k])
+    return yade_to_pid, members
+
+
 def build(run):
     """Reset YADE and build one scenario with the pile script's functions."""
     O.reset()
     mat_ids = PILE["add_materials"](run["materials"])
     parts = run["particles"]
-    yade_to_pid = PILE["add_particles"](parts, mat_ids["particle"])
+    MEMBERS.clear()
+    START_ORI.clear()
+    if "clumps" in run:
+        yade_to_pid, members = add_clumps(run, mat_ids["particle"])
+        MEMBERS.update(members)
+    else:
+        yade_to_pid = PILE["add_particles"](parts, mat_ids["particle"])
     for k, bid in enumerate(sorted(yade_to_pid)):
         s = O.bodies[bid].state
         s.vel = Vector3(parts["vx_m_s"][k], 0.0, parts["vz_m_s"][k])
@@ -49,14 +93,30 @@ def build(run):
     return sorted(yade_to_pid), set(wall_ids.values()), yade_to_pid
 
 
+# clump body id -> its member sphere ids (clump runs; empty otherwise); its initial
+# orientation (quaternion) and angle theta
+MEMBERS = {}
+START_ORI = {}
+
+
+def clump_angle_rad(bid):
+    """theta of a clump: its start angle plus its rotation about y since the start, in
+    (-pi, pi] (unwrapped by the reader: validation.clumps.rotation_rad)."""
+    q0, theta0 = START_ORI[bid]
+    axis, angle = (O.bodies[bid].state.ori * q0.conjugate()).toAxisAngle()
+    return theta0 + angle * axis[1]
+
+
 def wall_normal_forces(bodies, wall_ids):
-    """Normal force of each particle on the walls (sum over its real wall interactions)."""
+    """Normal force of each particle (a clump: its members) on the walls (sum over their real
+    wall interactions)."""
     out = []
     for bid in bodies:
         f = 0.0
-        for i in O.interactions.withBody(bid):
-            if i.isReal and (i.id1 in wall_ids or i.id2 in wall_ids):
-                f += i.phys.normalForce.norm()
+        for part in MEMBERS.get(bid, [bid]):
+            for i in O.interactions.withBody(part):
+                if i.isReal and (i.id1 in wall_ids or i.id2 in wall_ids):
+                    f += i.phys.normalForce.norm()
         out.append(f)
     return out
 
@@ -71,6 +131,8 @@ def record(rec, bodies, wall_ids, t_s):
     rec["omega_y_rad_s"].append([s.angVel[1] for s in states])
     rec["y_m"].append([s.pos[1] for s in states])
     rec["wall_fn_N"].append(wall_normal_forces(bodies, wall_ids))
+    if MEMBERS:
+        rec.setdefault("theta_rad", []).append([clump_angle_rad(b) for b in bodies])
 
 
 # what the PyRunner records into (PyRunner commands run in this script's global namespace)
