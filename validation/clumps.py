@@ -73,6 +73,10 @@ DROP_TIME_S = 0.6
 DROP_READ_AFTER_S = 1.0e-3            # after the first touch: in free flight again
 AVERAGE_FRACTION = 0.1
 
+# readings whose reference is zero to round-off (a conserved quantity's drift, the rest angle):
+# two engines' round-off compared relatively says nothing; agreement.csv leaves them out
+NOT_COMPARED = ("clump_energy_change", "clump_angular_momentum_change", "clump_rest_angle_rad")
+
 QUANTITIES = {
     "clump_energy_change": ("-", "abs"),
     "clump_angular_momentum_change": ("-", "abs"),

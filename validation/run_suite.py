@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from scene.derived import DASHPOTS, contact_mode_bounds_s, INERTIA_FACTOR
+from validation import clumps as CL
 from validation import cases as C
 from validation import observables as O
 from validation.runners import ENGINES, runner
@@ -180,8 +181,9 @@ def summary_table(df):
 
 
 def agreement_table(df):
-    """Largest relative difference of the readings between two engines, per case."""
-    ok = df[df.status == "ok"]
+    """Largest relative difference of the readings between two engines, per case (not of
+    the clumps' round-off readings, validation.clumps.NOT_COMPARED)."""
+    ok = df[(df.status == "ok") & ~df.quantity.isin(CL.NOT_COMPARED)]
     wide = ok.pivot_table(index=["case", "scenario", "quantity"], columns="engine",
                           values="measured")
     rows = []

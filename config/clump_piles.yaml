@@ -1,0 +1,44 @@
+# Grain shape without rolling resistance: the multi-sized piles (1.35-1.65 mm) of round grains
+# and of rigid clumps (scene particles.shape presets dimer, trimer, pentagon; docs/clumps.md),
+# mu_r = 0, for the rising funnel (20 mm outlet) and the rain control, about a thousand grains,
+# 20 seeds each, and the most angular shape (pentagon) at five thousand grains (5 seeds): the
+# angle of repose and the dip index against shape, to set beside the rolling-resistance points
+# of config/dip_map.yaml and the experiments (round grains: no dip; angular grains: a dip).
+#
+#   ./run snakemake --cores 2 --keep-going --configfile config/clump_piles.yaml
+#
+# Numerics: clumps run with the explicit dashpot only (scene.resolved.check_shape), so every
+# variant, discs included, runs at the explicit setting: dt 0.5 of its own stability bound
+# (scene.derived: a clump's bound uses its contact masses, the pentagon's is the smallest);
+# sphere inertia for every shape (a clump's inertia is its union's; discs alike).
+# The funnel plates are 0.11 m high for every shape (the dimer and trimer lattices, spaced by
+# their circumscribed diameters, hold fewer grains than 1055 in the paper's 0.075 m funnel),
+# 0.2 m for the five-thousand-grain pentagon piles.  The rain bases are config/dip_map.yaml's
+# multi-sized mu_r = 0 ones (not fitted to each shape's footprint: grains rolling off are lost).
+# Not run as a whole here: a clump pile of a thousand grains steps two to six member discs per
+# grain at the explicit dt.
+engine: ours
+seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]
+bin_width_m: 5.0e-3
+engine_numerics:
+  ours: {dashpot: explicit, dt_bound_fraction: 0.5}
+set_all: {particles.inertia: sphere, geometry.funnel_outlet_width_m: 0.020}
+
+variants:
+  shape_funnel_disc: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11}}
+  shape_funnel_dimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: dimer}}}
+  shape_funnel_trimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: trimer}}}
+  shape_funnel_pentagon: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: pentagon}}}
+  shape_rain_disc: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200}}
+  shape_rain_dimer: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: dimer}}}
+  shape_rain_trimer: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: trimer}}}
+  shape_rain_pentagon: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: pentagon}}}
+  shape_funnel_pentagon_n5000: {seeds: [1, 2, 3, 4, 5], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2, particles.count: 5000, geometry.base_length_m: 0.6, particles.shape: {kind: clump, preset: pentagon}}}
+
+figures:
+  shape_funnel_profiles: {kind: profile_panels, groups: [shape_funnel_disc, shape_funnel_dimer, shape_funnel_trimer, shape_funnel_pentagon],
+    labels: ["round grains", "dimers", "trimers", "pentagons"],
+    caption: "Base normal-force profiles of rising-funnel piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, explicit dashpot."}
+  shape_rain_profiles: {kind: profile_panels, groups: [shape_rain_disc, shape_rain_dimer, shape_rain_trimer, shape_rain_pentagon],
+    labels: ["round grains", "dimers", "trimers", "pentagons"],
+    caption: "Base normal-force profiles of rain-control piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, explicit dashpot."}
