@@ -2,10 +2,10 @@ title: Median relative difference between two engines' readings, per case
 command: ./run snakemake --cores 2 results/validation/verification.md  (python -m validation.run_suite
   --out results/validation)
 source: results/validation/agreement.csv
-cost: 168 s wall on 2 shared cores
+cost: 102 s wall on 2 shared cores
 measured:
   date: '2026-12-24'
-  git_revision: 7b33fdd
+  git_revision: 1812aea
   machine: 2 vCPUs, AMD EPYC
 origin: copied
 pivot:
