@@ -7,21 +7,20 @@
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/clump_piles.yaml
 #
-# Numerics: clumps run with the explicit dashpot only (scene.resolved.check_shape), so every
-# variant, discs included, runs at the explicit setting: dt 0.5 of its own stability bound
-# (scene.derived: a clump's bound uses its contact masses, the pentagon's is the smallest);
-# sphere inertia for every shape (a clump's inertia is its union's; discs alike).
+# Numerics: the studies' fast setting (config/dip_map.yaml's): the implicit dashpot, dt 0.1 of
+# each variant's own stability bound (scene.derived: a clump's bound uses its contact masses, the
+# pentagon's is the smallest); sphere inertia for every shape (a clump's inertia is its union's;
+# round grains alike).
 # The funnel plates are 0.11 m high for every shape (the dimer and trimer lattices, spaced by
 # their circumscribed diameters, hold fewer grains than 1055 in the paper's 0.075 m funnel),
 # 0.2 m for the five-thousand-grain pentagon piles.  The rain bases are config/dip_map.yaml's
 # multi-sized mu_r = 0 ones (not fitted to each shape's footprint: grains rolling off are lost).
-# Not run as a whole here: a clump pile of a thousand grains steps two to six member discs per
-# grain at the explicit dt.
+# Not run here: a clump pile steps two to six member discs per grain (docs/clumps.md, "Cost").
 engine: ours
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]
 bin_width_m: 5.0e-3
 engine_numerics:
-  ours: {dashpot: explicit, dt_bound_fraction: 0.5}
+  ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 set_all: {particles.inertia: sphere, geometry.funnel_outlet_width_m: 0.020}
 
 variants:
@@ -38,7 +37,7 @@ variants:
 figures:
   shape_funnel_profiles: {kind: profile_panels, groups: [shape_funnel_disc, shape_funnel_dimer, shape_funnel_trimer, shape_funnel_pentagon],
     labels: ["round grains", "dimers", "trimers", "pentagons"],
-    caption: "Base normal-force profiles of rising-funnel piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, explicit dashpot."}
+    caption: "Base normal-force profiles of rising-funnel piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, implicit dashpot."}
   shape_rain_profiles: {kind: profile_panels, groups: [shape_rain_disc, shape_rain_dimer, shape_rain_trimer, shape_rain_pentagon],
     labels: ["round grains", "dimers", "trimers", "pentagons"],
-    caption: "Base normal-force profiles of rain-control piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, explicit dashpot."}
+    caption: "Base normal-force profiles of rain-control piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, implicit dashpot."}

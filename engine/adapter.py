@@ -102,7 +102,8 @@ def build_system(scene):
             ContactLaw.from_scene(scene["contact"]["particle_wall"]),
             scene["contact"]["clip_attractive_normal"], (0.0, -scene["gravity_m_s2"]), dt,
             reach_d=c.reach_d, skin_m=scene.neighbor_skin_m,
-            max_overlap_fraction=num["max_overlap_fraction"])
+            max_overlap_fraction=num["max_overlap_fraction"], dashpot=scene.dashpot,
+            dashpot_sweeps=num["dashpot_sweeps"])
     return System(
         init["x_m"], init["z_m"], np.zeros(n), np.zeros(n), np.zeros(n), d / 2,
         sphere_mass_kg(d, p["density_kg_m3"]), init["id"], scene.inertia_factor,

@@ -217,12 +217,14 @@ GRAIN_FIELDS = ("x_m", "z_m", "theta_rad", "vx_m_s", "vz_m_s", "omega_y_rad_s", 
 
 def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
                record_interval_s, clip_attractive_normal=True,
-               max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None):
+               max_overlap_fraction=DEFAULT_MAX_OVERLAP_FRACTION, skin_m=None,
+               dashpot="explicit", dashpot_sweeps=DEFAULT_DASHPOT_SWEEPS):
     """Rigid clumps (engine.clumps) between static segment walls, as run_particles runs
     discs: grains, a dict of equal-length arrays GRAIN_FIELDS (centre of mass, orientation,
     velocities, the union's mass and inertia about y; optional id); layout_m (n_members, 3):
     the members' x, z about the centre of mass and diameter [m], the same for every grain
-    (scene.shapes.ClumpShape.members times d).  Explicit dashpot, one thread.  Returns
+    (scene.shapes.ClumpShape.members times d).  dashpot, dashpot_sweeps as run_particles';
+    one thread.  Returns
     run_particles' records of the grains (x_m ... omega_y_rad_s their centres of mass, plus
     theta_rad; wall_fn_N summed over each grain's members), kinetic_energy_J and
     angular_momentum_kg_m2_s (about the origin, y) per record, steps, wall_time_s.
@@ -241,6 +243,8 @@ def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
     layout = np.asarray(layout_m, dtype=np.float64)
     if layout.ndim != 2 or layout.shape[1] != 3 or len(layout) == 0 or np.any(layout[:, 2] <= 0):
         raise InputError("layout_m must be rows of (x_m, z_m, diameter_m), diameters positive")
+    if dashpot not in DASHPOTS:
+        raise InputError(f"dashpot must be one of {list(DASHPOTS)}, got {dashpot!r}")
     pp, pw = contact_laws(contact)
     m = float(g["mass_kg"].min())
     i_y = float(g["inertia_kg_m2"][np.argmin(g["mass_kg"])])
@@ -249,7 +253,7 @@ def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
     r_big = 0.5 * float(layout[:, 2].max())
     check_dt(dt_s, contact_mode_bounds_s(
         m, i_y / (m * r_big ** 2), contact["particle_particle"] if n > 1 else None,
-        contact["particle_wall"] if walls else None, "explicit",
+        contact["particle_wall"] if walls else None, dashpot,
         1.0 / (1.0 / m + reach ** 2 / i_y), min(1.0 / (1.0 / m + arm ** 2 / i_y), m / len(layout))))
     ids = np.asarray(grains.get("id", np.arange(1, n + 1)), dtype=np.int64)
     # the layout in units of d = 1 m: member_layout scales it by the grain size
@@ -257,7 +261,8 @@ def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
                     g["omega_y_rad_s"], np.ones(n), g["mass_kg"], g["inertia_kg_m2"], ids,
                     layout, walls, WallSchedule.static(len(walls)), pp, pw,
                     clip_attractive_normal, gravity_vector(gravity_m_s2), dt_s, skin_m=skin_m,
-                    max_overlap_fraction=max_overlap_fraction)
+                    max_overlap_fraction=max_overlap_fraction, dashpot=dashpot,
+                    dashpot_sweeps=dashpot_sweeps)
     rec_every = max(1, int(round(record_interval_s / dt_s)))
     n_steps = int(round(t_end_s / dt_s))
     keys = ("x_m", "z_m", "theta_rad", "vx_m_s", "vz_m_s", "omega_y_rad_s", "wall_fn_N")

@@ -22,8 +22,18 @@ so R(theta) = [[cos, sin], [-sin, cos]] and the torque of a force F at r is r_z 
 (the sign of the contact function's torque c F_t, engine/README.md).
 
 A separate step loop (advance_clumps), not a flag of engine.team's: round grains run the team's
-kernels untouched (their bits: tests/test_engine_core_reference.py).  Explicit dashpot, one
-thread (scene.resolved refuses the others for clumps).
+kernels untouched (their bits: tests/test_engine_core_reference.py).  One thread
+(scene.resolved refuses more for clumps).
+
+The implicit dashpot schemes (numerics.dashpot implicit, implicit_onset; engine/README.md) on
+rigid bodies: the force passes hold the springs (the kernels' implicit instances), and after
+each kick the symmetric Gauss-Seidel sweep (clump_sweeps) applies each contact's backward-Euler
+impulse to the bodies: dv = dp e / m, domega = dp (r x e)_y / I (r from the centre of mass to
+the member's centre, through which the normal passes), the contact's relative normal velocity
+that of the members as their bodies move, and its effective mass that of two rigid bodies at
+their contact points, 1/m_eff = sum 1/m + (r x e)_y^2 / I.  An isolated contact's first visit
+is its exact backward Euler, vn' = vn / (1 + cn dt / m_eff); the impulses act along the line of
+the member centres, so linear and angular momentum are kept (tests/test_clumps.py).
 """
 import math
 
@@ -31,7 +41,8 @@ import numpy as np
 from numba import njit
 
 from engine import kernels as K
-from engine.kernels import FAIL_NONE, FX, FZ, R, TY, VX, VZ, W, X, Z
+from engine.kernels import (FAIL_NONE, FX, FZ, IMPLICIT_ONSET, LAW_CLIP, LAW_CN, LAW_IMPLICIT,
+                            LAW_KN, R, TY, VX, VZ, VZ_WALL, W, X, Z)
 from engine.system import PER_PARTICLE, SimulationFailure, System
 
 # columns of the body state B (n_bodies, 8): centre of mass, orientation, velocity, angular
@@ -100,23 +111,169 @@ def drop_same_body_pairs(n_pairs, pair_i, pair_j, pair_h, body_of):
     return m
 
 
+@njit(cache=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def body_impulse_terms(b, rx, rz, ex, ez, B):
+    """(1/m, (r x e)_y, (r x e)_y / I) of body b for a normal impulse along e through a point at
+    r from its centre of mass: its contribution to 1/m_eff is 1/m + (r x e)_y^2 / I."""
+    arm = rz * ex - rx * ez
+    return B[b, B_INV_M], arm, arm * B[b, B_INV_I]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def damping_impulse(vn, delta, old, inv_m_eff, cdt, kn_dt, inv_drift, onset, clip):
+    """The contact's new backward-Euler dashpot impulse (engine.kernels.implicit_damping_pairs'
+    rule, with 1/m_eff that of two rigid bodies at their contact points)."""
+    inv_a1 = 1.0 / (1.0 + cdt * inv_m_eff)
+    if onset:
+        new = K.onset_damping_impulse(vn - old * inv_m_eff, delta, cdt, inv_drift, inv_a1)
+        if clip:
+            new = max(new, -kn_dt * max(delta, 0.0))
+    else:
+        new = old - (cdt * vn + old) * inv_a1
+        if clip:
+            new = max(new, -kn_dt * delta)
+    return new
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def clump_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, B, body_of, law, dt_s,
+                        drift_s, lam, first, backward):
+    """engine.kernels.implicit_damping_pairs for member discs of rigid bodies: the impulse dp
+    along e (through both member centres) goes to the bodies, dv = dp e / m, domega =
+    dp (r x e)_y / I (+ on i's body, - on j's), and the contact's relative normal velocity is
+    that of the members as their bodies move, (v + omega (r_z, -r_x)) . e; 1/m_eff sums both
+    bodies' 1/m + (r x e)_y^2 / I.  Member velocities are left stale (place_members after)."""
+    cdt = law[LAW_CN] * dt_s
+    kn_dt = law[LAW_KN] * dt_s
+    clip = law[LAW_CLIP] != 0.0
+    onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
+    inv_drift = 1.0 / drift_s
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
+        k = touch_k[q]
+        i = pair_i[k]
+        j = pair_j[k]
+        bi = body_of[i]
+        bj = body_of[j]
+        inv = abs(touch_inv[q])             # < 0: the onset scheme's pair about to touch
+        dx = P[i, X] - P[j, X]
+        dz = P[i, Z] - P[j, Z]
+        ex = dx * inv
+        ez = dz * inv
+        rxi = P[i, X] - B[bi, B_X]
+        rzi = P[i, Z] - B[bi, B_Z]
+        rxj = P[j, X] - B[bj, B_X]
+        rzj = P[j, Z] - B[bj, B_Z]
+        wi = B[bi, B_W]
+        wj = B[bj, B_W]
+        vn = ((B[bi, B_VX] + wi * rzi) - (B[bj, B_VX] + wj * rzj)) * ex + \
+            ((B[bi, B_VZ] - wi * rxi) - (B[bj, B_VZ] - wj * rxj)) * ez
+        mi, ai, ti = body_impulse_terms(bi, rxi, rzi, ex, ez, B)
+        mj, aj, tj = body_impulse_terms(bj, rxj, rzj, ex, ez, B)
+        old = 0.0 if first else lam[q]
+        delta = P[i, R] + P[j, R] - (dx * dx + dz * dz) * inv
+        new = damping_impulse(vn, delta, old, mi + ai * ti + mj + aj * tj, cdt, kn_dt,
+                              inv_drift, onset, clip)
+        dp = new - old
+        lam[q] = new
+        B[bi, B_VX] += dp * mi * ex
+        B[bi, B_VZ] += dp * mi * ez
+        B[bi, B_W] += dp * ti
+        B[bj, B_VX] -= dp * mj * ex
+        B[bj, B_VZ] -= dp * mj * ez
+        B[bj, B_W] -= dp * tj
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def clump_damping_walls(n_touch, wall_touch, wall_geom, cand, P, B, body_of, walls_now, law,
+                        dt_s, drift_s, lam, first, backward):
+    """engine.kernels.implicit_damping_walls for member discs of rigid bodies (as
+    clump_damping_pairs).  Returns the work of the moving walls' damping impulses [J]."""
+    work = 0.0
+    cdt = law[LAW_CN] * dt_s
+    kn_dt = law[LAW_KN] * dt_s
+    clip = law[LAW_CLIP] != 0.0
+    onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
+    inv_drift = 1.0 / drift_s
+    for qq in range(n_touch):
+        q = n_touch - 1 - qq if backward else qq
+        c = wall_touch[q]
+        i = cand[c, 0]
+        k = cand[c, 1]
+        b = body_of[i]
+        inv = wall_geom[q, 2]
+        ex = wall_geom[q, 0] * inv
+        ez = wall_geom[q, 1] * inv
+        vw = walls_now[k, VZ_WALL]
+        rx = P[i, X] - B[b, B_X]
+        rz = P[i, Z] - B[b, B_Z]
+        w = B[b, B_W]
+        vn = (B[b, B_VX] + w * rz) * ex + (B[b, B_VZ] - w * rx - vw) * ez
+        m, a, t = body_impulse_terms(b, rx, rz, ex, ez, B)
+        old = 0.0 if first else lam[q]
+        delta = P[i, R] - (wall_geom[q, 0] * wall_geom[q, 0] +
+                           wall_geom[q, 1] * wall_geom[q, 1]) * inv
+        new = damping_impulse(vn, delta, old, m + a * t, cdt, kn_dt, inv_drift, onset, clip)
+        dp = new - old
+        lam[q] = new
+        B[b, B_VX] += dp * m * ex
+        B[b, B_VZ] += dp * m * ez
+        B[b, B_W] += dp * t
+        work += dp * ez * vw
+    return work
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def clump_sweeps(n_sweeps, n_touch, touch_k, touch_inv, pair_i, pair_j, n_wtouch, wall_touch,
+                 wall_geom, cand, P, B, body_of, walls_now, law_pp, law_pw, kick_s, drift_s,
+                 lam_p, lam_w):
+    """The implicit dashpot over a kick interval: n_sweeps symmetric Gauss-Seidel sweeps
+    (walls, pairs, then back in reverse order: engine/README.md), then the members' velocities
+    from their bodies.  Returns the work of the moving walls [J]."""
+    work = 0.0
+    for s in range(n_sweeps):
+        work += clump_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, B, body_of,
+                                    walls_now, law_pw, kick_s, drift_s, lam_w, s == 0, False)
+        clump_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, B, body_of, law_pp,
+                            kick_s, drift_s, lam_p, s == 0, False)
+        clump_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, B, body_of, law_pp,
+                            kick_s, drift_s, lam_p, False, True)
+        work += clump_damping_walls(n_wtouch, wall_touch, wall_geom, cand, P, B, body_of,
+                                    walls_now, law_pw, kick_s, drift_s, lam_w, False, True)
+    return work
+
+
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def advance_clumps(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, B, body_of, OFF, FB, P, F, REF,
                    lift_ref, skin_m, r_max_m, pair_i, pair_j, pair_h, n_pairs, touch_k,
                    touch_inv, wall_mask, cand, n_cand, wall_touch, wall_geom, wall_h, wall_f,
                    walls0, wall_moves, wall_off_s, gate_open_s, rise_m_s, walls_now, law_pp,
-                   law_pw, overlap_limit_fraction, fail, stats):
+                   law_pw, overlap_limit_fraction, dashpot_sweeps, fail, stats):
     """n_steps steps of the bodies from step step0 (module docstring; the arguments those of
     engine.team.advance_team, plus the bodies B, the member -> body map body_of, the members'
     body-frame offsets OFF and the bodies' load scratch FB).  F holds the members' forces of
-    the last evaluation on entry and on return.  Stops after the step in which a failure is
-    flagged (fail[0] != 0, fail[3] = that step).  Returns (steps done, pair_i, pair_j, pair_h,
+    the last evaluation on entry and on return.  With the implicit dashpot (the pair law's
+    LAW_IMPLICIT) the forces hold no normal dashpot and every kick is followed by
+    dashpot_sweeps symmetric sweeps of the contacts of the last force evaluation on the bodies
+    (clump_sweeps), as engine.team's loop does for round grains.  Stops after the step in which
+    a failure is flagged (fail[0] != 0, fail[3] = that step).  Returns (steps done, pair_i, pair_j, pair_h,
     n_pairs, touch_k, touch_inv, cand, n_cand, wall_touch, wall_geom, lift_ref)."""
     n = P.shape[0]
     n_walls = walls0.shape[0]
     half = 0.5 * dt_s
     half_skin = 0.5 * skin_m
     roll = K.rolling_on(law_pp)
+    implicit = law_pp[LAW_IMPLICIT] != 0.0
+    reach = K.ONSET_REACH * dt_s if law_pp[LAW_IMPLICIT] == IMPLICIT_ONSET else 0.0
+    n_touch = 0
+    n_wtouch = 0
+    lam_p = np.empty(touch_k.shape[0], np.float64)
+    lam_w = np.empty(wall_touch.shape[0], np.float64)
+    if implicit:
+        # the contacts of the state the call starts from (the last force evaluation)
+        n_touch, n_wtouch = K.swept_contacts(n_pairs, pair_i, pair_j, pair_h, P, touch_k,
+                                             touch_inv, roll, n_cand, cand, P, wall_h, wall_f,
+                                             walls_now, wall_touch, wall_geom, reach)
     done = 0
     kick = half
     for s in range(n_steps + 1):
@@ -127,6 +284,14 @@ def advance_clumps(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, B, body_of, OFF, FB, 
             B[b, B_VX] += h * (FB[b, 0] * B[b, B_INV_M] + gx_m_s2)
             B[b, B_VZ] += h * (FB[b, 1] * B[b, B_INV_M] + gz_m_s2)
             B[b, B_W] += h * FB[b, 2] * B[b, B_INV_I]
+        if implicit:
+            if lam_p.shape[0] < touch_k.shape[0]:
+                lam_p = np.empty(touch_k.shape[0], np.float64)
+            if lam_w.shape[0] < wall_touch.shape[0]:
+                lam_w = np.empty(wall_touch.shape[0], np.float64)
+            stats[1] += clump_sweeps(dashpot_sweeps, n_touch, touch_k, touch_inv, pair_i,
+                                     pair_j, n_wtouch, wall_touch, wall_geom, cand, P, B,
+                                     body_of, walls_now, law_pp, law_pw, h, dt_s, lam_p, lam_w)
         if closing:
             place_members(B, body_of, OFF, P, False, REF)
             break
@@ -156,11 +321,19 @@ def advance_clumps(n_steps, step0, dt_s, gx_m_s2, gz_m_s2, B, body_of, OFF, FB, 
             F[k, FX] = 0.0
             F[k, FZ] = 0.0
             F[k, TY] = 0.0
-        ov_w, power, _, _ = K.wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
-                                          law_pw, dt_s, True, overlap_limit_fraction, fail,
-                                          wall_touch, wall_geom)
-        ov_p, _ = K.pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
-                                overlap_limit_fraction, fail, touch_k, touch_inv)
+        if implicit:
+            ov_w, power, _, n_wtouch = K.wall_forces_implicit_dashpot(
+                n_cand, cand, P, F, wall_h, wall_f, walls_now, law_pw, dt_s, True,
+                overlap_limit_fraction, fail, wall_touch, wall_geom, reach)
+            ov_p, n_touch = K.pair_forces_implicit_dashpot(
+                n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
+                overlap_limit_fraction, fail, touch_k, touch_inv, reach)
+        else:
+            ov_w, power, _, _ = K.wall_forces(n_cand, cand, P, F, wall_h, wall_f, walls_now,
+                                              law_pw, dt_s, True, overlap_limit_fraction, fail,
+                                              wall_touch, wall_geom)
+            ov_p, _ = K.pair_forces(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True,
+                                    overlap_limit_fraction, fail, touch_k, touch_inv)
         if roll:
             K.pair_rolling_torques(n_pairs, pair_i, pair_j, pair_h, P, F, law_pp, dt_s, True)
         stats[0] = max(stats[0], max(ov_w, ov_p))
@@ -205,8 +378,8 @@ class ClumpSystem(System):
     def __init__(self, x_m, z_m, theta_rad, vx_m_s, vz_m_s, omega_y_rad_s, d_m, mass_kg,
                  inertia_kg_m2, ids, layout, walls, schedule, pp, pw, clip_attractive_normal,
                  gravity_m_s2, dt_s, reach_d=None, **kwargs):
-        if kwargs.get("dashpot", "explicit") != "explicit" or kwargs.get("threads", 1) != 1:
-            raise ValueError("clumps run with the explicit dashpot on one thread")
+        if kwargs.get("threads", 1) != 1:
+            raise ValueError("clumps run on one thread")
         nb = len(np.atleast_1d(x_m))
         layout = np.asarray(layout, float)
         body_of, off, x, z, radius = member_layout(x_m, z_m, theta_rad, d_m, layout)
@@ -303,7 +476,7 @@ class ClumpSystem(System):
             self.wall_mask, self.cand, self.n_cand, self.wall_touch, self.wall_geom,
             self.wall_h, self.wall_f, self.walls0, self.wall_moves, self.wall_off,
             self.schedule.gate_open_s, self.schedule.rise_m_s, self.walls_now, self.law_pp,
-            self.law_pw, self.max_overlap_fraction, self.fail, self.stats)
+            self.law_pw, self.max_overlap_fraction, self.dashpot_sweeps, self.fail, self.stats)
         (done, self.pair_i, self.pair_j, self.pair_h, self.n_pairs, self.touch_k,
          self.touch_inv, self.cand, self.n_cand, self.wall_touch, self.wall_geom,
          self.lift_ref) = out

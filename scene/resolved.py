@@ -210,8 +210,7 @@ def check_fields(scene):
 
 def check_shape(scene):
     """particles.shape: a valid disc or clump (scene.shapes.members_of), and for a clump
-    what our engine's rigid bodies support (the explicit dashpot, one thread, the union's
-    inertia)."""
+    what our engine's rigid bodies support (one thread, the union's inertia)."""
     p = scene["particles"]
     if members_of(p.get("shape", {"kind": "disc"})) is None:
         return
@@ -220,10 +219,6 @@ def check_shape(scene):
                          "inertia is the union of its member spheres'; disc is for round "
                          "grains)")
     num = scene["numerics"]
-    if num.get("dashpot", "explicit") != "explicit":
-        raise SceneError(f"scene field numerics.dashpot: clumps run with the explicit dashpot "
-                         f"only (the implicit sweep's effective masses are those of round "
-                         f"grains), got {num['dashpot']}")
     if num.get("threads", 1) != 1:
         raise SceneError(f"scene field numerics.threads: clumps run on one thread (the rigid "
                          f"bodies' step is serial), got {num['threads']}")

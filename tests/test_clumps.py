@@ -89,7 +89,6 @@ def test_bad_shapes_are_refused_by_the_scene(shape, words):
 
 @pytest.mark.parametrize("override, words", [
     ({"particles.inertia": "disc"}, "particles.inertia must be sphere"),
-    ({"numerics.dashpot": "implicit"}, "explicit dashpot only"),
     ({"numerics.threads": 2}, "one thread"),
 ])
 def test_what_clumps_do_not_support_is_refused(override, words):
@@ -319,3 +318,119 @@ def test_yade_clumps_match_ours_and_the_closed_forms(case9):
                 assert got[q] < 1e-3 * s.params["radius_m"], s.name
             else:
                 assert got[q] == pytest.approx(value, abs=1e-9), (s.name, q)
+
+
+# -- the implicit dashpot on rigid bodies ---------------------------------------------------------
+
+def two_dimers_in_contact():
+    """Two dimers whose members 1 (of grain 0) and 2 (of grain 1) overlap, off both centres of
+    mass, moving and turning: (P, B, body_of, pair arrays, touch lists)."""
+    from engine import kernels as K
+    from engine.clumps import B_INV_I, B_INV_M, B_VX, B_VZ, B_W, B_X, B_Z, member_layout
+    layout = np.array([[-0.25, 0.0, 1.0], [0.25, 0.0, 1.0]])
+    x, z, th = np.array([0.0, 0.62]), np.array([0.0, 0.31]), np.array([0.3, 1.9])
+    body_of, off, mx, mz, r = member_layout(x, z, th, np.ones(2), layout)
+    P = np.zeros((4, 8))
+    P[:, K.X], P[:, K.Z], P[:, K.R] = mx, mz, r
+    B = np.zeros((2, 8))
+    B[:, B_X], B[:, B_Z] = x, z
+    B[:, B_VX], B[:, B_VZ], B[:, B_W] = [0.3, -0.2], [-0.1, 0.05], [2.0, -1.5]
+    B[:, B_INV_M], B[:, B_INV_I] = [1.0 / 0.9, 1.0 / 1.3], [1.0 / 0.17, 1.0 / 0.21]
+    i, j = 1, 2
+    dist = math.hypot(mx[i] - mx[j], mz[i] - mz[j])
+    assert dist < r[i] + r[j]                        # they overlap
+    return P, B, body_of, i, j, 1.0 / dist
+
+
+def test_implicit_sweep_of_one_contact_is_its_backward_euler_with_the_rigid_effective_mass():
+    """One contact from lam = 0: the sweep removes the fraction a / (1 + a) of its relative
+    normal velocity, a = cn dt / m_eff with 1/m_eff = sum 1/m + (r x e)^2 / I; linear and
+    angular momentum (about the origin) unchanged."""
+    from engine.clumps import B_INV_I, B_INV_M, B_VX, B_VZ, B_W, B_X, B_Z, clump_damping_pairs
+    from engine.system import ContactLaw
+    P, B, body_of, i, j, inv = two_dimers_in_contact()
+    law = ContactLaw(1e3, 0.0, 7.0, 0.0, 0.0).packed(False, "implicit")
+    dt = 1e-3
+    ex, ez = (P[i, 0] - P[j, 0]) * inv, (P[i, 1] - P[j, 1]) * inv
+
+    def normal_speed():
+        out = 0.0
+        for k, sign in ((i, 1.0), (j, -1.0)):
+            b = body_of[k]
+            rx, rz = P[k, 0] - B[b, B_X], P[k, 1] - B[b, B_Z]
+            out += sign * ((B[b, B_VX] + B[b, B_W] * rz) * ex + (B[b, B_VZ] - B[b, B_W] * rx) * ez)
+        return out
+
+    def momenta():
+        m = 1.0 / B[:, B_INV_M]
+        return ((m * B[:, B_VX]).sum(), (m * B[:, B_VZ]).sum(),
+                (m * (B[:, B_Z] * B[:, B_VX] - B[:, B_X] * B[:, B_VZ]) + B[:, B_W] / B[:, B_INV_I]).sum())
+
+    inv_m_eff = 0.0
+    for k in (i, j):
+        b = body_of[k]
+        arm = (P[k, 1] - B[b, B_Z]) * ex - (P[k, 0] - B[b, B_X]) * ez
+        inv_m_eff += B[b, B_INV_M] + arm * arm * B[b, B_INV_I]
+    a = 7.0 * dt * inv_m_eff
+    vn0, mom0 = normal_speed(), momenta()
+    lam = np.zeros(1)
+    clump_damping_pairs(1, np.array([0], np.uint32), np.array([inv]), np.array([i], np.uint32),
+                        np.array([j], np.uint32), P, B, body_of, law, dt, dt, lam, True, False)
+    assert normal_speed() == pytest.approx(vn0 / (1.0 + a), rel=1e-12)
+    assert lam[0] == pytest.approx(-7.0 * dt * vn0 / (1.0 + a), rel=1e-12)
+    assert momenta() == pytest.approx(mom0, rel=1e-13, abs=1e-15)
+
+
+def test_one_member_clump_with_the_implicit_dashpot_is_a_round_grain():
+    """A one-member clump (a sphere) dropped on the base: the implicit schemes on the body give
+    the round grain's trajectory (engine.api.run_particles) to round-off."""
+    from engine.api import run_particles
+    law = {"kn_N_m": 1471.47, "kt_N_m": 736.47, "cn_kg_s": 4.9745, "ct_kg_s": 0.0,
+           "friction": 1.0}
+    contact = {"particle_particle": law, "particle_wall": law}
+    d, rho = 1.4e-3, 2500.0
+    m = rho * math.pi / 6 * d ** 3
+    walls = [C.base_wall()]
+    for dashpot in ("implicit", "implicit_onset"):
+        kw = dict(walls=walls, contact=contact, gravity_m_s2=9.8, dt_s=4e-6, t_end_s=0.02,
+                  record_interval_s=4e-4, clip_attractive_normal=False, dashpot=dashpot)
+        disc = run_particles({"x_m": [0.0], "z_m": [0.8e-3], "vx_m_s": [0.01], "vz_m_s": [-0.05],
+                              "omega_y_rad_s": [3.0], "radius_m": [d / 2], "mass_kg": [m]},
+                             inertia="sphere", **kw)
+        clump = run_clumps({"x_m": [0.0], "z_m": [0.8e-3], "theta_rad": [0.0], "vx_m_s": [0.01],
+                            "vz_m_s": [-0.05], "omega_y_rad_s": [3.0], "mass_kg": [m],
+                            "inertia_kg_m2": [0.4 * m * (d / 2) ** 2]}, [[0.0, 0.0, d]], **kw)
+        assert np.min(disc["wall_fn_N"]) == 0 and np.max(disc["wall_fn_N"]) > 0
+        for key in ("z_m", "vz_m_s", "vx_m_s", "omega_y_rad_s"):
+            assert clump[key] == pytest.approx(disc[key], rel=1e-9, abs=1e-12), (dashpot, key)
+
+
+@pytest.mark.parametrize("dashpot", ["implicit", "implicit_onset"])
+def test_damped_clump_collision_conserves_momentum_and_loses_energy(case9, dashpot):
+    s, = by_test(case9, "collision")
+    law = dict(s.params["law"], cn_kg_s=0.02, kt_N_m=736.47, friction=0.5)
+    kw = CL.run_kwargs(s)
+    kw.update(contact=C.single_law(law), dashpot=dashpot)
+    tr = run_clumps(**kw)
+    m = s.params["mass_kg"]
+    p = (m * tr["vx_m_s"]).sum(axis=1), (m * tr["vz_m_s"]).sum(axis=1)
+    assert np.abs(p[0] - p[0][0]).max() < 1e-12 * m * 0.02
+    assert np.abs(p[1] - p[1][0]).max() < 1e-12 * m * 0.02
+    L = tr["angular_momentum_kg_m2_s"]
+    assert np.abs(L / L[0] - 1).max() < 1e-8
+    ke = tr["kinetic_energy_J"]
+    assert ke[-1] < 0.9 * ke[0]
+
+
+def test_a_tiny_dimer_pile_settles_with_the_implicit_dashpot(tmp_path):
+    from engine import adapter
+    from rundir.contract import read_run
+    from scene.derived import dt_at_bound_fraction_s
+    over = {**TINY_DIMERS, "numerics.dashpot": "implicit", "numerics.snapshots": False,
+            "numerics.dt_s": 1e-9}
+    over["numerics.dt_s"] = dt_at_bound_fraction_s(load_scene(SMOKE, over), 0.1)
+    assert over["numerics.dt_s"] > 5 * TINY_DIMERS["numerics.dt_s"]
+    run = read_run(adapter.run(load_scene(SMOKE, over), tmp_path / "run", quiet=True))
+    p = run["particles"]
+    assert run["info"]["status"] == "ok"
+    assert run["base_contacts"].fn_N.sum() == pytest.approx(p.mass_kg.sum() * 9.8, rel=1e-3)

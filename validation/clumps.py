@@ -373,4 +373,4 @@ def run_kwargs(s):
     return dict(grains=grains_in, layout_m=p["layout_m"], walls=list(s.walls),
                 contact=s.contact, gravity_m_s2=s.gravity_m_s2, dt_s=s.dt_s,
                 t_end_s=s.t_end_s, record_interval_s=s.record_interval_s,
-                clip_attractive_normal=s.clip)
+                clip_attractive_normal=s.clip, dashpot=s.dashpot)

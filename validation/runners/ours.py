@@ -25,8 +25,6 @@ def version():
 
 
 def unsupported(scenario):
-    if scenario.kind == "clump" and scenario.dashpot != "explicit":
-        return "clumps run with the explicit dashpot only (scene.resolved.check_shape)"
     return None            # sphere and disc inertia, clipped and unclipped law, clumps
 
 
