@@ -229,8 +229,9 @@ def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
     theta_rad; wall_fn_N summed over each grain's members), kinetic_energy_J and
     angular_momentum_kg_m2_s (about the origin, y) per record, steps, wall_time_s.
     InputError for bad input or a dt at or above the clumps' stability bound (the contact
-    masses of scene.derived.contact_mode_bounds_s)."""
+    masses of scene.shapes.contact_masses)."""
     from engine.clumps import ClumpSystem
+    from scene.shapes import contact_masses
     for f in GRAIN_FIELDS:
         if f not in grains:
             raise InputError(f"grains.{f} is missing")
@@ -248,13 +249,11 @@ def run_clumps(grains, layout_m, walls, contact, gravity_m_s2, dt_s, t_end_s,
     pp, pw = contact_laws(contact)
     m = float(g["mass_kg"].min())
     i_y = float(g["inertia_kg_m2"][np.argmin(g["mass_kg"])])
-    reach = float(np.max(np.hypot(layout[:, 0], layout[:, 1]) + 0.5 * layout[:, 2]))
-    arm = float(np.max(np.hypot(layout[:, 0], layout[:, 1])))
+    normal, tangential = contact_masses(layout, m, i_y)
     r_big = 0.5 * float(layout[:, 2].max())
     check_dt(dt_s, contact_mode_bounds_s(
         m, i_y / (m * r_big ** 2), contact["particle_particle"] if n > 1 else None,
-        contact["particle_wall"] if walls else None, dashpot,
-        1.0 / (1.0 / m + reach ** 2 / i_y), min(1.0 / (1.0 / m + arm ** 2 / i_y), m / len(layout))))
+        contact["particle_wall"] if walls else None, dashpot, float(tangential), float(normal)))
     ids = np.asarray(grains.get("id", np.arange(1, n + 1)), dtype=np.int64)
     # the layout in units of d = 1 m: member_layout scales it by the grain size
     s = ClumpSystem(g["x_m"], g["z_m"], g["theta_rad"], g["vx_m_s"], g["vz_m_s"],

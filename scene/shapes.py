@@ -207,58 +207,72 @@ class ClumpShape:
         return density_kg_m3 * self.inertia_d5 * np.asarray(d_m, float) ** 5
 
     def contact_mass_kg(self, d_m, density_kg_m3):
-        """The smallest effective mass of the grain at a point of its surface, in any
-        direction: 1 / (1/m + rho^2 / I) with rho the farthest surface point (the stability
-        bounds' tangential mass of a clump contact, scene.derived.contact_mode_bounds_s)."""
-        m = self.mass_kg(d_m, density_kg_m3)
-        i_y = self.inertia_kg_m2(d_m, density_kg_m3)
-        rho = self.reach_d * np.asarray(d_m, float)
-        return 1.0 / (1.0 / m + rho * rho / i_y)
+        """contact_masses' tangential mass of grains of size d (the stability bounds' mass of
+        a clump's tangential modes, scene.derived.contact_mode_bounds_s)."""
+        return self._masses(d_m, density_kg_m3)[1]
 
     def normal_mass_kg(self, d_m, density_kg_m3):
-        """The smallest effective mass of the grain along a contact normal: a normal passes
-        through its member's centre, so its arm about the centre of mass is at most the
-        farthest member centre c: 1 / (1/m + c^2 / I); and no more than m / p when p members
-        can press on one straight wall at once (flat_contacts; the grain's translation
-        against p springs)."""
-        m = self.mass_kg(d_m, density_kg_m3)
-        i_y = self.inertia_kg_m2(d_m, density_kg_m3)
-        c = float(np.max(np.hypot(self.members[:, 0], self.members[:, 1]))) * \
-            np.asarray(d_m, float)
-        return np.minimum(1.0 / (1.0 / m + c * c / i_y), m / self.flat_contacts())
+        """contact_masses' normal mass of grains of size d (the normal modes' mass)."""
+        return self._masses(d_m, density_kg_m3)[0]
+
+    def _masses(self, d_m, density_kg_m3):
+        d = np.asarray(d_m, float)
+        return contact_masses(self.members, self.mass_kg(d, density_kg_m3),
+                              self.inertia_kg_m2(d, density_kg_m3) / (d * d))
 
     def flat_contacts(self):
-        """The most members that touch one straight line with the whole grain on one side
-        (the common outer tangents of every pair of members; 1 for one member)."""
-        a = self.members
-        x, z, r = a[:, 0], a[:, 1], 0.5 * a[:, 2]
-        best = 1
-        tol = 1e-9
-        for i in range(len(a)):
-            for j in range(len(a)):
-                if i == j:
-                    continue
-                dx, dz = x[j] - x[i], z[j] - z[i]
-                L = math.hypot(dx, dz)
-                if L <= abs(r[j] - r[i]):
-                    continue
-                # unit normal n of a line tangent to both on the same side: n.(c_j - c_i) =
-                # r_i - r_j (the line n.p = n.c_i + r_i)
-                base = math.atan2(dz, dx)
-                half = math.acos((r[i] - r[j]) / L)
-                for ang in (base + half, base - half):
-                    nx, nz = math.cos(ang), math.sin(ang)
-                    level = nx * x[i] + nz * z[i] + r[i]
-                    reach = nx * x + nz * z + r
-                    if np.all(reach <= level + tol):
-                        best = max(best, int(np.count_nonzero(reach >= level - tol)))
-        return best
+        return flat_contacts(self.members)
 
     def rolling_kappa(self):
         """I / (m r_big^2) with r_big the largest member radius: the kappa for which a
         round grain of radius r_big has this clump's inertia (the rolling spring's bound)."""
         r_big = 0.5 * float(self.members[:, 2].max())
         return self.inertia_d5 / (self.volume_d3 * r_big * r_big)
+
+
+def contact_masses(members, mass_kg, inertia_kg_m2):
+    """(normal, tangential) effective mass of a grain of members [[x, z, diameter], ...] about
+    its centre of mass (any length unit L; inertia in kg L^2), the smallest at any contact, the
+    masses of a clump's stability bounds (scene.derived.contact_mode_bounds_s; engine.api and
+    the verification cases call this too):
+      normal: a normal passes through its member's centre, so its arm about the centre of mass
+        is at most the farthest member centre c: 1 / (1/m + c^2 / I); and no more than m / p
+        when p members can press on one straight wall at once (flat_contacts: the grain's
+        translation against p springs);
+      tangential: 1 / (1/m + rho^2 / I), rho the farthest surface point."""
+    a = np.asarray(members, float)
+    centre = float(np.max(np.hypot(a[:, 0], a[:, 1])))
+    rho = float(np.max(np.hypot(a[:, 0], a[:, 1]) + 0.5 * a[:, 2]))
+    m = np.asarray(mass_kg, float)
+    i_y = np.asarray(inertia_kg_m2, float)
+    normal = np.minimum(1.0 / (1.0 / m + centre * centre / i_y), m / flat_contacts(a))
+    return normal, 1.0 / (1.0 / m + rho * rho / i_y)
+
+
+def flat_contacts(members):
+    """The most members [[x, z, diameter], ...] that touch one straight line with the whole
+    grain on one side (the common outer tangents of every pair of members; 1 for one)."""
+    a = np.asarray(members, float)
+    x, z, r = a[:, 0], a[:, 1], 0.5 * a[:, 2]
+    tol = 1e-9 * float(np.max(np.abs(a)))
+    best = 1
+    for i in range(len(a)):
+        for j in range(len(a)):
+            dx, dz = x[j] - x[i], z[j] - z[i]
+            dist = math.hypot(dx, dz)
+            if i == j or dist <= abs(r[j] - r[i]):
+                continue
+            # unit normal n of a line tangent to both on the same side: n.(c_j - c_i) =
+            # r_i - r_j (the line n.p = n.c_i + r_i)
+            base = math.atan2(dz, dx)
+            half = math.acos((r[i] - r[j]) / dist)
+            for ang in (base + half, base - half):
+                nx, nz = math.cos(ang), math.sin(ang)
+                level = nx * x[i] + nz * z[i] + r[i]
+                reach = nx * x + nz * z + r
+                if np.all(reach <= level + tol):
+                    best = max(best, int(np.count_nonzero(reach >= level - tol)))
+    return best
 
 
 def clump_shape(shape):

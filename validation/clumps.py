@@ -37,6 +37,7 @@ import math
 import numpy as np
 
 from scene.derived import contact_mode_bounds_s, contact_time_s
+from scene.shapes import contact_masses
 from validation import analytic as A
 
 CASE = "9"
@@ -63,7 +64,7 @@ ROCKING_PERIODS = 6
 # closed, the springs linear)
 ROCKING_AMPLITUDE_OF_OVERLAP = 0.2
 # the collision's dt, of the clumps' bound (its energy error is second order in dt)
-COLLISION_DT_BOUND_FRACTION = 0.02
+COLLISION_DT_BOUND_FRACTION = 0.015
 INCLINE_TIME_S = 0.02
 INCLINE_FIT_FROM_S = 0.004
 TIPPING_TIME_S = 0.1
@@ -110,12 +111,10 @@ def clump_geometry(layout_d, mat):
 def clump_dt_s(layout, m, i_y, law):
     """DT_BOUND_FRACTION of the clumps' stability bound (engine.api.run_clumps' check), of
     every contact mode of the law (free flight too: one dt for every case)."""
-    reach = float(np.max(np.hypot(layout[:, 0], layout[:, 1]) + 0.5 * layout[:, 2]))
-    arm = float(np.max(np.hypot(layout[:, 0], layout[:, 1])))
+    normal, tangential = contact_masses(layout, m, i_y)
     r_big = 0.5 * float(layout[:, 2].max())
     b = contact_mode_bounds_s(m, i_y / (m * r_big ** 2), law, law, "explicit",
-                              1.0 / (1.0 / m + reach ** 2 / i_y),
-                              min(1.0 / (1.0 / m + arm ** 2 / i_y), m / len(layout)))
+                              float(tangential), float(normal))
     return DT_BOUND_FRACTION * min(b.values())
 
 

@@ -195,7 +195,7 @@ def panel_energy(ax, df, mat):
     for e in _engines(df):
         g = _rows(df, engine=e, quantity="energy_ratio")
         ax.plot(g.sweep_value, g.measured, label=LABEL[e], **STYLE[e])
-        col = _rows(df, engine=e, quantity="base_force_N")
+        col = _rows(df, engine=e, quantity="base_force_N", case="6")
         if len(col):
             texts.append(f"{LABEL[e]}: " + ", ".join(
                 f"{r.measured / r.reference:.7f} ({r.variant.split(', ')[-1]})"
