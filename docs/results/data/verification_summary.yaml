@@ -3,10 +3,10 @@ title: Largest error of each engine against the closed form (or a scipy ODE), pe
 command: ./run snakemake --cores 2 results/validation/verification.md  (python -m validation.run_suite
   --out results/validation)
 source: results/validation/summary.csv
-cost: 102 s wall on 2 shared cores
+cost: 125 s wall on 2 shared cores
 measured:
   date: '2026-12-24'
-  git_revision: 1812aea
+  git_revision: f33317e
   machine: 2 vCPUs, AMD EPYC
 origin: copied
 pivot:
