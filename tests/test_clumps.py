@@ -194,8 +194,9 @@ def test_free_clump_and_elastic_collision_conserve_energy_and_momentum(case9):
     assert got["clump_angular_momentum_change"] < 1e-14
     s, = by_test(case9, "collision")
     traj, got = run_case(s)
-    e, _ = CL.energy_and_momentum(s, traj)
-    assert np.min(e) < 0.9 * e[0]              # they did collide (energy in the springs)
+    # they did collide: each grain's velocity changed by a good part of the impact speed
+    dv = np.abs(traj["vx_m_s"][-1] - traj["vx_m_s"][0])
+    assert np.all(dv > 0.1 * CL.COLLISION_SPEED_M_S)
     assert got["clump_energy_change"] < 1e-4
     assert got["clump_angular_momentum_change"] < 1e-8
 
