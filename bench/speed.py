@@ -37,6 +37,8 @@ note gives the speed against the first count.  Threads need idle cores: on a loa
 thread that waits for the CPU stalls every step's synchronisation (wall time, not CPU time,
 is what to read; run it at normal priority with the load below 1).  The piles run at the
 first --threads count (numerics.threads; LIGGGHTS ignores it and runs serially).
+--order random: the same block with its particles shuffled in memory (no re-sort within the
+timed steps): what the engine's cell order (engine.system.remove_and_sort) is worth.
 """
 import argparse
 import math
@@ -56,7 +58,7 @@ if str(ROOT) not in sys.path:
 
 from bench import write_table                               # noqa: E402
 from engine import adapter                                  # noqa: E402
-from engine.api import run_particles                        # noqa: E402
+from engine.api import SORT_EVERY_STEPS, run_particles      # noqa: E402
 from geometry.pile import Segment                           # noqa: E402
 from rundir.contract import failed_record_dir, read_run_info  # noqa: E402
 from scene.derived import diameter_range_m, sphere_mass_kg  # noqa: E402
@@ -64,10 +66,10 @@ from scene.load import load_scene                           # noqa: E402
 
 SCENES = {"smoke_mono": ROOT / "config/scenes/smoke_mono.yaml",
           "paper_mono": ROOT / "config/scenes/paper_mono.yaml"}
-COLUMNS = ["case", "engine", "n_particles", "skin_m", "simulated_time_s", "steps",
+COLUMNS = ["case", "scheme", "threads", "order", "engine", "n_particles", "skin_m", "simulated_time_s", "steps",
            "wall_time_s", "process_time_s", "cpu_time_s", "ns_per_particle_step",
            "process_ns_per_particle_step", "ratio_liggghts_over_ours",
-           "process_ratio_liggghts_over_ours", "note"]
+           "process_ratio_liggghts_over_ours", "cpu_ns_per_particle_step", "note"]
 DEFAULT_SKIN_DIAMETERS = 0.2          # ours' default skin (engine.system); LIGGGHTS' is 0.25
 WINDOW_END = "did not settle"         # the expected end of a run cut to a window
 
@@ -213,33 +215,44 @@ def settled_block(n, scene, settle_s=0.05, dt_s=2.11e-5):
     return p, walls
 
 
+def shuffled(particles, seed=11):
+    """The particles in a random order (memory order unrelated to position: what the cell order
+    of engine.system.remove_and_sort saves)."""
+    order = np.random.default_rng(seed).permutation(len(particles["x_m"]))
+    return {k: np.asarray(v)[order] for k, v in particles.items()}
+
+
 def scaling_row(n, warmup_steps, steps, scene, dashpot="explicit", dt_s=None, start=None,
-                threads=1):
+                threads=1, order="cell"):
     """ns/particle-step of the settling block (time-stepping only, after warmup steps);
     start: (particles, walls) to start from instead of the fresh block; threads: the step's
     (engine.team; 1 the serial kernels)."""
     p, walls = settling_block(n) if start is None else (dict(start[0]), start[1])
+    if order == "random":
+        p = shuffled(p)
     dt = scene["numerics"]["dt_s"] if dt_s is None else dt_s
     args = (walls, scene["contact"], scene["particles"]["inertia"], scene["gravity_m_s2"], dt)
     clip = scene["contact"]["clip_attractive_normal"]
-    if warmup_steps:
-        out = run_particles(p, *args, warmup_steps * dt, warmup_steps * dt,
-                            clip_attractive_normal=clip, dashpot=dashpot, threads=threads)
-        for k in ("x_m", "z_m", "vx_m_s", "vz_m_s", "omega_y_rad_s"):
-            p[k] = out[k][-1]
-    c0 = time.process_time()
-    out = run_particles(p, *args, steps * dt, steps * dt, clip_attractive_normal=clip,
-                        dashpot=dashpot, threads=threads)
-    cpu = time.process_time() - c0
+    # the warm-up steps run on the same arrays as the timed ones (their pages touched, the
+    # lists built): only the timed steps' cost is per particle-step
+    total = (warmup_steps + steps) * dt
+    out = run_particles(p, *args, total, total, clip_attractive_normal=clip, dashpot=dashpot,
+                        threads=threads, untimed_s=warmup_steps * dt)
+    cpu = out["cpu_time_s"]
+    out["steps"] -= warmup_steps
     tag = "" if dashpot == "explicit" else f" implicit dt {dt:.3g}"
     tag += f" threads {threads}" if threads != 1 else ""
-    return {"case": f"block N={n}{tag}", "engine": "ours", "n_particles": n, "skin_m": None,
+    tag += " random order" if order == "random" else ""
+    scheme = "explicit" if dashpot == "explicit" else f"{dashpot}, dt {dt:.3g} s"
+    return {"case": f"block N={n}{tag}", "scheme": scheme, "threads": threads,
+            "order": order, "engine": "ours", "n_particles": n, "skin_m": None,
             "simulated_time_s": steps * dt, "steps": out["steps"],
             "wall_time_s": out["wall_time_s"], "process_time_s": None, "cpu_time_s": cpu,
             "ns_per_particle_step": out["wall_time_s"] * 1e9 / (out["steps"] * n),
             "process_ns_per_particle_step": None, "ratio_liggghts_over_ours": None,
             "process_ratio_liggghts_over_ours": None,
-            "note": f"after {warmup_steps} untimed steps; cpu_time_s includes setup"}
+            "cpu_ns_per_particle_step": cpu * 1e9 / (out["steps"] * n),
+            "note": f"after {warmup_steps} untimed steps"}
 
 
 def scaling_rows(args):
@@ -261,7 +274,7 @@ def scaling_rows(args):
             for v, (dp, dt) in enumerate(variants):
                 for th in args.threads:
                     runs[v, th].append(scaling_row(n, args.warmup_steps, steps, scene, dp, dt,
-                                                   start, th))
+                                                   start, th, args.order))
         size_rows = {}
         for key, rs in runs.items():
             rs.sort(key=lambda r: r["ns_per_particle_step"])
@@ -287,7 +300,8 @@ def scaling_rows(args):
 def print_table(rows):
     w = max([16] + [len(r["case"]) + 2 for r in rows])
     head = f"{'case':<{w}}{'engine':<10}{'N':>8}{'sim t [s]':>11}{'steps':>10}{'step [s]':>10}" \
-           f"{'ns/p-step':>11}{'ratio':>7}{'proc [s]':>10}{'ns/p-step':>11}{'ratio':>7}  note"
+           f"{'ns/p-step':>11}{'ratio':>7}{'proc [s]':>10}{'ns/p-step':>11}{'ratio':>7}" \
+           f"{'cpu ns/p':>10}  note"
     print(head)
     print("-" * len(head))
     f = lambda v, fmt: format(v, fmt) if v is not None else ""   # noqa: E731
@@ -297,7 +311,8 @@ def print_table(rows):
               f"{r['ns_per_particle_step']:>11.1f}{f(r['ratio_liggghts_over_ours'], '.1f'):>7}"
               f"{f(r['process_time_s'], '.2f'):>10}"
               f"{f(r['process_ns_per_particle_step'], '.1f'):>11}"
-              f"{f(r['process_ratio_liggghts_over_ours'], '.1f'):>7}  {r['note']}")
+              f"{f(r['process_ratio_liggghts_over_ours'], '.1f'):>7}"
+              f"{f(r.get('cpu_ns_per_particle_step'), '.1f'):>10}  {r['note']}")
 
 
 def main(argv=None):
@@ -320,12 +335,19 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, nargs="+", default=[1],
                     help="N-scaling at each of these thread counts (numerics.threads; "
                          "alternating within each round)")
+    ap.add_argument("--order", choices=["cell", "random"], default="cell",
+                    help="N-scaling: the block's particles in cell order (as the engine keeps "
+                         "them, re-sorted every engine.api.SORT_EVERY_STEPS) or shuffled (the "
+                         "timed steps must end before the first re-sort)")
     ap.add_argument("--implicit-dt", type=float, default=2.11e-5,
                     help="dt of the implicit dashpot's fast rows [s]")
     ap.add_argument("--skin-diameters", type=float, nargs="+", default=[DEFAULT_SKIN_DIAMETERS],
                     help="Verlet skin(s) of both engines, x the largest diameter")
     ap.add_argument("--out", default=str(ROOT / "results/bench/speed.csv"))
     args = ap.parse_args(argv)
+    if args.order == "random" and args.warmup_steps + max(args.steps) > SORT_EVERY_STEPS:
+        ap.error(f"--order random: warm-up and timed steps must stay below the re-sort every "
+                 f"{SORT_EVERY_STEPS} steps")
 
     adapter.warm_up()             # load the compiled kernels before anything is timed
     rows = []

@@ -22,10 +22,33 @@ than the run's estimated output is refused before any work too (--allow-low-disk
 check); if writing still finds no room, the error line names where the pile's final state was
 kept (rundir/salvage.py).  Every other failure is one line as well (rundir/cli.py).
 """
-import argparse
-import importlib
+import gc
 import os
 import sys
+
+
+def import_numpy_with_one_blas_thread():
+    """Import numpy with its OpenBLAS at one thread: the threads it starts otherwise, which no
+    pile uses (nothing on a pile's path calls BLAS), cost 30-40 ms of CPU at import (measured on
+    2 cores).  The variable is taken back at once: a deck engine's processes get the caller's
+    environment.  Nothing changes where numpy is loaded already or the variable is set."""
+    if "numpy" in sys.modules or "OPENBLAS_NUM_THREADS" in os.environ:
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    try:
+        import numpy  # noqa: F401
+    finally:
+        del os.environ["OPENBLAS_NUM_THREADS"]
+
+
+# the command line's start-up: no garbage collection until start_up_done, numpy's BLAS at one
+# thread
+COLLECTOR_OFF_FOR_START_UP = __name__ == "__main__"
+if COLLECTOR_OFF_FOR_START_UP:
+    gc.disable()
+    import_numpy_with_one_blas_thread()
+import argparse
+import importlib
 import tempfile
 from pathlib import Path
 
@@ -115,6 +138,19 @@ def check_writable(out):
                          f"({exc.strerror}); choose another --out") from None
 
 
+def start_up_done():
+    """Freeze the objects made so far and turn garbage collection back on, where the command
+    line turned it off.  The start-up (imports, the engine's adapter, compiled kernels) makes
+    some 10^5 objects that live to the end; every full collection walks each of them again,
+    and the interpreter's collections at exit did too: 0.2-0.3 s of CPU of a fresh smoke pile
+    (python -m bench.startup --breakdown).  Frozen, they are never walked again."""
+    global COLLECTOR_OFF_FOR_START_UP
+    if COLLECTOR_OFF_FOR_START_UP:
+        COLLECTOR_OFF_FOR_START_UP = False
+        gc.freeze()
+        gc.enable()
+
+
 def main(argv=None):
     """The command line; every failure is one line on stderr (rundir/cli.py)."""
     return run_main(launch_main, argv)
@@ -158,6 +194,7 @@ def launch_main(argv=None):
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return 2
     interrupt_on_termination()
+    start_up_done()
     try:
         launch(args.engine, scene, args.out, quiet=args.quiet,
                failed_dir=failed_record_dir(args.out), deck=args.deck)
@@ -178,5 +215,21 @@ def launch_main(argv=None):
     return 0
 
 
+def exit_without_teardown(status):
+    """End the command line's process with status once its run is written: the output streams
+    flushed and the exit handlers run (atexit, weakref finalizers: the engine's threads), but
+    not the interpreter's teardown of every module and object the start-up made, 25-40 ms of
+    CPU of a fresh smoke pile (python -m bench.startup --breakdown) for nothing: every file
+    of the run is closed and renamed into place before main returns."""
+    import atexit
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):         # a closed pipe: what was lost stays lost
+            pass
+    atexit._run_exitfuncs()
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_without_teardown(main())
