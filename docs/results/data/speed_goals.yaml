@@ -1,15 +1,34 @@
-title: Whole piles to rest, ours at the fast setting (onset scheme, 0.4 of the bound, 3 sweeps) against
-  LIGGGHTS at its best
-command: 'python -m rundir.worker --socket S & then per pile STRESSDIP_WORKER=S python -m rundir.submit
-  --engine ours --scene config/scenes/paper_mono.yaml --seed N --out DIR --quiet --set particles.inertia=sphere
-  --set numerics.snapshots=false --set numerics.dashpot=implicit_onset --set numerics.dashpot_sweeps=3
-  --set numerics.dt_s=2.11166e-05 --set numerics.threads=2; LIGGGHTS: STRESSDIP_MPI_RANKS=2 python -m
-  rundir.launch --engine liggghts --scene config/scenes/paper_mono.yaml --seed N --out DIR --quiet --set
-  particles.inertia=sphere --set numerics.dt_s=1e-6 --set numerics.snapshots=false; smoke: --scene config/scenes/fast_smoke.yaml
-  against --engine liggghts --scene config/scenes/smoke_mono.yaml; alternating seed by seed, whole processes'
-source: the wall time of each process (/usr/bin/time)
+title: 'The engine''s speed goals, whole processes alternating seed by seed: ours at the fast setting
+  (onset scheme, 0.4 of its bound, 3 sweeps, one thread) as a fresh rundir.launch, LIGGGHTS at its reference
+  dt as a fresh rundir.launch; medians of the settled piles; met or not by the CPU ratio'
+command: python -m bench.goals --only smoke paper large5000 --ranks 1; python -m bench.goals --only large1e5
+  --liggghts-window-s 0.005; python -m bench.goals --summary-of GOALS_CSV...
+source: results/bench/goals_summary.csv
+cost: about 25 min of CPU (LIGGGHTS' paper piles 144-192 s each)
 measured:
-  date: '2026-12-21'
-  git_revision: d7e5f75
-  machine: 2 vCPUs, Intel(R) Xeon(R) Processor, shared with other jobs
-origin: recorded
+  date: '2026-12-24'
+  git_revision: 9ac3114
+  machine: 2 vCPUs, AMD EPYC
+origin: copied
+columns:
+- goal
+- measure
+- ours_settled
+- ours_wall_s
+- ours_cpu_s
+- liggghts_ranks
+- liggghts_settled
+- liggghts_wall_s
+- liggghts_cpu_s
+- ratio_wall
+- ratio_cpu
+- goal_value
+- met
+formats:
+  ours_wall_s: '{:.2f}'
+  ours_cpu_s: '{:.2f}'
+  liggghts_wall_s: '{:.1f}'
+  liggghts_cpu_s: '{:.1f}'
+  ratio_wall: '{:.1f}'
+  ratio_cpu: '{:.1f}'
+  goal_value: '{:g}'
