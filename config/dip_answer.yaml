@@ -1,4 +1,4 @@
-# The dip answer at the one fast setting, laid over config/dip_map.yaml: the map (20 points x 20
+# The dip answer at the one setting, laid over config/dip_map.yaml: the map (20 points x 20
 # seeds) with its conditions, the four N = 5000 points (funnel and rain, mu_r = 0 and 0.3) at 20
 # seeds each, and N = 10^4 at mu_r = 0.3 (funnel and rain) at 12 seeds each.
 #
@@ -8,17 +8,20 @@
 # -> results/ours/dip_answer/verdicts.{csv,md} (D of funnel and rain, funnel - rain, at each N
 # and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure and contrasts.
 #
-# Numerics: the onset scheme at 0.4 of each variant's own bound with 3 sweeps (the fast presets'
-# setting), checked against the explicit reference on the map's multi-sized points at mu_r = 0
-# and 0.3, funnel and rain (validation/speed_error/dip/, docs/results/speed_error.md).
+# Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting),
+# the cheapest setting checked within noise of the explicit reference on the map's multi-sized
+# funnel pile at mu_r = 0.3 (validation/speed_error/dip/, docs/results/speed_error.md, "One
+# setting for the dip piles"): the presets' onset scheme at 0.4 with 3 sweeps builds that pile
+# taller and steeper (height +6.6 % against a noise floor of 3.4 %, angle +8.3 % against 6.7 %,
+# rejected family-wise), so it is not this answer's setting.
 #
-# Seeds, declared before any pile of this setting ran: 1-20 at every map point and N = 5000
-# point, 1-12 at N = 10^4.  A seed that clogs at this setting is recorded as a failed seed of its
-# variant (failed_seeds, docs/seeds.md) and counted in its clog rate; no seed is replaced after
-# its point's values are seen.  The map's replaced seeds (its failed_seeds at the older setting)
-# stay tried: a listed seed that settles here rejoins its ensemble.
+# Seeds, declared before any pile of this config ran: 1-20 at every map point and N = 5000
+# point, 1-12 at N = 10^4.  A seed that clogs is recorded as a failed seed of its variant
+# (failed_seeds, docs/seeds.md) and counted in its clog rate; no seed is replaced after its
+# point's values are seen.  The map's replaced seeds stay tried: a listed seed that settles
+# rejoins its ensemble.
 engine_numerics:
-  ours: {dashpot: implicit_onset, dashpot_sweeps: 3, dt_bound_fraction: 0.4}
+  ours: {dashpot: implicit, dt_bound_fraction: 0.1}
 variants:
   large_funnel_multi_mur0: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]}
   large_rain_multi_mur0: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]}

@@ -107,7 +107,7 @@ def test_engine_numerics_sets_the_scheme_its_sweeps_and_dt_of_every_pile(project
 
 def test_the_answer_config_plans_its_verdict_table_from_every_point(project_copy, tmp_path):
     """config/dip_answer.yaml over config/dip_map.yaml: one dip_answer job whose command reads
-    the funnel and rain profile of each of its five points, the piles at the onset scheme; a
+    the funnel and rain profile of each of its five points, the piles at the implicit scheme; a
     point naming an unknown variant is refused before any job."""
     r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
                   "config/dip_map.yaml", "config/dip_answer.yaml", "--",
@@ -119,7 +119,9 @@ def test_the_answer_config_plans_its_verdict_table_from_every_point(project_copy
     assert "10000|0.3|results/tables/ours/xl_funnel_multi_mur0p3/dip_profile.csv|" \
            "results/tables/ours/xl_rain_multi_mur0p3/dip_profile.csv" in cmd[0]
     piles = [line for line in out.splitlines() if "rundir.submit" in line]
-    assert piles and all("numerics.dashpot=implicit_onset" in p for p in piles)
+    # 0.1 of the multi-sized grains' implicit bound (the pair tangential spring's 5.4e-5 s)
+    assert piles and all("--set numerics.dashpot=implicit " in p and
+                         "--set numerics.dt_s=5.39942e-06 " in p for p in piles)
     bad = tmp_path / "bad.yaml"
     bad.write_text("dip_answer:\n  points:\n    - [1000, 0.3, no_such_variant, map_rain_multi_mur0p3]\n")
     r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/dip_map.yaml",
