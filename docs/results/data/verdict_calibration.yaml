@@ -7,7 +7,7 @@ source: results/speed_error_dip/calibration.csv
 cost: about 10 s of CPU
 measured:
   date: '2026-12-24'
-  git_revision: 5e88f87
+  git_revision: db098e0
   machine: 2 vCPUs, AMD EPYC
 origin: copied
 formats:
