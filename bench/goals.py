@@ -216,6 +216,8 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=1, help="ours' numerics.threads")
     ap.add_argument("--liggghts-window-s", type=float, default=0.01,
                     help="simulated seconds LIGGGHTS runs of the 10^5-grain pile")
+    ap.add_argument("--liggghts-only", action="store_true",
+                    help="large1e5: only LIGGGHTS' window (ours' pile from an earlier --out)")
     ap.add_argument("--out", default=str(ROOT / "results/bench/goals.csv"))
     ap.add_argument("--summary-of", nargs="+", metavar="CSV",
                     help="only summarize these goal tables (this command's --out files) into "
@@ -279,24 +281,23 @@ def main(argv=None):
             dt = fast_dt_s("config/scenes/smoke_mono.yaml", sets)
             seed = (args.seeds or [101])[0]
             ours = sets + FAST + [f"numerics.dt_s={dt:.6g}", f"numerics.threads={args.threads}"]
-            cpu, wall, info = run_process("ours", "config/scenes/smoke_mono.yaml", seed,
-                                          work / "large1e5-ours", ours)
-            rows.append(row("large1e5", "ours", seed, None, args.threads, cpu, wall, info))
-            print_row(rows[-1])
-            window = sets + ["numerics.dt_s=1e-6",
-                             f"end.max_time_s={args.liggghts_window_s}"]
+            if not args.liggghts_only:
+                cpu, wall, info = run_process("ours", "config/scenes/smoke_mono.yaml", seed,
+                                              work / "large1e5-ours", ours)
+                rows.append(row("large1e5", "ours", seed, None, args.threads, cpu, wall, info))
+                print_row(rows[-1])
+                write_table(args.out, COLUMNS, rows)          # kept if LIGGGHTS' part fails
+            w = args.liggghts_window_s
+            window = sets + ["numerics.dt_s=1e-6", f"end.max_time_s={w}",
+                             f"end.min_time_s={w / 2}", f"end.check_interval_s={w / 5}"]
             cpu_l, wall_l, info_l = run_process("liggghts", "config/scenes/smoke_mono.yaml", seed,
                                                 work / "large1e5-liggghts", window, 2)
             rows.append(row("large1e5", "liggghts", seed, 2, 1, cpu_l, wall_l, info_l,
                             note=f"first {args.liggghts_window_s} s simulated only"))
             print_row(rows[-1])
-            sim = info.get("simulated_time_s") or float("nan")
             sim_l = info_l.get("simulated_time_s") or args.liggghts_window_s
-            projected = wall_l / sim_l * sim
-            lines.append(f"large1e5: ours {wall:.0f} s wall ({cpu:.0f} s CPU) to rest at "
-                         f"{sim:.3g} s simulated ({info.get('status')}); LIGGGHTS 2 ranks "
-                         f"{wall_l:.0f} s wall for {sim_l:.3g} s simulated, projected "
-                         f"{projected:.0f} s to the same {sim:.3g} s: {projected / wall:.0f}x")
+            lines.append(f"large1e5: LIGGGHTS 2 ranks {wall_l:.0f} s wall ({cpu_l:.0f} s CPU) "
+                         f"for {sim_l:.3g} s simulated (the summary scales it to ours' pile)")
     print()
     print("\n".join(lines))
     print(f"\nwritten {write_table(args.out, COLUMNS, rows)}")
