@@ -161,13 +161,16 @@ def summary_rows(rows):
                f"{sum(r['engine'] == 'ours' for r in g)}",
                "ours_wall_s": st.median(float(r["wall_s"]) for r in ours) if ours else None,
                "ours_cpu_s": st.median(float(r["cpu_s"]) for r in ours) if ours else None}
-        if goal == "large1e5" and ours and lg_all:
+        if goal == "large1e5" and ours and lg_all and lg_all[0].get("simulated_time_s"):
             lg = lg_all[0]
             sim_l = float(lg["simulated_time_s"]) or float("nan")
             scale = float(ours[0]["simulated_time_s"]) / sim_l
             row.update(liggghts_ranks=lg["ranks"], liggghts_settled="window",
                        liggghts_wall_s=float(lg["wall_s"]) * scale,
                        liggghts_cpu_s=float(lg["cpu_s"]) * scale)
+        elif goal == "large1e5" and lg_all:
+            row.update(liggghts_ranks=lg_all[0]["ranks"],
+                       liggghts_settled=f"failed: {lg_all[0]['reason']}"[:160])
         elif lg_all:
             best = None
             for rk in sorted({r["ranks"] for r in lg_all}):

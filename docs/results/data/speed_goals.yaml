@@ -4,10 +4,12 @@ title: 'The engine''s speed goals, whole processes alternating seed by seed: our
 command: python -m bench.goals --only smoke paper large5000 --ranks 1; python -m bench.goals --only large1e5
   --liggghts-window-s 0.005; python -m bench.goals --summary-of GOALS_CSV...
 source: results/bench/goals_summary.csv
-cost: about 25 min of CPU (LIGGGHTS' paper piles 144-192 s each)
+cost: about 40 min of CPU (LIGGGHTS' paper piles 144-192 s each, ours' 10^5 pile 684 s); the 10^5 row
+  of ours transcribed from the command's printed row (the run stopped at LIGGGHTS' refusal before writing
+  its table)
 measured:
   date: '2026-12-24'
-  git_revision: 9ac3114
+  git_revision: 571d86b
   machine: 2 vCPUs, AMD EPYC
 origin: copied
 columns:
