@@ -2,16 +2,17 @@ title: 'One setting for the dip piles: each candidate against the explicit refer
   the dip map''s points, 10 seeds per setting (the first phase), the particle-steps it saves, the quantities
   above their noise floors (error % (noise %)), and the family-wise verdict (Holm over every quantity
   of every pile)'
-command: python -m validation.speed_error study --study validation/speed_error/dip/funnel_multi_mur0p3.yaml
-  --engines ours --runs runs/speed_error_dip/funnel_multi_mur0p3 --out results/speed_error_dip/funnel_multi_mur0p3_first10
-  --first-seeds 10; python -m validation.speed_error.verdict --table "funnel, multi, mu_r 0.3=results/speed_error_dip/funnel_multi_mur0p3_first10/speed_error.csv"
-  --out results/speed_error_dip/verdict.csv
+command: 'for P in funnel_multi_mur0p3 rain_multi_mur0p3: python -m validation.speed_error study --study
+  validation/speed_error/dip/$P.yaml --engines ours --runs runs/speed_error_dip/$P --out results/speed_error_dip/${P}_first10
+  --first-seeds 10; then python -m validation.speed_error.verdict --table "funnel, multi, mu_r 0.3=results/speed_error_dip/funnel_multi_mur0p3_first10/speed_error.csv"
+  --table "rain, multi, mu_r 0.3=results/speed_error_dip/rain_multi_mur0p3_first10/speed_error.csv" --out
+  results/speed_error_dip/verdict.csv'
 source: results/speed_error_dip/verdict.csv
-cost: 'funnel point: 30 piles, the reference 73-106 s of CPU each, the onset scheme 7-13 s, the implicit
-  0.1 setting 17-22 s'
+cost: '60 piles: the funnel reference 73-106 s of CPU each, the rain reference 25-43 s, the onset scheme
+  7-13 s, the implicit 0.1 setting 17-22 s (funnel)'
 measured:
   date: '2026-12-24'
-  git_revision: db098e0
+  git_revision: 95ab02d
   machine: 2 vCPUs, AMD EPYC
 origin: copied
 formats:
