@@ -10,7 +10,8 @@
 #
 # Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting),
 # the cheapest setting checked within noise of the explicit reference on the map's multi-sized
-# funnel pile at mu_r = 0.3 (validation/speed_error/dip/, docs/results/speed_error.md, "One
+# funnel pile and its rain control at mu_r = 0.3, 10 seeds per setting (validation/speed_error/dip/,
+# docs/results/speed_error.md, "One
 # setting for the dip piles"): the presets' onset scheme at 0.4 with 3 sweeps builds that pile
 # taller and steeper (height +6.6 % against a noise floor of 3.4 %, angle +8.3 % against 6.7 %,
 # rejected family-wise), so it is not this answer's setting.
