@@ -149,7 +149,7 @@ GOALS = {"smoke": ("fresh process, ratio of the medians", 20.0),
 def summary_rows(rows):
     """One row per goal: ours' and LIGGGHTS' medians (wall and CPU, settled piles), the ratios
     at LIGGGHTS' best rank count, the goal and whether it is met."""
-    import statistics as st
+    st = statistics
     out = []
     for goal, (what, target) in GOALS.items():
         g = [r for r in rows if r["goal"] == goal]

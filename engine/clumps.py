@@ -135,6 +135,13 @@ def damping_impulse(vn, delta, old, inv_m_eff, cdt, kn_dt, inv_drift, onset, cli
     return new
 
 
+@njit(cache=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def damping_constants(law, dt_s, drift_s):
+    """The sweep's constants of a packed law: (cn dt, kn dt, clip, onset scheme, 1/drift)."""
+    return (law[LAW_CN] * dt_s, law[LAW_KN] * dt_s, law[LAW_CLIP] != 0.0,
+            law[LAW_IMPLICIT] == IMPLICIT_ONSET, 1.0 / drift_s)
+
+
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def clump_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, B, body_of, law, dt_s,
                         drift_s, lam, first, backward):
@@ -143,11 +150,7 @@ def clump_damping_pairs(n_touch, touch_k, touch_inv, pair_i, pair_j, P, B, body_
     dp (r x e)_y / I (+ on i's body, - on j's), and the contact's relative normal velocity is
     that of the members as their bodies move, (v + omega (r_z, -r_x)) . e; 1/m_eff sums both
     bodies' 1/m + (r x e)_y^2 / I.  Member velocities are left stale (place_members after)."""
-    cdt = law[LAW_CN] * dt_s
-    kn_dt = law[LAW_KN] * dt_s
-    clip = law[LAW_CLIP] != 0.0
-    onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
-    inv_drift = 1.0 / drift_s
+    cdt, kn_dt, clip, onset, inv_drift = damping_constants(law, dt_s, drift_s)
     for qq in range(n_touch):
         q = n_touch - 1 - qq if backward else qq
         k = touch_k[q]
@@ -190,11 +193,7 @@ def clump_damping_walls(n_touch, wall_touch, wall_geom, cand, P, B, body_of, wal
     """engine.kernels.implicit_damping_walls for member discs of rigid bodies (as
     clump_damping_pairs).  Returns the work of the moving walls' damping impulses [J]."""
     work = 0.0
-    cdt = law[LAW_CN] * dt_s
-    kn_dt = law[LAW_KN] * dt_s
-    clip = law[LAW_CLIP] != 0.0
-    onset = law[LAW_IMPLICIT] == IMPLICIT_ONSET
-    inv_drift = 1.0 / drift_s
+    cdt, kn_dt, clip, onset, inv_drift = damping_constants(law, dt_s, drift_s)
     for qq in range(n_touch):
         q = n_touch - 1 - qq if backward else qq
         c = wall_touch[q]

@@ -4,19 +4,7 @@ import pandas as pd
 import pytest
 
 from postprocess.dip_answer import answer_table, main, parse_point
-from postprocess.dip_power import bin_centres
-
-
-def table_of(profiles):
-    x = bin_centres()
-    return pd.DataFrame([{"seed": s, "x_over_L": xi, "force_N": fi}
-                         for s, f in profiles.items() for xi, fi in zip(x, f)])
-
-
-def notched(depth, scale=1.0):
-    """A flat profile whose apex window (|x| < 0.1 L) is `depth` low: D = depth exactly."""
-    x = bin_centres()
-    return scale * np.where(np.abs(x) < 0.1, 1.0 - depth, 1.0)
+from tests.test_dip_compare import notched, table_of
 
 
 def ensemble(depths):

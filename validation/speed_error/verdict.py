@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from validation.speed_error.compare import LABELS
+from validation.speed_error.compare import LABELS, welch_half_width
 
 LEVEL = 0.05
 Z95 = 1.959963984540054
@@ -63,7 +63,6 @@ def holm_adjusted(ps):
 def null_draws(rng, n_a, n_b, shift_sd=0.0, draws=4000):
     """|difference of means| and its Welch 95 % half width for draws pairs of ensembles of
     n_a and n_b values from unit normals, the second shifted by shift_sd."""
-    from validation.speed_error.compare import welch_half_width
     a = rng.normal(0.0, 1.0, (draws, n_a))
     b = rng.normal(shift_sd, 1.0, (draws, n_b))
     err = np.abs(a.mean(1) - b.mean(1))
