@@ -45,6 +45,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from bench import write_table                                # noqa: E402
+from rundir.contract import failed_record_dir                # noqa: E402
 
 FAST = ["numerics.dashpot=implicit_onset", "numerics.dashpot_sweeps=3"]
 COLUMNS = ["goal", "engine", "seed", "ranks", "threads", "status", "reason", "cpu_s", "wall_s",
@@ -83,8 +84,8 @@ def run_process(engine, scene, seed, out_dir, sets, ranks=1):
     err = proc.stderr.read().decode().strip()
     info_path = Path(out_dir) / "run.json"
     if not info_path.is_file():
-        # a run that failed (a clog) is recorded beside its would-be directory (rundir.contract)
-        info_path = Path(str(out_dir) + ".failed") / "run.json"
+        # a run that failed (a clog) is recorded beside its would-be directory
+        info_path = failed_record_dir(Path(out_dir)) / "run.json"
     if not info_path.is_file():
         sys.exit(f"error: {engine} seed {seed} left no run.json (exit "
                  f"{os.waitstatus_to_exitcode(status)}): {err.splitlines()[-1] if err else ''}")
