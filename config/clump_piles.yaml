@@ -29,8 +29,6 @@ variants:
   shape_funnel_trimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: trimer}}}
   shape_funnel_pentagon: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: pentagon}}}
   shape_rain_disc: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200}}
-  shape_rain_dimer: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: dimer}}}
-  shape_rain_trimer: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: trimer}}}
   shape_rain_pentagon: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: pentagon}}}
   shape_funnel_pentagon_n5000: {seeds: [1, 2, 3, 4, 5], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2, particles.count: 5000, geometry.base_length_m: 0.6, particles.shape: {kind: clump, preset: pentagon}}}
 
@@ -38,6 +36,17 @@ figures:
   shape_funnel_profiles: {kind: profile_panels, groups: [shape_funnel_disc, shape_funnel_dimer, shape_funnel_trimer, shape_funnel_pentagon],
     labels: ["round grains", "dimers", "trimers", "pentagons"],
     caption: "Base normal-force profiles of rising-funnel piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, implicit dashpot."}
-  shape_rain_profiles: {kind: profile_panels, groups: [shape_rain_disc, shape_rain_dimer, shape_rain_trimer, shape_rain_pentagon],
-    labels: ["round grains", "dimers", "trimers", "pentagons"],
-    caption: "Base normal-force profiles of rain-control piles of round grains and of rigid clumps (dimer, trimer, pentagon), multi-sized, no rolling resistance, mean over seeds; our engine, implicit dashpot."}
+  shape_rain_profiles: {kind: profile_panels, groups: [shape_rain_disc, shape_rain_pentagon],
+    labels: ["round grains", "pentagons"],
+    caption: "Base normal-force profiles of rain-control piles of round grains and of pentagon-like rigid clumps, multi-sized, no rolling resistance, mean over seeds; our engine, implicit dashpot."}
+
+# the angle of repose and D against shape (postprocess.shape_study): a construction's first
+# shape is its reference (round grains); each other shape's D is set against it
+shape_study:
+  ensembles:
+    - [rising funnel, round grains, shape_funnel_disc]
+    - [rising funnel, dimers, shape_funnel_dimer]
+    - [rising funnel, trimers, shape_funnel_trimer]
+    - [rising funnel, pentagons, shape_funnel_pentagon]
+    - [rain control, round grains, shape_rain_disc]
+    - [rain control, pentagons, shape_rain_pentagon]

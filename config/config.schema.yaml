@@ -87,6 +87,17 @@ properties:
         minItems: 1
         description: "[N, mu_r, funnel variant, rain variant]: one row of the verdict table, one point of D against N"
         items: {type: array, minItems: 4, maxItems: 4}
+  # the angle of repose and D against grain shape (workflow/rules/dip.smk, rule shape_study)
+  shape_study:
+    type: object
+    additionalProperties: false
+    required: [ensembles]
+    properties:
+      ensembles:
+        type: array
+        minItems: 2
+        description: "[construction, shape, variant]: a construction's first shape is its reference"
+        items: {type: array, minItems: 3, maxItems: 3, items: {type: string}}
   # coarse-grained stress fields of groups of variants (workflow/rules/stress.smk)
   stress_fields:
     type: object

@@ -127,3 +127,25 @@ def test_the_answer_config_plans_its_verdict_table_from_every_point(project_copy
     r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/dip_map.yaml",
                   "config/dip_answer.yaml", str(bad), "--", "results/ours/dip_answer/verdicts.csv")
     assert r.returncode != 0 and "no_such_variant" in r.stdout + r.stderr
+
+
+def test_the_shape_config_plans_its_shape_table_from_every_ensemble(project_copy, tmp_path):
+    """config/clump_piles.yaml: one shape_study job reading the dip and profile tables of each
+    of its six ensembles, the clump piles on the implicit scheme at their own bound; an
+    ensemble naming an unknown variant is refused before any job."""
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
+                  "config/clump_piles.yaml", "--", "results/ours/shape_study/shapes.csv")
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = r.stdout + r.stderr
+    cmd = [line for line in out.splitlines() if "postprocess.shape_study" in line]
+    assert len(cmd) == 1 and cmd[0].count("--ensemble") == 6, cmd
+    assert "rain control|pentagons|results/tables/ours/shape_rain_pentagon/dip.csv|" \
+           "results/tables/ours/shape_rain_pentagon/dip_profile.csv" in cmd[0]
+    piles = [line for line in out.splitlines() if "rundir.submit" in line and "pentagon" in line]
+    assert piles and all("--set numerics.dashpot=implicit " in p for p in piles)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("shape_study:\n  ensembles:\n    - [rising funnel, round, shape_funnel_disc]\n"
+                   "    - [rising funnel, squares, no_such_variant]\n")
+    r = snakemake(project_copy, "-n", "--cores", "1", "--configfile", "config/clump_piles.yaml",
+                  str(bad), "--", "results/ours/shape_study/shapes.csv")
+    assert r.returncode != 0 and "no_such_variant" in r.stdout + r.stderr

@@ -92,6 +92,8 @@ def dip_targets():
     targets += [f"results/{ENGINE}/dip_conditions/{name}.csv" for name in config.get("dip_conditions", {})]
     if "dip_answer" in config:
         targets.append(f"results/{ENGINE}/dip_answer/verdicts.csv")
+    if "shape_study" in config:
+        targets.append(f"results/{ENGINE}/shape_study/shapes.csv")
     # a study on several engines (compare_engines): each variant's D on each, and the difference
     if config.get("compare_engines"):
         targets += [f"results/engines/{v}/dip_engines.csv" for v in config["variants"]]
@@ -246,6 +248,42 @@ rule dip_answer:
         "logs/dip/answer/{engine}.log",
     shell:
         "python -m postprocess.dip_answer {params.points} --out {output.csv} --out-md {output.md} "
+        "--figure-stem {params.stem} > {log} 2>&1"
+
+
+def shape_ensembles():
+    """[(construction, shape, variant)] of shape_study, each variant checked; a construction's
+    first shape is its reference (the round grains)."""
+    out = []
+    for construction, shape, name in config["shape_study"]["ensembles"]:
+        variant(name)                                # a one-line error for an unknown one
+        out.append((construction, shape, name))
+    return out
+
+
+rule shape_study:
+    """Grain shape against the pile: angle of repose and D per shape and construction, each
+    shape's D against the round grains' (postprocess.shape_study)."""
+    input:
+        tables=lambda w: [f"results/tables/{w.engine}/{v}/{t}"
+                          for _, _, v in shape_ensembles() for t in ("dip.csv", "dip_profile.csv")],
+        code=POSTPROCESS_CODE,
+    output:
+        csv="results/{engine}/shape_study/shapes.csv",
+        md="results/{engine}/shape_study/shapes.md",
+        png=report("results/{engine}/shape_study/shapes.png", category="Stress dip",
+                   caption="../report/shape_study.rst"),
+        pdf="results/{engine}/shape_study/shapes.pdf",
+    params:
+        ensembles=lambda w: " ".join(
+            "--ensemble " + shlex.quote(f"{c}|{s}|results/tables/{w.engine}/{v}/dip.csv|"
+                                        f"results/tables/{w.engine}/{v}/dip_profile.csv")
+            for c, s, v in shape_ensembles()),
+        stem=lambda w, output: output.png[:-len(".png")],
+    log:
+        "logs/shape_study/{engine}.log",
+    shell:
+        "python -m postprocess.shape_study {params.ensembles} --out {output.csv} --out-md {output.md} "
         "--figure-stem {params.stem} > {log} 2>&1"
 
 
