@@ -12,7 +12,7 @@ tidy dip_profile.csv of seed, x_over_L, force_N).  The first shape named for a c
 its reference (the round grains): every other shape of that construction gets D(shape) - D(ref)
 with its percentile bootstrap CI (postprocess.dip.dip_difference, seeds resampled apart;
 "differ" when it excludes 0), and its angle of repose minus the reference's with Welch's 95 %
-interval.  The figure: angle of repose and D against shape, one line per construction, with
+interval; a construction with one shape (e.g. a larger pile of one shape only) has none.  The figure: angle of repose and D against shape, one line per construction, with
 their 95 % intervals.  One-line error on a bad ensemble, before any output is written.
 """
 import argparse
@@ -104,15 +104,21 @@ def shape_table(ensembles):
                         "angle_minus_ref_deg": da, "angle_minus_ref_ci95_deg": da_ci})
         rows.append(row)
     df = pd.DataFrame(rows)
+    # a construction with one shape has no round grains beside it: nothing to set it against
+    alone = df["construction"].map(df["construction"].value_counts()) == 1
+    df.loc[alone, "D_minus_ref_verdict"] = "no round grains at this construction"
+    for c in ("D_minus_ref", "D_minus_ref_ci_low", "D_minus_ref_ci_high", "angle_minus_ref_deg",
+              "angle_minus_ref_ci95_deg"):
+        df.loc[alone, c] = math.nan
     df["angle of repose [deg]"] = [f"{a:.1f} +- {c:.1f}" for a, c in zip(df["angle_deg"], df["angle_ci95_deg"])]
     df["height [mm]"] = [f"{h:.1f} +- {c:.1f}" for h, c in zip(df["height_mm"], df["height_ci95_mm"])]
     df["D [95 % CI]"] = [interval(*v) for v in zip(df["D"], df["D_ci_low"], df["D_ci_high"])]
     df["single runs with a paper-like dip"] = [f"{k} of {n}" for k, n in zip(df["single_run_dips"], df["seeds"])]
-    df["angle - round [deg]"] = ["reference" if v == "reference" else f"{a:+.1f} +- {c:.1f}"
+    df["angle - round [deg]"] = [v if not np.isfinite(a) or v == "reference" else f"{a:+.1f} +- {c:.1f}"
                                  for v, a, c in zip(df["D_minus_ref_verdict"], df["angle_minus_ref_deg"],
                                                     df["angle_minus_ref_ci95_deg"])]
     df["D - D(round) [95 % CI]"] = [
-        "reference" if v == "reference" else f"{interval(d, lo, hi)}: {v}"
+        v if not np.isfinite(d) or v == "reference" else f"{interval(d, lo, hi)}: {v}"
         for v, d, lo, hi in zip(df["D_minus_ref_verdict"], df["D_minus_ref"],
                                 df["D_minus_ref_ci_low"], df["D_minus_ref_ci_high"])]
     return df

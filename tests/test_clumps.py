@@ -435,3 +435,24 @@ def test_a_tiny_dimer_pile_settles_with_the_implicit_dashpot(tmp_path):
     p = run["particles"]
     assert run["info"]["status"] == "ok"
     assert run["base_contacts"].fn_N.sum() == pytest.approx(p.mass_kg.sum() * 9.8, rel=1e-3)
+
+
+def test_the_dip_table_of_a_clump_pile_bins_every_member_contact(dimer_pile):
+    """postprocess.dip on a clump pile: each member disc's base force in its bin (the grains'
+    profile sums to the base's load over the bins), the pile measured from the grains' centres
+    of mass."""
+    from postprocess.dip import PROFILE_EXTENT_L, scaled_profile
+    from rundir.contract import read_run
+    scene, out = dimer_pile
+    run = read_run(out)
+    prof, frame = scaled_profile(run)
+    base = run["base_contacts"]
+    u = (base.x_m - frame["x_ref_m"]) / frame["L_m"]
+    lo, hi = prof.x_over_L.min(), prof.x_over_L.max()
+    half = 0.5 * (prof.x_over_L.iloc[1] - prof.x_over_L.iloc[0])
+    inside = (u >= lo - half) & (u < hi + half)
+    assert prof.force_N.sum() == pytest.approx(base.fn_N[inside].sum(), rel=1e-12)
+    assert prof.n_contacts.sum() == inside.sum() > 0
+    assert hi + half <= PROFILE_EXTENT_L + 1e-12
+    # every grain whose member touches the base is in the pile
+    assert base.particle_id.nunique() <= frame["n_pile"] <= len(run["particles"])

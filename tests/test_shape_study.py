@@ -75,3 +75,16 @@ def test_the_command_writes_table_markdown_and_figure_and_refuses_a_bad_ensemble
     assert not (tmp_path / "w.csv").exists()
     with pytest.raises(ValueError, match="CONSTRUCTION"):
         parse_ensemble("rising funnel|round|d.csv")
+
+
+def test_a_construction_of_one_shape_is_set_against_nothing():
+    flat = ensemble([0.0, 0.0, 0.0, 0.0])
+    df = shape_table([
+        ("rising funnel", "round", dip_row(0.0, -0.01, 0.01, 4, 22.0, 1.0, "no dip"), flat),
+        ("rising funnel", "pentagons", dip_row(0.0, -0.01, 0.01, 4, 26.0, 1.0, "no dip"), flat),
+        ("rising funnel, N 5000", "pentagons", dip_row(0.1, -0.2, 0.3, 2, 27.0, 3.0,
+                                                       "not resolved at this power"), flat)])
+    big = df.iloc[2]
+    assert big["D - D(round) [95 % CI]"] == "no round grains at this construction"
+    assert math.isnan(big["D_minus_ref"]) and math.isnan(big["angle_minus_ref_deg"])
+    assert df.iloc[0]["D - D(round) [95 % CI]"] == "reference"
