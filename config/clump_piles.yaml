@@ -50,3 +50,4 @@ shape_study:
     - [rising funnel, pentagons, shape_funnel_pentagon]
     - [rain control, round grains, shape_rain_disc]
     - [rain control, pentagons, shape_rain_pentagon]
+    - ["rising funnel, N = 5000", pentagons, shape_funnel_pentagon_n5000]

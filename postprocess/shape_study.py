@@ -4,7 +4,7 @@ construction, and each shape's D against the round grains' of the same construct
     python -m postprocess.shape_study \\
         --ensemble 'rising funnel|round grains|DISC/dip.csv|DISC/dip_profile.csv' \\
         --ensemble 'rising funnel|pentagons|PENT/dip.csv|PENT/dip_profile.csv' [...] \\
-        --out shapes.csv [--out-md shapes.md] [--figure-stem shapes]
+        --out shapes.csv [--out-md shapes.md] [--contrasts-out contrasts.csv] [--figure-stem shapes]
 
 Each ensemble: its construction, its shape's name, and the two tables `postprocess.dip` writes
 for the variant (the one-row dip.csv with D, its Fieller 95 % CI, the heights and angles; the
@@ -12,7 +12,9 @@ tidy dip_profile.csv of seed, x_over_L, force_N).  The first shape named for a c
 its reference (the round grains): every other shape of that construction gets D(shape) - D(ref)
 with its percentile bootstrap CI (postprocess.dip.dip_difference, seeds resampled apart;
 "differ" when it excludes 0), and its angle of repose minus the reference's with Welch's 95 %
-interval; a construction with one shape (e.g. a larger pile of one shape only) has none.  The figure: angle of repose and D against shape, one line per construction, with
+interval; a construction with one shape (e.g. a larger pile of one shape only) has none.
+--contrasts-out: per shape built both ways, D(first construction) - D(other) with its bootstrap
+CI (funnel minus rain: a dip the control lacks).  The figure: angle of repose and D against shape, one line per construction, with
 their 95 % intervals.  One-line error on a bad ensemble, before any output is written.
 """
 import argparse
@@ -124,6 +126,25 @@ def shape_table(ensembles):
     return df
 
 
+def construction_contrasts(ensembles):
+    """Per shape built both ways: D(first construction) - D(other) with its percentile bootstrap
+    CI (e.g. funnel minus rain: a dip the control lacks, Vanel's test) -> DataFrame."""
+    first = ensembles[0][0]
+    tables = {(c, s): p for c, s, _, p in ensembles}
+    rows = []
+    for (c, shape), profile in tables.items():
+        if c == first or (first, shape) not in tables:
+            continue
+        d = dip_difference(tables[(first, shape)], profile)
+        rows.append({"contrast": f"{first} - {c}", "shape": shape,
+                     "D_difference": d["D_difference"], "ci_low": d["ci_low"], "ci_high": d["ci_high"],
+                     "verdict": "differ" if d["ci_low"] > 0 or d["ci_high"] < 0
+                     else "no difference resolved"})
+    df = pd.DataFrame(rows, columns=["contrast", "shape", "D_difference", "ci_low", "ci_high", "verdict"])
+    df["D(a) - D(b) [95 % CI]"] = [interval(*v) for v in zip(df["D_difference"], df["ci_low"], df["ci_high"])]
+    return df
+
+
 MARKDOWN_COLUMNS = ("construction", "shape", "seeds", "angle of repose [deg]", "angle - round [deg]",
                     "height [mm]", "D [95 % CI]", "verdict", "D - D(round) [95 % CI]",
                     "single runs with a paper-like dip")
@@ -142,11 +163,12 @@ def shape_figure(df, out_stem):
     x_of = {s: k for k, s in enumerate(shapes)}
     fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2))
     for k, (construction, g) in enumerate(df.groupby("construction", sort=False)):
-        x = np.array([x_of[s] for s in g["shape"]]) + 0.08 * (k - 0.5)   # intervals side by side
-        axes[0].errorbar(x, g["angle_deg"], yerr=g["angle_ci95_deg"], marker="os"[k % 2],
-                         ls="-", color=f"C{k}", capsize=3, label=construction)
+        x = np.array([x_of[s] for s in g["shape"]]) + 0.08 * k   # intervals side by side
+        # shapes are categories: points, no line between them
+        axes[0].errorbar(x, g["angle_deg"], yerr=g["angle_ci95_deg"], marker="osD^"[k % 4],
+                         ls="none", color=f"C{k}", capsize=3, label=construction)
         axes[1].errorbar(x, g["D"], yerr=[g["D"] - g["D_ci_low"], g["D_ci_high"] - g["D"]],
-                         marker="os"[k % 2], ls="-", color=f"C{k}", capsize=3, label=construction)
+                         marker="osD^"[k % 4], ls="none", color=f"C{k}", capsize=3, label=construction)
     axes[1].axhline(0.0, color="0.5", lw=0.8)
     for ax in axes:
         ax.set_xticks(range(len(shapes)), shapes)
@@ -167,21 +189,29 @@ def main(argv=None):
                          "shape is its reference)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--out-md")
+    ap.add_argument("--contrasts-out", help="CSV: per shape built both ways, D(first "
+                                             "construction) - D(other) with its CI")
     ap.add_argument("--figure-stem")
     args = ap.parse_args(argv)
     try:
         specs = [parse_ensemble(e) for e in args.ensemble]
-        df = shape_table([(c, s, read_table(d), read_table(p)) for c, s, d, p in specs])
+        ensembles = [(c, s, read_table(d), read_table(p)) for c, s, d, p in specs]
+        df = shape_table(ensembles)
+        contrasts = construction_contrasts(ensembles)
     except (ValueError, OSError) as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return 2
     df.to_csv(args.out, index=False)
+    if args.contrasts_out:
+        contrasts.to_csv(args.contrasts_out, index=False)
     if args.out_md:
         with open(args.out_md, "w") as fh:
             fh.write(shape_markdown(df))
     if args.figure_stem:
         shape_figure(df, args.figure_stem)
     print(shape_markdown(df))
+    if len(contrasts):
+        print(contrasts[["contrast", "shape", "D(a) - D(b) [95 % CI]", "verdict"]].to_string(index=False))
     return 0
 
 

@@ -5,7 +5,8 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from postprocess.shape_study import main, parse_ensemble, shape_table, welch_difference
+from postprocess.shape_study import (construction_contrasts, main, parse_ensemble, shape_table,
+                                     welch_difference)
 from tests.test_dip_compare import notched, table_of
 
 
@@ -62,7 +63,9 @@ def test_the_command_writes_table_markdown_and_figure_and_refuses_a_bad_ensemble
             args += ["--ensemble", f"{c}|{s}|{paths[key][0]}|{paths[key][1]}"]
     out = tmp_path / "s.csv"
     assert main(args + ["--out", str(out), "--out-md", str(tmp_path / "s.md"),
+                        "--contrasts-out", str(tmp_path / "c.csv"),
                         "--figure-stem", str(tmp_path / "s")]) == 0
+    assert list(pd.read_csv(tmp_path / "c.csv")["shape"]) == ["round grains", "pentagons"]
     assert len(pd.read_csv(out)) == 4
     assert (tmp_path / "s.png").stat().st_size > 0
     assert "| rain control | pentagons | 4 |" in (tmp_path / "s.md").read_text()
@@ -88,3 +91,17 @@ def test_a_construction_of_one_shape_is_set_against_nothing():
     assert big["D - D(round) [95 % CI]"] == "no round grains at this construction"
     assert math.isnan(big["D_minus_ref"]) and math.isnan(big["angle_minus_ref_deg"])
     assert df.iloc[0]["D - D(round) [95 % CI]"] == "reference"
+
+
+def test_each_shape_built_both_ways_gets_first_construction_minus_the_other():
+    flat, dipped = ensemble([0.0, 0.0, 0.0, 0.0]), ensemble([0.2, 0.2, 0.2, 0.2])
+    row = dip_row(0.0, -0.01, 0.01, 4, 22.0, 1.0)
+    c = construction_contrasts([("rising funnel", "round", row, flat),
+                                ("rising funnel", "pentagons", row, dipped),
+                                ("rain control", "pentagons", row, flat)])
+    assert len(c) == 1                                   # round grains are not rained here
+    r = c.iloc[0]
+    assert (r["contrast"], r["shape"], r["verdict"]) == ("rising funnel - rain control",
+                                                         "pentagons", "differ")
+    assert r["D_difference"] == pytest.approx(0.2, abs=1e-12)
+    assert r["D(a) - D(b) [95 % CI]"] == "+0.200 [+0.200, +0.200]"

@@ -271,6 +271,7 @@ rule shape_study:
     output:
         csv="results/{engine}/shape_study/shapes.csv",
         md="results/{engine}/shape_study/shapes.md",
+        contrasts="results/{engine}/shape_study/contrasts.csv",
         png=report("results/{engine}/shape_study/shapes.png", category="Stress dip",
                    caption="../report/shape_study.rst"),
         pdf="results/{engine}/shape_study/shapes.pdf",
@@ -284,7 +285,7 @@ rule shape_study:
         "logs/shape_study/{engine}.log",
     shell:
         "python -m postprocess.shape_study {params.ensembles} --out {output.csv} --out-md {output.md} "
-        "--figure-stem {params.stem} > {log} 2>&1"
+        "--contrasts-out {output.contrasts} --figure-stem {params.stem} > {log} 2>&1"
 
 
 rule dip_power:
