@@ -1,11 +1,20 @@
 # Grain shape without rolling resistance: the multi-sized piles (1.35-1.65 mm) of round grains
 # and of rigid clumps (scene particles.shape presets dimer, trimer, pentagon; docs/clumps.md),
-# mu_r = 0, for the rising funnel (20 mm outlet) and the rain control, about a thousand grains,
-# 20 seeds each, and the most angular shape (pentagon) at five thousand grains (5 seeds): the
-# angle of repose and the dip index against shape, to set beside the rolling-resistance points
-# of config/dip_map.yaml and the experiments (round grains: no dip; angular grains: a dip).
+# mu_r = 0: the rising funnel (20 mm outlet) of every shape and the rain control of round grains
+# and of pentagons (the most angular shape), about a thousand grains, and the pentagon funnel
+# pile at five thousand grains: the angle of repose and the dip index against shape, to set
+# beside the rolling-resistance points of config/dip_map.yaml and the experiments (round grains:
+# no dip; angular grains: a dip).  docs/results/shape.md.
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/clump_piles.yaml
+# -> results/ours/shape_study/shapes.{csv,md,png,pdf} (angle and D per shape, each shape against
+# the round grains), contrasts.csv (funnel minus rain per shape), and the profile panels
+# results/figures/ours/shape_{funnel,rain}_profiles.png.
+#
+# Seeds, fixed before any pile ran and run in that order: 1-20 for the round grains and the
+# pentagons of both constructions, 1-10 for the dimers and trimers (their angle of repose; their
+# seeds 11-20 were to follow and were not run for time), 1-4 at five thousand grains (the fifth
+# was not run for time).  No pile failed.
 #
 # Numerics: the studies' fast setting (config/dip_map.yaml's): the implicit dashpot, dt 0.1 of
 # each variant's own stability bound (scene.derived: a clump's bound uses its contact masses, the
@@ -15,7 +24,8 @@
 # their circumscribed diameters, hold fewer grains than 1055 in the paper's 0.075 m funnel),
 # 0.2 m for the five-thousand-grain pentagon piles.  The rain bases are config/dip_map.yaml's
 # multi-sized mu_r = 0 ones (not fitted to each shape's footprint: grains rolling off are lost).
-# Not run here: a clump pile steps two to six member discs per grain (docs/clumps.md, "Cost").
+# Cost (2 shared vCPUs, CPU seconds per pile, median): round grains 14 (rain 19), dimers 49,
+# trimers 62, pentagons 107 (rain 73); config/README.md has the whole study's.
 engine: ours
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]
 bin_width_m: 5.0e-3
@@ -25,12 +35,12 @@ set_all: {particles.inertia: sphere, geometry.funnel_outlet_width_m: 0.020}
 
 variants:
   shape_funnel_disc: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11}}
-  shape_funnel_dimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: dimer}}}
-  shape_funnel_trimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: trimer}}}
+  shape_funnel_dimer: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: dimer}}}
+  shape_funnel_trimer: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: trimer}}}
   shape_funnel_pentagon: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: pentagon}}}
   shape_rain_disc: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200}}
   shape_rain_pentagon: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: pentagon}}}
-  shape_funnel_pentagon_n5000: {seeds: [1, 2, 3, 4, 5], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2, particles.count: 5000, geometry.base_length_m: 0.6, particles.shape: {kind: clump, preset: pentagon}}}
+  shape_funnel_pentagon_n5000: {seeds: [1, 2, 3, 4], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2, particles.count: 5000, geometry.base_length_m: 0.6, particles.shape: {kind: clump, preset: pentagon}}}
 
 figures:
   shape_funnel_profiles: {kind: profile_panels, groups: [shape_funnel_disc, shape_funnel_dimer, shape_funnel_trimer, shape_funnel_pentagon],
