@@ -120,9 +120,10 @@ def shape_table(ensembles):
                                  for v, a, c in zip(df["D_minus_ref_verdict"], df["angle_minus_ref_deg"],
                                                     df["angle_minus_ref_ci95_deg"])]
     df["D - D(round) [95 % CI]"] = [
-        v if not np.isfinite(d) or v == "reference" else f"{interval(d, lo, hi)}: {v}"
+        v if not np.isfinite(d) or v == "reference" else interval(d, lo, hi)
         for v, d, lo, hi in zip(df["D_minus_ref_verdict"], df["D_minus_ref"],
                                 df["D_minus_ref_ci_low"], df["D_minus_ref_ci_high"])]
+    df["against round"] = df["D_minus_ref_verdict"]
     return df
 
 
@@ -147,7 +148,7 @@ def construction_contrasts(ensembles):
 
 MARKDOWN_COLUMNS = ("construction", "shape", "seeds", "angle of repose [deg]", "angle - round [deg]",
                     "height [mm]", "D [95 % CI]", "verdict", "D - D(round) [95 % CI]",
-                    "single runs with a paper-like dip")
+                    "against round", "single runs with a paper-like dip")
 
 
 def shape_markdown(df):

@@ -39,6 +39,7 @@ def test_each_shape_gets_its_difference_from_its_constructions_first_shape():
     assert df.iloc[3]["reference"] == "round"
     assert pent["D [95 % CI]"] == "+0.200 [+0.190, +0.210]"
     assert pent["height [mm]"] == "30.0 +- 1.0"
+    assert (pent["D - D(round) [95 % CI]"], pent["against round"]) == ("+0.200 [+0.200, +0.200]", "differ")
 
 
 def test_welch_interval_of_two_equal_ensembles_is_the_pooled_t_interval():
