@@ -13,8 +13,9 @@
 #
 # Seeds, fixed before any pile ran and run in that order: 1-20 for the round grains and the
 # pentagons of both constructions, 1-10 for the dimers and trimers (their angle of repose; their
-# seeds 11-20 were to follow and were not run for time), 1-4 at five thousand grains (the fifth
-# was not run for time).  No pile failed.
+# seeds 11-20 were to follow and were not run for time), 1-2 at five thousand grains (seeds 3-5
+# were to follow and were not run for time: such a pile takes about an hour of CPU).  No pile
+# failed.
 #
 # Numerics: the studies' fast setting (config/dip_map.yaml's): the implicit dashpot, dt 0.1 of
 # each variant's own stability bound (scene.derived: a clump's bound uses its contact masses, the
@@ -40,7 +41,7 @@ variants:
   shape_funnel_pentagon: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: pentagon}}}
   shape_rain_disc: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200}}
   shape_rain_pentagon: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: pentagon}}}
-  shape_funnel_pentagon_n5000: {seeds: [1, 2, 3, 4], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2, particles.count: 5000, geometry.base_length_m: 0.6, particles.shape: {kind: clump, preset: pentagon}}}
+  shape_funnel_pentagon_n5000: {seeds: [1, 2], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2, particles.count: 5000, geometry.base_length_m: 0.6, particles.shape: {kind: clump, preset: pentagon}}}
 
 figures:
   shape_funnel_profiles: {kind: profile_panels, groups: [shape_funnel_disc, shape_funnel_dimer, shape_funnel_trimer, shape_funnel_pentagon],
