@@ -131,14 +131,14 @@ def test_the_answer_config_plans_its_verdict_table_from_every_point(project_copy
 
 def test_the_shape_config_plans_its_shape_table_from_every_ensemble(project_copy, tmp_path):
     """config/clump_piles.yaml: one shape_study job reading the dip and profile tables of each
-    of its seven ensembles, the clump piles on the implicit scheme at their own bound; an
+    of its six ensembles, the clump piles on the implicit scheme at their own bound; an
     ensemble naming an unknown variant is refused before any job."""
     r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile",
                   "config/clump_piles.yaml", "--", "results/ours/shape_study/shapes.csv")
     assert r.returncode == 0, r.stderr[-3000:]
     out = r.stdout + r.stderr
     cmd = [line for line in out.splitlines() if "postprocess.shape_study" in line]
-    assert len(cmd) == 1 and cmd[0].count("--ensemble") == 7, cmd
+    assert len(cmd) == 1 and cmd[0].count("--ensemble") == 6, cmd
     assert "rain control|pentagons|results/tables/ours/shape_rain_pentagon/dip.csv|" \
            "results/tables/ours/shape_rain_pentagon/dip_profile.csv" in cmd[0]
     piles = [line for line in out.splitlines() if "rundir.submit" in line and "pentagon" in line]
