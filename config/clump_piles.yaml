@@ -11,7 +11,7 @@
 # results/figures/ours/shape_{funnel,rain}_profiles.png.
 #
 # Seeds, fixed before any pile ran and run in that order: 1-20 for every variant (the dimers'
-# and trimers' 11-20 last).  No pile failed.
+# and trimers' 11-20 last).  One pile failed: trimer seed 13 clogged (failed_seeds below).
 #
 # Five thousand pentagons (not here): the variant
 #   {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.2,
@@ -41,7 +41,8 @@ set_all: {particles.inertia: sphere, geometry.funnel_outlet_width_m: 0.020}
 variants:
   shape_funnel_disc: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11}}
   shape_funnel_dimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: dimer}}}
-  shape_funnel_trimer: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: trimer}}}
+  # seed 13 clogged (536 trimers arched in the funnel): recorded, counted in the clog rate, not replaced
+  shape_funnel_trimer: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 15, 16, 17, 18, 19, 20], failed_seeds: [13], scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: trimer}}}
   shape_funnel_pentagon: {scene: config/scenes/paper_multi.yaml, set: {geometry.funnel_height_m: 0.11, particles.shape: {kind: clump, preset: pentagon}}}
   shape_rain_disc: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200}}
   shape_rain_pentagon: {scene: config/scenes/paper_multi.yaml, set: {construction.method: rain, geometry.base_length_m: 0.156, construction.rain_width_m: 0.19, particles.count: 2200, particles.shape: {kind: clump, preset: pentagon}}}

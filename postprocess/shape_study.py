@@ -35,7 +35,7 @@ from rundir.cli import one_line, read_table  # noqa: E402
 
 DIP_COLUMNS = ("D", "ci_low", "ci_high", "n_seeds", "verdict", "angle_of_repose_deg_mean",
                "angle_of_repose_deg_ci95", "height_m_mean", "height_m_ci95",
-               "single_run_dips")
+               "single_run_dips", "n_seeds_tried", "n_failed")
 CONFIDENCE = 0.95
 
 
@@ -88,7 +88,8 @@ def shape_table(ensembles):
                "angle_ci95_deg": float(d["angle_of_repose_deg_ci95"]),
                "height_mm": 1e3 * float(d["height_m_mean"]),
                "height_ci95_mm": 1e3 * float(d["height_m_ci95"]),
-               "single_run_dips": int(d["single_run_dips"])}
+               "single_run_dips": int(d["single_run_dips"]),
+               "seeds_tried": int(d["n_seeds_tried"]), "seeds_failed": int(d["n_failed"])}
         if construction not in refs:
             refs[construction] = (shape, row, profile)
             row.update({"reference": shape, "D_minus_ref": 0.0, "D_minus_ref_ci_low": 0.0,
@@ -115,6 +116,7 @@ def shape_table(ensembles):
     df["angle of repose [deg]"] = [f"{a:.1f} +- {c:.1f}" for a, c in zip(df["angle_deg"], df["angle_ci95_deg"])]
     df["height [mm]"] = [f"{h:.1f} +- {c:.1f}" for h, c in zip(df["height_mm"], df["height_ci95_mm"])]
     df["D [95 % CI]"] = [interval(*v) for v in zip(df["D"], df["D_ci_low"], df["D_ci_high"])]
+    df["seeds failed of tried"] = [f"{k} of {n}" for k, n in zip(df["seeds_failed"], df["seeds_tried"])]
     df["single runs with a paper-like dip"] = [f"{k} of {n}" for k, n in zip(df["single_run_dips"], df["seeds"])]
     df["angle - round [deg]"] = [v if not np.isfinite(a) or v == "reference" else f"{a:+.1f} +- {c:.1f}"
                                  for v, a, c in zip(df["D_minus_ref_verdict"], df["angle_minus_ref_deg"],
@@ -148,7 +150,7 @@ def construction_contrasts(ensembles):
 
 MARKDOWN_COLUMNS = ("construction", "shape", "seeds", "angle of repose [deg]", "angle - round [deg]",
                     "height [mm]", "D [95 % CI]", "verdict", "D - D(round) [95 % CI]",
-                    "against round", "single runs with a paper-like dip")
+                    "against round", "single runs with a paper-like dip", "seeds failed of tried")
 
 
 def shape_markdown(df):

@@ -17,7 +17,8 @@ def ensemble(depths):
 def dip_row(d, lo, hi, n, angle, angle_ci, verdict="dip"):
     return pd.DataFrame([{"D": d, "ci_low": lo, "ci_high": hi, "n_seeds": n, "verdict": verdict,
                           "angle_of_repose_deg_mean": angle, "angle_of_repose_deg_ci95": angle_ci,
-                          "height_m_mean": 0.03, "height_m_ci95": 0.001, "single_run_dips": 1}])
+                          "height_m_mean": 0.03, "height_m_ci95": 0.001, "single_run_dips": 1,
+                          "n_seeds_tried": n + 1, "n_failed": 1}])
 
 
 def test_each_shape_gets_its_difference_from_its_constructions_first_shape():
@@ -39,6 +40,7 @@ def test_each_shape_gets_its_difference_from_its_constructions_first_shape():
     assert df.iloc[3]["reference"] == "round"
     assert pent["D [95 % CI]"] == "+0.200 [+0.190, +0.210]"
     assert pent["height [mm]"] == "30.0 +- 1.0"
+    assert pent["seeds failed of tried"] == "1 of 5"
     assert (pent["D - D(round) [95 % CI]"], pent["against round"]) == ("+0.200 [+0.200, +0.200]", "differ")
 
 

@@ -7,4 +7,4 @@ measured:
   git_revision: pending
   machine: pending
 origin: copied
-columns: [construction, shape, seeds, "angle of repose [deg]", "angle - round [deg]", "height [mm]", "D [95 % CI]", verdict, "D - D(round) [95 % CI]", against round, single runs with a paper-like dip]
+columns: [construction, shape, seeds, "angle of repose [deg]", "angle - round [deg]", "height [mm]", "D [95 % CI]", verdict, "D - D(round) [95 % CI]", against round, single runs with a paper-like dip, seeds failed of tried]
