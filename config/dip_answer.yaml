@@ -8,13 +8,13 @@
 # -> results/ours/dip_answer/verdicts.{csv,md} (D of funnel and rain, funnel - rain, at each N
 # and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure and contrasts.
 #
-# Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting),
-# the cheapest setting checked within noise of the explicit reference on the map's multi-sized
-# funnel pile and its rain control at mu_r = 0.3, 10 seeds per setting (validation/speed_error/dip/,
-# docs/results/speed_error.md, "One
-# setting for the dip piles"): the presets' onset scheme at 0.4 with 3 sweeps builds that pile
-# taller and steeper (height +6.6 % against a noise floor of 3.4 %, angle +8.3 % against 6.7 %,
-# rejected family-wise), so it is not this answer's setting.
+# Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting).
+# On the map's four multi-sized points at about a thousand grains (validation/speed_error/dip/,
+# docs/results/speed_error.md, "One setting for the dip piles": mu_r = 0 at 20 seeds per
+# setting, mu_r = 0.3 at 10) neither it nor the presets' onset scheme at 0.4 with 3 sweeps is
+# rejected family-wise, but the onset scheme builds the mu_r = 0.3 funnel pile taller (+6.6 %
+# against a noise floor of 3.4 %) and steeper (+8.3 % against 6.7 %); until the second phase of
+# the mu_r = 0.3 points decides, the answer runs at the setting that shows no such lean.
 #
 # Seeds, declared before any pile of this config ran: 1-20 at every map point and N = 5000
 # point, 1-12 at N = 10^4.  A seed that clogs is recorded as a failed seed of its variant
