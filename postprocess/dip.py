@@ -208,6 +208,18 @@ def mean_ci(values, confidence=CONFIDENCE):
                                   * v.std(ddof=1) / math.sqrt(len(v)))
 
 
+def welch_half_width(sd1, n1, sd2, n2, level=CONFIDENCE):
+    """Half width of the CI of the difference of two means with unequal variances (Welch)."""
+    v1, v2 = sd1 ** 2 / n1, sd2 ** 2 / n2
+    se2 = v1 + v2
+    if not (n1 >= 2 and n2 >= 2) or not np.isfinite(se2):
+        return np.nan
+    if se2 == 0:
+        return 0.0
+    nu = se2 ** 2 / (v1 ** 2 / (n1 - 1) + v2 ** 2 / (n2 - 1))
+    return float(stats.t.ppf(0.5 + level / 2, nu) * np.sqrt(se2))
+
+
 def single_run_dip(windows, margin=PAPER_DIP_MARGIN):
     """Per seed: True when the apex window is at least `margin` below both flank windows."""
     return ((windows["apex_N"] <= (1 - margin) * windows["flank_left_N"])
@@ -254,6 +266,11 @@ def dip_difference(table_a, table_b, confidence=CONFIDENCE, n_boot=4000, rng_see
     lo, hi = np.percentile(diff, [tail, 100 - tail])
     return {"D_difference": float(out[0][0] - out[1][0]), "ci_low": float(lo),
             "ci_high": float(hi)}
+
+
+def difference_verdict(result):
+    """'differ' when the CI of a difference (dip_difference: ci_low, ci_high) excludes 0."""
+    return "differ" if result["ci_low"] > 0 or result["ci_high"] < 0 else "no difference resolved"
 
 
 def verdict(result, resolvable_dip=0.05):

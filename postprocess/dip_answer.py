@@ -23,7 +23,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from postprocess.dip import check_tidy, dip_difference, dip_index, verdict  # noqa: E402
+from postprocess.dip import (check_tidy, difference_verdict, dip_difference,  # noqa: E402
+                            dip_index, verdict)
 from postprocess.figures import save_figure  # noqa: E402
 from rundir.cli import one_line, read_table  # noqa: E402
 
@@ -58,8 +59,7 @@ def answer_table(points):
                      "rain_seeds": r["n_seeds"], "rain_verdict": verdict(r),
                      "funnel_minus_rain": d["D_difference"], "diff_ci_low": d["ci_low"],
                      "diff_ci_high": d["ci_high"],
-                     "funnel_minus_rain_verdict": "differ" if d["ci_low"] > 0 or d["ci_high"] < 0
-                     else "no difference resolved"})
+                     "funnel_minus_rain_verdict": difference_verdict(d)})
     return pd.DataFrame(rows).sort_values(["mu_r", "N"]).reset_index(drop=True)
 
 

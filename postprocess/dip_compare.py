@@ -23,7 +23,7 @@ import sys
 import pandas as pd
 
 from postprocess.deck_flag import DECK_COLUMN, NOTE, any_edited
-from postprocess.dip import check_tidy, dip_difference, dip_index, verdict
+from postprocess.dip import check_tidy, difference_verdict, dip_difference, dip_index, verdict
 from postprocess.seeds import clog_columns
 from rundir.cli import one_line, read_table
 
@@ -82,7 +82,7 @@ def contrast_table(pairs):
         rows.append({"contrast": label, "mu_r": float(mu), "D_a": dip_index(a)["D"],
                      "D_b": dip_index(b)["D"], "D_difference": d["D_difference"],
                      "ci_low": d["ci_low"], "ci_high": d["ci_high"],
-                     "differ": bool(d["ci_low"] > 0.0 or d["ci_high"] < 0.0),
+                     "differ": difference_verdict(d) == "differ",
                      DECK_COLUMN: any_edited([a, b])})
     return pd.DataFrame(rows)
 

@@ -29,7 +29,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from postprocess.dip import check_tidy, dip_difference  # noqa: E402
+from postprocess.dip import (check_tidy, difference_verdict, dip_difference,  # noqa: E402
+                            welch_half_width)
 from postprocess.figures import save_figure  # noqa: E402
 from rundir.cli import one_line, read_table  # noqa: E402
 
@@ -58,14 +59,10 @@ def check_dip_row(dip, where):
 def welch_difference(mean_a, ci_a, n_a, mean_b, ci_b, n_b, confidence=CONFIDENCE):
     """(a - b, half width of its Welch interval) from two means with their t half widths over
     n_a and n_b values (the standard errors recovered from the half widths)."""
-    se = []
-    for ci, n in ((ci_a, n_a), (ci_b, n_b)):
-        if n < 2 or not np.isfinite(ci):
-            return mean_a - mean_b, math.nan
-        se.append(ci / stats.t.ppf(0.5 + confidence / 2, n - 1))
-    va, vb = se[0] ** 2, se[1] ** 2
-    dof = (va + vb) ** 2 / (va ** 2 / (n_a - 1) + vb ** 2 / (n_b - 1)) if va + vb > 0 else n_a + n_b - 2
-    return mean_a - mean_b, float(stats.t.ppf(0.5 + confidence / 2, dof) * math.sqrt(va + vb))
+    if n_a < 2 or n_b < 2:
+        return mean_a - mean_b, math.nan
+    sd = [ci / stats.t.ppf(0.5 + confidence / 2, n - 1) * math.sqrt(n) for ci, n in ((ci_a, n_a), (ci_b, n_b))]
+    return mean_a - mean_b, welch_half_width(sd[0], n_a, sd[1], n_b, confidence)
 
 
 def interval(value, low, high, digits=3):
@@ -102,8 +99,7 @@ def shape_table(ensembles):
                                          ref["angle_deg"], ref["angle_ci95_deg"], ref["seeds"])
             row.update({"reference": ref_shape, "D_minus_ref": diff["D_difference"],
                         "D_minus_ref_ci_low": diff["ci_low"], "D_minus_ref_ci_high": diff["ci_high"],
-                        "D_minus_ref_verdict": "differ" if diff["ci_low"] > 0 or diff["ci_high"] < 0
-                        else "no difference resolved",
+                        "D_minus_ref_verdict": difference_verdict(diff),
                         "angle_minus_ref_deg": da, "angle_minus_ref_ci95_deg": da_ci})
         rows.append(row)
     df = pd.DataFrame(rows)
@@ -141,8 +137,7 @@ def construction_contrasts(ensembles):
         d = dip_difference(tables[(first, shape)], profile)
         rows.append({"contrast": f"{first} - {c}", "shape": shape,
                      "D_difference": d["D_difference"], "ci_low": d["ci_low"], "ci_high": d["ci_high"],
-                     "verdict": "differ" if d["ci_low"] > 0 or d["ci_high"] < 0
-                     else "no difference resolved"})
+                     "verdict": difference_verdict(d)})
     df = pd.DataFrame(rows, columns=["contrast", "shape", "D_difference", "ci_low", "ci_high", "verdict"])
     df["D(a) - D(b) [95 % CI]"] = [interval(*v) for v in zip(df["D_difference"], df["ci_low"], df["ci_high"])]
     return df

@@ -41,7 +41,7 @@ import pandas as pd
 from scipy import stats
 
 from postprocess import cg
-from postprocess.dip import dip_index, pile_frame, tidy_table
+from postprocess.dip import dip_index, pile_frame, tidy_table, welch_half_width
 from rundir.contract import RunDirError, read_run
 
 HEIGHTS_L = (0.05, 0.15, 0.25)
@@ -146,12 +146,8 @@ PER_SEED = (*TILT_WINDOWS_L, "apex_load_ratio", "flank_load_ratio", "column_weig
 def welch_ci(a, b, confidence=CONFIDENCE):
     """(mean(a) - mean(b), low, high): Welch's t interval."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
     d = a.mean() - b.mean()
-    if va + vb == 0:
-        return d, d, d
-    dof = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
-    h = stats.t.ppf(0.5 + confidence / 2, dof) * np.sqrt(va + vb)
+    h = welch_half_width(a.std(ddof=1), len(a), b.std(ddof=1), len(b), confidence)
     return d, d - h, d + h
 
 

@@ -29,10 +29,9 @@ noise": the ensembles cannot tell the setting from the reference.
 """
 import numpy as np
 import pandas as pd
-from scipy import stats
 from scipy.spatial import cKDTree
 
-from postprocess.dip import dip_difference, tidy_table
+from postprocess.dip import dip_difference, tidy_table, welch_half_width
 from postprocess.ensemble import mean_profile
 from postprocess.metrics import pile_metrics
 from postprocess.profile import base_profile
@@ -56,18 +55,6 @@ LABELS = {
     "lost_fraction": "lost particles (fraction, absolute)",
     "clog_rate": "clog rate (fraction of runs, absolute)",
 }
-
-
-def welch_half_width(sd1, n1, sd2, n2, level=0.95):
-    """Half width of the CI of the difference of two means with unequal variances."""
-    v1, v2 = sd1 ** 2 / n1, sd2 ** 2 / n2
-    se2 = v1 + v2
-    if not (n1 >= 2 and n2 >= 2) or not np.isfinite(se2):
-        return np.nan
-    if se2 == 0:
-        return 0.0
-    nu = se2 ** 2 / (v1 ** 2 / (n1 - 1) + v2 ** 2 / (n2 - 1))
-    return float(stats.t.ppf(0.5 + level / 2, nu) * np.sqrt(se2))
 
 
 def max_overlap_fraction(run):

@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from validation.speed_error.compare import LABELS, welch_half_width
+from postprocess.dip import welch_half_width
+from validation.speed_error.compare import LABELS
 
 LEVEL = 0.05
 Z95 = 1.959963984540054
