@@ -13,9 +13,9 @@ from scene.derived import (IMPLICIT_DASHPOTS, damping_ratio, mean_diameter_m, re
 from scene.load import DENSE_PACKING_DT_FRACTION, SceneError, load_resolved, load_scene
 from scene.resolved import IMPLICIT_DENSE_PACKING_DT_FRACTION, dense_packing_fraction
 from validation.speed_error import compare, settings
-from validation.speed_error.__main__ import main as se_main, preset_scene
+from validation.speed_error.__main__ import main as se_main, preset_scene, run_missing
 from validation.speed_error.study import (analyse, cheapest_below_noise, knobs_of, load_study,
-                                          resolved_scene, run_one, runs_of)
+                                          resolved_scene, run_one, run_records, runs_of)
 
 SMOKE = "config/scenes/smoke_mono.yaml"
 
@@ -229,6 +229,23 @@ def test_a_run_that_left_no_record_is_a_failed_seed_tried(tmp_path):
     clog = table[(table["setting"] == "same") & (table["quantity"] == "clog_rate")].iloc[0]
     assert clog["error"] == 0.0
     assert "same" not in cheapest_below_noise(table)
+
+
+def test_runs_in_two_processes_log_their_costs(tmp_path):
+    """A study run with --jobs 2 starts each pile in a process of its own; each one's costs (its
+    CPU seconds among them) reach RUNS/costs.csv as they do when the piles run in the study's own
+    process.  Two refused runs (dt 0.9 of the bound): a process each, no step."""
+    path = write_study(tmp_path, {"reference": {"group": "reference",
+                                                "knobs": {"dt_fraction": 0.9}}},
+                       {"reference": [3, 4], "variant": [5], "liggghts": [5]})
+    runs = tmp_path / "runs"
+    todo = [("reference", "ours", s, runs / "reference" / "ours" / f"seed{s}") for s in (3, 4)]
+    run_missing(path, todo, runs, 2)
+    costs = pd.read_csv(runs / "costs.csv")
+    assert sorted(costs["seed"]) == [3, 4]
+    assert set(costs["status"]) == {"failed"} and costs["cpu_time_s"].notna().all()
+    recs = run_records(load_study(path), runs)
+    assert recs["cpu_time_s"].notna().all() and len(recs) == 2
 
 
 def test_a_refused_setting_is_counted_failed_and_never_chosen(tmp_path):

@@ -15,6 +15,7 @@ speed_error.csv (one row per setting x engine x quantity), speed_error.md (the s
 setting), pareto.png / pareto.pdf, runs.csv (one row per run).  Exit 2 on bad input.
 """
 import argparse
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -39,7 +40,18 @@ def cmd_run(args):
     print(f"{args.setting} {args.engine} seed {args.seed}: {res['status']}"
           f"{' (' + res['reason'] + ')' if res['reason'] else ''}, wall {res['wall_time_s']:.1f} s,"
           f" cpu {res['cpu_time_s']:.1f} s")
+    # the last line carries the run's costs to the study command that started this process
+    print(COST_PREFIX + json.dumps(res), flush=True)
     return 0
+
+
+COST_PREFIX = "cost: "
+
+
+def costs_in_output(text):
+    """The cost records a `run` process printed (its lines starting with COST_PREFIX)."""
+    return [json.loads(line[len(COST_PREFIX):]) for line in text.splitlines()
+            if line.startswith(COST_PREFIX)]
 
 
 def missing_runs(study, runs_root, settings, engines):
@@ -75,7 +87,10 @@ def run_missing(study_path, todo, runs_root, jobs):
 
     def finish(p, item):
         out, _ = p.communicate()
-        sys.stdout.write(out)
+        for res in costs_in_output(out):
+            log_cost(runs_root, res)
+        sys.stdout.write("".join(line + "\n" for line in out.splitlines()
+                                 if not line.startswith(COST_PREFIX)))
         if p.returncode != 0:
             print(f"error: run {item[:3]} exited {p.returncode}", file=sys.stderr)
 
