@@ -9,12 +9,13 @@
 # and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure and contrasts.
 #
 # Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting).
-# On the map's four multi-sized points at about a thousand grains (validation/speed_error/dip/,
-# docs/results/speed_error.md, "One setting for the dip piles": mu_r = 0 at 20 seeds per
-# setting, mu_r = 0.3 at 10) neither it nor the presets' onset scheme at 0.4 with 3 sweeps is
-# rejected family-wise, but the onset scheme builds the mu_r = 0.3 funnel pile taller (+6.6 %
-# against a noise floor of 3.4 %) and steeper (+8.3 % against 6.7 %); until the second phase of
-# the mu_r = 0.3 points decides, the answer runs at the setting that shows no such lean.
+# On the map's four multi-sized points at about a thousand grains, 20 seeds per setting
+# (validation/speed_error/dip/, docs/results/speed_error.md, "One setting for the dip piles"),
+# neither it nor the presets' onset scheme at 0.4 with 3 sweeps is rejected family-wise (Holm
+# p 0.244 and 0.065), but the onset scheme has 6 of 36 quantities above their floors (chance
+# about 1.8): the mu_r = 0.3 funnel pile taller (+4.8 % against 2.7 %) and steeper (+7.2 %
+# against 5.0 %), the mu_r = 0.3 rain pile's D moved by 0.25 (floor 0.16); this one 3 of 36,
+# none a dip index.
 #
 # Seeds, declared before any pile of this config ran: 1-20 at every map point and N = 5000
 # point, 1-12 at N = 10^4.  A seed that clogs is recorded as a failed seed of its variant

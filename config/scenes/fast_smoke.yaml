@@ -16,6 +16,7 @@
 #   lost particles (fraction, absolute): error 0.32 % (noise floor 0.35 %, below noise)
 #   clog rate (fraction of runs, absolute): error 5 % (noise floor 9.6 %, below noise)
 # The paper pile (validation/speed_error/paper_mono.yaml, results/speed_error_paper; 20 seeds each) at this setting: every error below noise, the clog rate too (6 of 20 clogged, the reference 5 of 20); the cheapest setting that is on both piles (README, The onset scheme).
+# The studies do not run it: on the dip piles (multi-sized, rolling resistance mu_r = 0.3, docs/results/speed_error.md "One setting for the dip piles") it builds the funnel pile taller and steeper and moves the rain pile's dip index beyond their noise floors; every study runs the plain implicit dashpot at 0.1 of its bound.
 name: fast_smoke
 description: small mono-sized funnel pile (150 particles, the paper's contact law) -- fast preset (onset_dt0.4_sweeps3)
 gravity_m_s2: 9.8
