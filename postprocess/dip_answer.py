@@ -2,12 +2,14 @@
 pile size N and rolling resistance mu_r, funnel minus rain, and D against N.
 
     python -m postprocess.dip_answer \\
-        --point '1000|0.3|FUNNEL/dip_profile.csv|RAIN/dip_profile.csv' \\
+        --point '1000|0.3|FUNNEL/dip_profile.csv|RAIN/dip_profile.csv|FUNNEL/dip.csv|RAIN/dip.csv' \\
         --point '5000|0.3|...|...' [...] --out verdicts.csv --out-md verdicts.md \\
         --figure-stem d_vs_n
 
 Each point: the nominal grains N, mu_r, and the tidy tables (seed, x_over_L, force_N) that
-`postprocess.dip` writes for the funnel pile and its rain control.  Per point: D of each with
+`postprocess.dip` writes for the funnel pile and its rain control; optionally the dip tables
+(dip.csv) beside them, whose seed records give the seeds tried, the failed ones and the clog
+rate with its exact 95 % interval of each pile.  Per point: D of each with
 Fieller's 95 % CI and its verdict (postprocess.dip.verdict: dip, no dip, not resolved at this
 power), the seeds behind each, and D(funnel) - D(rain) with its percentile bootstrap CI
 (postprocess.dip.dip_difference; "differ" when it excludes 0: Vanel's test, a dip the rain
@@ -30,23 +32,44 @@ from rundir.cli import one_line, read_table  # noqa: E402
 
 
 def parse_point(text):
-    """'N|MU_R|FUNNEL|RAIN' -> (N, mu_r, funnel path, rain path)."""
+    """'N|MU_R|FUNNEL|RAIN[|FUNNEL_RECORD|RAIN_RECORD]' -> (N, mu_r, funnel path, rain path,
+    funnel record path or None, rain record path or None)."""
     parts = text.split("|")
-    if len(parts) != 4:
-        raise ValueError(f"--point wants N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE, got '{text}'")
+    if len(parts) not in (4, 6):
+        raise ValueError("--point wants N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE"
+                         f"[|FUNNEL_DIP|RAIN_DIP], got '{text}'")
     try:
         n, mu = int(parts[0]), float(parts[1])
     except ValueError:
         raise ValueError(f"--point '{text}': N must be an integer and MU_R a number") from None
     if n <= 0 or mu < 0:
         raise ValueError(f"--point '{text}': N must be positive and MU_R >= 0")
-    return n, mu, parts[2], parts[3]
+    records = (parts[4], parts[5]) if len(parts) == 6 else (None, None)
+    return (n, mu, parts[2], parts[3]) + records
+
+
+RECORD_COLUMNS = ("n_seeds_tried", "n_failed", "failed_reasons", "clog_rate", "clog_rate_ci_low",
+                  "clog_rate_ci_high")
+
+
+def seed_record(dip_row, kind):
+    """The seed record of one pile's dip table row (seeds tried, failed and why, the clog rate
+    with its exact interval), its columns prefixed by kind; NaN where no record was given."""
+    if dip_row is None:
+        return {f"{kind}_{c}": float("nan") for c in RECORD_COLUMNS}
+    missing = [c for c in RECORD_COLUMNS if c not in dip_row]
+    if missing:
+        raise ValueError(f"the {kind} dip table lacks the seed-record columns {missing}")
+    return {f"{kind}_{c}": dip_row[c] for c in RECORD_COLUMNS}
 
 
 def answer_table(points):
-    """points: [(N, mu_r, funnel table, rain table)] -> one row per point, sorted by mu_r, N."""
+    """points: [(N, mu_r, funnel table, rain table[, funnel dip row, rain dip row])] -> one row
+    per point, sorted by mu_r, N."""
     rows = []
-    for n, mu, funnel, rain in points:
+    for point in points:
+        n, mu, funnel, rain = point[:4]
+        records = tuple(point[4:6]) if len(point) >= 6 else (None, None)
         check_tidy(funnel)
         check_tidy(rain)
         f, r = dip_index(funnel), dip_index(rain)
@@ -59,20 +82,31 @@ def answer_table(points):
                      "rain_seeds": r["n_seeds"], "rain_verdict": verdict(r),
                      "funnel_minus_rain": d["D_difference"], "diff_ci_low": d["ci_low"],
                      "diff_ci_high": d["ci_high"],
-                     "funnel_minus_rain_verdict": difference_verdict(d)})
+                     "funnel_minus_rain_verdict": difference_verdict(d),
+                     **seed_record(records[0], "funnel"), **seed_record(records[1], "rain")})
     return pd.DataFrame(rows).sort_values(["mu_r", "N"]).reset_index(drop=True)
 
 
+def seeds_cell(r, kind):
+    """'settled of tried, clog rate [exact 95 % CI]' of one pile, or the settled seeds alone."""
+    settled = getattr(r, f"{kind}_seeds")
+    tried = getattr(r, f"{kind}_n_seeds_tried")
+    if tried != tried:                                   # no seed record given
+        return f"{settled} seeds"
+    rate, lo, hi = (getattr(r, f"{kind}_clog_rate{c}") for c in ("", "_ci_low", "_ci_high"))
+    return f"{settled} of {int(tried)} settled, clog rate {rate:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
 def answer_markdown(df):
-    lines = ["| N | mu_r | funnel D [95 % CI] (seeds) | rain D [95 % CI] (seeds) | "
-             "funnel - rain [95 % CI] |", "|---|---|---|---|---|"]
+    lines = ["| N | mu_r | funnel D [95 % CI] | funnel seeds | rain D [95 % CI] | rain seeds | "
+             "funnel - rain [95 % CI] |", "|---|---|---|---|---|---|---|"]
     for r in df.itertuples():
         lines.append(
             f"| {r.N} | {r.mu_r:g} | {r.D_funnel:+.3f} [{r.funnel_ci_low:+.3f}, "
-            f"{r.funnel_ci_high:+.3f}] ({r.funnel_seeds}): {r.funnel_verdict} | "
-            f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}] ({r.rain_seeds}): "
-            f"{r.rain_verdict} | {r.funnel_minus_rain:+.3f} [{r.diff_ci_low:+.3f}, "
-            f"{r.diff_ci_high:+.3f}]: {r.funnel_minus_rain_verdict} |")
+            f"{r.funnel_ci_high:+.3f}]: {r.funnel_verdict} | {seeds_cell(r, 'funnel')} | "
+            f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}]: "
+            f"{r.rain_verdict} | {seeds_cell(r, 'rain')} | {r.funnel_minus_rain:+.3f} "
+            f"[{r.diff_ci_low:+.3f}, {r.diff_ci_high:+.3f}]: {r.funnel_minus_rain_verdict} |")
     return "\n".join(lines) + "\n"
 
 
@@ -110,18 +144,28 @@ def d_vs_n_figure(df, out_stem):
     return save_figure(fig, out_stem)
 
 
+def dip_row(path):
+    """The one row of a variant's dip table (postprocess.dip --out), or None for no path."""
+    if path is None:
+        return None
+    table = read_table(path)
+    if len(table) != 1:
+        raise ValueError(f"{path}: a dip table has one row, found {len(table)}")
+    return table.iloc[0]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--point", action="append", required=True,
-                    help="N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE (repeat)")
+                    help="N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE[|FUNNEL_DIP|RAIN_DIP] (repeat)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--out-md")
     ap.add_argument("--figure-stem")
     args = ap.parse_args(argv)
     try:
         specs = [parse_point(p) for p in args.point]
-        points = [(n, mu, read_table(f), read_table(r))
-                  for n, mu, f, r in specs]
+        points = [(n, mu, read_table(f), read_table(r), dip_row(fd), dip_row(rd))
+                  for n, mu, f, r, fd, rd in specs]
         df = answer_table(points)
     except (ValueError, OSError) as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)

@@ -47,3 +47,40 @@ def test_the_command_writes_table_markdown_and_figure_and_refuses_a_bad_point(tm
     assert not (tmp_path / "w.csv").exists()
     with pytest.raises(ValueError, match="N\\|MU_R"):
         parse_point("1000|0.3|f.csv")
+
+
+def dip_record(tried, failed, reasons, rate, lo, hi):
+    return pd.DataFrame([{"label": "v", "D": 0.1, "n_seeds_tried": tried, "n_failed": failed,
+                          "failed_reasons": reasons, "clog_rate": rate,
+                          "clog_rate_ci_low": lo, "clog_rate_ci_high": hi}])
+
+
+def test_each_pile_carries_its_seed_record_and_a_table_without_one_is_refused(tmp_path, capsys):
+    """The dip tables beside the profiles give each pile's seeds tried, failed and clog rate;
+    the markdown says 'settled of tried, clog rate [CI]'.  A dip table without the seed-record
+    columns is a one-line error, nothing written."""
+    f, r = tmp_path / "f.csv", tmp_path / "r.csv"
+    ensemble([0.2, 0.3, 0.25, 0.35]).to_csv(f, index=False)
+    ensemble([0.0, 0.02, -0.02, 0.01]).to_csv(r, index=False)
+    fd, rd = tmp_path / "f_dip.csv", tmp_path / "r_dip.csv"
+    # 4 settled of 5 tried: one clogged; exact (Clopper-Pearson) 95 % interval of 1 of 5
+    dip_record(5, 1, "clogged: 1", 0.2, 0.00505, 0.71642).to_csv(fd, index=False)
+    dip_record(4, 0, "", 0.0, 0.0, 0.60236).to_csv(rd, index=False)
+    out, md = tmp_path / "v.csv", tmp_path / "v.md"
+    assert main(["--point", f"5000|0.3|{f}|{r}|{fd}|{rd}", "--out", str(out),
+                 "--out-md", str(md)]) == 0
+    row = pd.read_csv(out).iloc[0]
+    assert row["funnel_n_seeds_tried"] == 5 and row["funnel_n_failed"] == 1
+    assert row["funnel_clog_rate"] == 0.2 and row["rain_clog_rate_ci_high"] == 0.60236
+    text = md.read_text()
+    assert "4 of 5 settled, clog rate 0.20 [0.01, 0.72]" in text
+    assert "4 of 4 settled, clog rate 0.00 [0.00, 0.60]" in text
+    bad = tmp_path / "bad_dip.csv"
+    pd.DataFrame([{"label": "v", "D": 0.1}]).to_csv(bad, index=False)
+    assert main(["--point", f"5000|0.3|{f}|{r}|{bad}|{rd}", "--out",
+                 str(tmp_path / "w.csv")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "seed-record columns" in err
+    assert not (tmp_path / "w.csv").exists()
+    with pytest.raises(ValueError, match="FUNNEL_DIP"):
+        parse_point(f"1000|0.3|{f}|{r}|{fd}")

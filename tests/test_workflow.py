@@ -117,7 +117,9 @@ def test_the_answer_config_plans_its_verdict_table_from_every_point(project_copy
     cmd = [line for line in out.splitlines() if "postprocess.dip_answer" in line]
     assert len(cmd) == 1 and cmd[0].count("--point") == 5, cmd
     assert "10000|0.3|results/tables/ours/xl_funnel_multi_mur0p3/dip_profile.csv|" \
-           "results/tables/ours/xl_rain_multi_mur0p3/dip_profile.csv" in cmd[0]
+           "results/tables/ours/xl_rain_multi_mur0p3/dip_profile.csv|" \
+           "results/tables/ours/xl_funnel_multi_mur0p3/dip.csv|" \
+           "results/tables/ours/xl_rain_multi_mur0p3/dip.csv" in cmd[0]
     piles = [line for line in out.splitlines() if "rundir.submit" in line]
     # 0.1 of the multi-sized grains' implicit bound (the pair tangential spring's 5.4e-5 s)
     assert piles and all("--set numerics.dashpot=implicit " in p and

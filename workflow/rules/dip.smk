@@ -231,6 +231,9 @@ rule dip_answer:
     input:
         profiles=lambda w: [f"results/tables/{w.engine}/{v}/dip_profile.csv"
                             for _, _, a, b in answer_points() for v in (a, b)],
+        # the dip tables beside them: their seed records (seeds tried, failed, clog rate)
+        dips=lambda w: [f"results/tables/{w.engine}/{v}/dip.csv"
+                        for _, _, a, b in answer_points() for v in (a, b)],
         code=POSTPROCESS_CODE,
     output:
         csv="results/{engine}/dip_answer/verdicts.csv",
@@ -241,7 +244,9 @@ rule dip_answer:
     params:
         points=lambda w: " ".join(
             "--point " + shlex.quote(f"{n}|{mu}|results/tables/{w.engine}/{a}/dip_profile.csv|"
-                                     f"results/tables/{w.engine}/{b}/dip_profile.csv")
+                                     f"results/tables/{w.engine}/{b}/dip_profile.csv|"
+                                     f"results/tables/{w.engine}/{a}/dip.csv|"
+                                     f"results/tables/{w.engine}/{b}/dip.csv")
             for n, mu, a, b in answer_points()),
         stem=lambda w, output: output.png[:-len(".png")],
     log:
