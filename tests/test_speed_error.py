@@ -1,6 +1,7 @@
 """Speed against error: knobs -> scenes, errors and noise floors, the analysis on synthetic runs,
 one real pile of a tiny study, the fast presets."""
 import math
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -299,3 +300,24 @@ def test_fast_presets_load_and_keep_the_paper_physics(preset, base):
     limit = dense_packing_fraction(fast["numerics"]["dashpot"])
     assert limit == IMPLICIT_DENSE_PACKING_DT_FRACTION
     assert fast["numerics"]["dt_s"] < limit * load_resolved(preset).dt_bound_s
+
+
+DIP_STUDIES = sorted(str(p) for p in Path("validation/speed_error/dip").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", DIP_STUDIES)
+def test_each_dip_setting_study_checks_the_pile_its_study_runs(path):
+    """Every study of the dip setting loads, its reference and candidate seeds are disjoint, and
+    apart from numerics and seed its scene is the dip config's variant it names in its first
+    line (the map's point, or the answer's five-thousand-grain point)."""
+    study = load_study(path)
+    assert not set(study["seeds"]["reference"]) & set(study["seeds"]["variant"])
+    first = open(path).readline()
+    name = next(w for w in first.split() if w.startswith(("map_", "large_"))).rstrip(",")
+    cfg = yaml.safe_load(open("config/dip_map.yaml"))
+    v = cfg["variants"][name]
+    ours = load_scene(v["scene"], {**cfg.get("set_all", {}), **v.get("set", {})})
+    for setting in study["settings"]:
+        scene = resolved_scene(study, setting, 1)
+        for key in ("particles", "geometry", "construction", "contact", "end"):
+            assert scene[key] == ours[key], (setting, key)
