@@ -98,15 +98,16 @@ def seeds_cell(r, kind):
 
 
 def answer_markdown(df):
-    lines = ["| N | mu_r | funnel D [95 % CI] | funnel seeds | rain D [95 % CI] | rain seeds | "
-             "funnel - rain [95 % CI] |", "|---|---|---|---|---|---|---|"]
+    lines = ["| N | mu_r | funnel D [95 % CI] | funnel verdict | funnel seeds | rain D [95 % CI] | "
+             "rain verdict | rain seeds | funnel - rain [95 % CI] | funnel - rain verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples():
         lines.append(
             f"| {r.N} | {r.mu_r:g} | {r.D_funnel:+.3f} [{r.funnel_ci_low:+.3f}, "
-            f"{r.funnel_ci_high:+.3f}]: {r.funnel_verdict} | {seeds_cell(r, 'funnel')} | "
-            f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}]: "
+            f"{r.funnel_ci_high:+.3f}] | {r.funnel_verdict} | {seeds_cell(r, 'funnel')} | "
+            f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}] | "
             f"{r.rain_verdict} | {seeds_cell(r, 'rain')} | {r.funnel_minus_rain:+.3f} "
-            f"[{r.diff_ci_low:+.3f}, {r.diff_ci_high:+.3f}]: {r.funnel_minus_rain_verdict} |")
+            f"[{r.diff_ci_low:+.3f}, {r.diff_ci_high:+.3f}] | {r.funnel_minus_rain_verdict} |")
     return "\n".join(lines) + "\n"
 
 
