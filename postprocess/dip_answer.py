@@ -111,6 +111,11 @@ def answer_markdown(df):
     return "\n".join(lines) + "\n"
 
 
+def series_offset(i):
+    """The factor that moves series i right on the log N axis (3 % a series)."""
+    return 1.0 + 0.03 * i
+
+
 def d_vs_n_figure(df, out_stem):
     """D against N per mu_r (funnel, rain) and funnel - rain, with 95 % intervals."""
     mus = sorted(df["mu_r"].unique())
@@ -124,16 +129,22 @@ def d_vs_n_figure(df, out_stem):
             d = g[f"D_{kind}"]
             err = [d - g[f"{kind}_ci_low"], g[f"{kind}_ci_high"] - d]
             marker, line = style[kind]
-            # the rain drawn a little to the right: its interval not on top of the funnel's
-            x = g["N"] * (1.04 if kind == "rain" else 1.0)
+            # each series a little to the right of the one before: no interval on top of another
+            x = g["N"] * series_offset(2 * k + (kind == "rain"))
             axes[0].errorbar(x, d, yerr=err, marker=marker, ls=line, color=color,
                              capsize=3, label=f"{'rising funnel' if kind == 'funnel' else 'rain control'}, mu_r = {mu:g}")
         diff = g["funnel_minus_rain"]
-        axes[1].errorbar(g["N"], diff, yerr=[diff - g["diff_ci_low"], g["diff_ci_high"] - diff],
+        axes[1].errorbar(g["N"] * series_offset(2 * k), diff, yerr=[diff - g["diff_ci_low"], g["diff_ci_high"] - diff],
                          marker="o", color=color, capsize=3, label=f"mu_r = {mu:g}")
+    sizes = sorted(df["N"].unique())
     for ax in axes:
         ax.axhline(0.0, color="0.5", lw=0.8)
         ax.set_xscale("log")
+        # ticks at the pile sizes run, written out
+        ax.set_xticks(sizes)
+        ax.set_xticklabels([f"{n:,}".replace(",", " ") for n in sizes])
+        ax.minorticks_off()
+        ax.set_xlim(min(sizes) / 1.3, max(sizes) * 1.3)
     axes[0].set_ylabel("dip index D (dimensionless)")
     axes[1].set_ylabel("D(funnel) - D(rain)")
     axes[1].set_xlabel("pile size N (grains of the funnel pile; its rain control is as wide)")
