@@ -4,6 +4,7 @@ pile size N and rolling resistance mu_r, funnel minus rain, and D against N.
     python -m postprocess.dip_answer \\
         --point '1000|0.3|FUNNEL/dip_profile.csv|RAIN/dip_profile.csv|FUNNEL/dip.csv|RAIN/dip.csv' \\
         --point '5000|0.3|...|...' [...] --out verdicts.csv --out-md verdicts.md \\
+        --out-table verdicts_table.csv \\
         --figure-stem d_vs_n
 
 Each point: the nominal grains N, mu_r, and the tidy tables (seed, x_over_L, force_N) that
@@ -97,17 +98,27 @@ def seeds_cell(r, kind):
     return f"{settled} of {int(tried)} settled, clog rate {rate:.2f} [{lo:.2f}, {hi:.2f}]"
 
 
-def answer_markdown(df):
-    lines = ["| N | mu_r | funnel D [95 % CI] | funnel verdict | funnel seeds | rain D [95 % CI] | "
-             "rain verdict | rain seeds | funnel - rain [95 % CI] | funnel - rain verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+def display_table(df):
+    """The verdict table as it is read: one row per point, intervals and seed records written
+    out (the markdown's cells, and the CSV the docs' pages are built from)."""
+    rows = []
     for r in df.itertuples():
-        lines.append(
-            f"| {r.N} | {r.mu_r:g} | {r.D_funnel:+.3f} [{r.funnel_ci_low:+.3f}, "
-            f"{r.funnel_ci_high:+.3f}] | {r.funnel_verdict} | {seeds_cell(r, 'funnel')} | "
-            f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}] | "
-            f"{r.rain_verdict} | {seeds_cell(r, 'rain')} | {r.funnel_minus_rain:+.3f} "
-            f"[{r.diff_ci_low:+.3f}, {r.diff_ci_high:+.3f}] | {r.funnel_minus_rain_verdict} |")
+        rows.append({
+            "N": r.N, "mu_r": f"{r.mu_r:g}",
+            "funnel D [95 % CI]": f"{r.D_funnel:+.3f} [{r.funnel_ci_low:+.3f}, {r.funnel_ci_high:+.3f}]",
+            "funnel verdict": r.funnel_verdict, "funnel seeds": seeds_cell(r, "funnel"),
+            "rain D [95 % CI]": f"{r.D_rain:+.3f} [{r.rain_ci_low:+.3f}, {r.rain_ci_high:+.3f}]",
+            "rain verdict": r.rain_verdict, "rain seeds": seeds_cell(r, "rain"),
+            "funnel - rain [95 % CI]": f"{r.funnel_minus_rain:+.3f} [{r.diff_ci_low:+.3f}, "
+                                       f"{r.diff_ci_high:+.3f}]",
+            "funnel - rain verdict": r.funnel_minus_rain_verdict})
+    return pd.DataFrame(rows)
+
+
+def answer_markdown(df):
+    shown = display_table(df)
+    lines = ["| " + " | ".join(shown.columns) + " |", "|" + "---|" * len(shown.columns)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in shown.itertuples(index=False)]
     return "\n".join(lines) + "\n"
 
 
@@ -172,6 +183,7 @@ def main(argv=None):
                     help="N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE[|FUNNEL_DIP|RAIN_DIP] (repeat)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--out-md")
+    ap.add_argument("--out-table", help="the table as read (the markdown's cells), as CSV")
     ap.add_argument("--figure-stem")
     args = ap.parse_args(argv)
     try:
@@ -186,6 +198,8 @@ def main(argv=None):
     if args.out_md:
         with open(args.out_md, "w") as fh:
             fh.write(answer_markdown(df))
+    if args.out_table:
+        display_table(df).to_csv(args.out_table, index=False)
     if args.figure_stem:
         d_vs_n_figure(df, args.figure_stem)
     print(answer_markdown(df))

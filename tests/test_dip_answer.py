@@ -67,8 +67,12 @@ def test_each_pile_carries_its_seed_record_and_a_table_without_one_is_refused(tm
     dip_record(5, 1, "clogged: 1", 0.2, 0.00505, 0.71642).to_csv(fd, index=False)
     dip_record(4, 0, "", 0.0, 0.0, 0.60236).to_csv(rd, index=False)
     out, md = tmp_path / "v.csv", tmp_path / "v.md"
+    shown = tmp_path / "v_table.csv"
     assert main(["--point", f"5000|0.3|{f}|{r}|{fd}|{rd}", "--out", str(out),
-                 "--out-md", str(md)]) == 0
+                 "--out-md", str(md), "--out-table", str(shown)]) == 0
+    cells = pd.read_csv(shown).iloc[0]
+    assert cells["funnel seeds"] == "4 of 5 settled, clog rate 0.20 [0.01, 0.72]"
+    assert cells["funnel - rain verdict"] == "differ"
     row = pd.read_csv(out).iloc[0]
     assert row["funnel_n_seeds_tried"] == 5 and row["funnel_n_failed"] == 1
     assert row["funnel_clog_rate"] == 0.2 and row["rain_clog_rate_ci_high"] == 0.60236

@@ -238,6 +238,7 @@ rule dip_answer:
     output:
         csv="results/{engine}/dip_answer/verdicts.csv",
         md="results/{engine}/dip_answer/verdicts.md",
+        table="results/{engine}/dip_answer/verdicts_table.csv",
         png=report("results/{engine}/dip_answer/d_vs_n.png", category="Stress dip",
                    caption="../report/dip_answer.rst"),
         pdf="results/{engine}/dip_answer/d_vs_n.pdf",
@@ -253,7 +254,7 @@ rule dip_answer:
         "logs/dip/answer/{engine}.log",
     shell:
         "python -m postprocess.dip_answer {params.points} --out {output.csv} --out-md {output.md} "
-        "--figure-stem {params.stem} > {log} 2>&1"
+        "--out-table {output.table} --figure-stem {params.stem} > {log} 2>&1"
 
 
 def shape_ensembles():
