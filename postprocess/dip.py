@@ -135,6 +135,16 @@ def check_tidy(table):
         raise ValueError("dip table: force_N has non-finite values")
 
 
+def check_dip_table(dip, columns, where):
+    """The one row of a dip table (dip_row's, read back), refused unless it holds these columns."""
+    missing = [c for c in columns if c not in dip.columns]
+    if missing:
+        raise ValueError(f"{where}: dip table lacks {', '.join(missing)} (postprocess.dip writes it)")
+    if len(dip) != 1:
+        raise ValueError(f"{where}: dip table has {len(dip)} rows, one expected")
+    return dip.iloc[0]
+
+
 def window_means(table):
     """Per seed: apex window mean A_i, flank window mean F_i (both sides), and the left / right
     flank means and the largest bin of each flank beyond the apex window.  A seed whose profile

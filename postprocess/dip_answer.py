@@ -26,9 +26,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from postprocess.dip import (check_tidy, difference_verdict, dip_difference,  # noqa: E402
-                            dip_index, verdict)
+from postprocess.dip import (check_dip_table, check_tidy, difference_verdict,  # noqa: E402
+                            dip_difference, dip_index, verdict)
 from postprocess.figures import save_figure  # noqa: E402
+from postprocess.seeds import SEED_RECORD_COLUMNS  # noqa: E402
 from rundir.cli import one_line, read_table  # noqa: E402
 
 
@@ -49,19 +50,12 @@ def parse_point(text):
     return (n, mu, parts[2], parts[3]) + records
 
 
-RECORD_COLUMNS = ("n_seeds_tried", "n_failed", "failed_reasons", "clog_rate", "clog_rate_ci_low",
-                  "clog_rate_ci_high")
-
-
 def seed_record(dip_row, kind):
     """The seed record of one pile's dip table row (seeds tried, failed and why, the clog rate
     with its exact interval), its columns prefixed by kind; NaN where no record was given."""
     if dip_row is None:
-        return {f"{kind}_{c}": float("nan") for c in RECORD_COLUMNS}
-    missing = [c for c in RECORD_COLUMNS if c not in dip_row]
-    if missing:
-        raise ValueError(f"the {kind} dip table lacks the seed-record columns {missing}")
-    return {f"{kind}_{c}": dip_row[c] for c in RECORD_COLUMNS}
+        return {f"{kind}_{c}": float("nan") for c in SEED_RECORD_COLUMNS}
+    return {f"{kind}_{c}": dip_row[c] for c in SEED_RECORD_COLUMNS}
 
 
 def answer_table(points):
@@ -167,14 +161,12 @@ def d_vs_n_figure(df, out_stem):
     return save_figure(fig, out_stem)
 
 
-def dip_row(path):
-    """The one row of a variant's dip table (postprocess.dip --out), or None for no path."""
+def dip_row(path, kind):
+    """The one row of a variant's dip table (postprocess.dip --out) with its seed record, or
+    None for no path."""
     if path is None:
         return None
-    table = read_table(path)
-    if len(table) != 1:
-        raise ValueError(f"{path}: a dip table has one row, found {len(table)}")
-    return table.iloc[0]
+    return check_dip_table(read_table(path), SEED_RECORD_COLUMNS, f"{path} ({kind} seed record)")
 
 
 def main(argv=None):
@@ -188,7 +180,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         specs = [parse_point(p) for p in args.point]
-        points = [(n, mu, read_table(f), read_table(r), dip_row(fd), dip_row(rd))
+        points = [(n, mu, read_table(f), read_table(r), dip_row(fd, "funnel"), dip_row(rd, "rain"))
                   for n, mu, f, r, fd, rd in specs]
         df = answer_table(points)
     except (ValueError, OSError) as exc:

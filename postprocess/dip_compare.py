@@ -24,11 +24,8 @@ import pandas as pd
 
 from postprocess.deck_flag import DECK_COLUMN, NOTE, any_edited
 from postprocess.dip import check_tidy, difference_verdict, dip_difference, dip_index, verdict
-from postprocess.seeds import clog_columns
+from postprocess.seeds import CLOG_RATE_COLUMNS, clog_columns
 from rundir.cli import one_line, read_table
-
-CLOG_KEYS = ("n_seeds_tried", "n_failed", "clog_rate", "clog_rate_ci_low", "clog_rate_ci_high")
-
 
 def paired_tables(tables):
     """The tables restricted to the seeds all of them hold (seeds settled on every engine)."""
@@ -59,7 +56,7 @@ def compare_dips(tables, paired=False, fates=None):
                      DECK_COLUMN: any_edited(table)})
         if fates and label in fates:
             clog = clog_columns(fates[label])
-            rows[-1].update({k: clog[k] for k in CLOG_KEYS})
+            rows[-1].update({k: clog[k] for k in CLOG_RATE_COLUMNS})
     (ref_label, ref), *others = tables.items()
     for label, table in others:
         diff = dip_difference(table, ref)

@@ -81,6 +81,13 @@ def clopper_pearson(k, n, confidence=0.95):
     return lo, hi
 
 
+# an ensemble's seed record as a dip table carries it (clog_columns' keys but the listed seeds
+# that settled); the clog rate alone is the same without the reasons
+SEED_RECORD_COLUMNS = ("n_seeds_tried", "n_failed", "failed_reasons", "clog_rate", "clog_rate_ci_low",
+                       "clog_rate_ci_high")
+CLOG_RATE_COLUMNS = tuple(c for c in SEED_RECORD_COLUMNS if c != "failed_reasons")
+
+
 def clog_columns(fates):
     """Over every seed tried: how many, how many failed and why, the clog rate and its exact
     95 % interval, and the listed failed seeds that settled (rejoined the ensemble)."""

@@ -29,8 +29,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from postprocess.dip import (check_tidy, difference_verdict, dip_difference,  # noqa: E402
-                            welch_half_width)
+from postprocess.dip import (check_dip_table, check_tidy, difference_verdict,  # noqa: E402
+                            dip_difference, welch_half_width)
 from postprocess.figures import save_figure  # noqa: E402
 from rundir.cli import one_line, read_table  # noqa: E402
 
@@ -46,14 +46,6 @@ def parse_ensemble(text):
     if len(parts) != 4 or not all(p.strip() for p in parts):
         raise ValueError(f"--ensemble wants CONSTRUCTION|SHAPE|DIP_CSV|PROFILE_CSV, got '{text}'")
     return tuple(p.strip() for p in parts)
-
-
-def check_dip_row(dip, where):
-    missing = [c for c in DIP_COLUMNS if c not in dip.columns]
-    if missing:
-        raise ValueError(f"{where}: dip table lacks {', '.join(missing)} (postprocess.dip writes it)")
-    if len(dip) != 1:
-        raise ValueError(f"{where}: dip table has {len(dip)} rows, one expected")
 
 
 def welch_difference(mean_a, ci_a, n_a, mean_b, ci_b, n_b, confidence=CONFIDENCE):
@@ -75,9 +67,8 @@ def shape_table(ensembles):
     refs, rows = {}, []
     for construction, shape, dip, profile in ensembles:
         where = f"{construction}, {shape}"
-        check_dip_row(dip, where)
+        d = check_dip_table(dip, DIP_COLUMNS, where)
         check_tidy(profile)
-        d = dip.iloc[0]
         row = {"construction": construction, "shape": shape, "seeds": int(d["n_seeds"]),
                "D": float(d["D"]), "D_ci_low": float(d["ci_low"]), "D_ci_high": float(d["ci_high"]),
                "verdict": d["verdict"],

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from postprocess.dip import (bootstrap_ratio_ci, clopper_pearson, dip_index, fieller_ratio_ci,
+from postprocess.dip import (bootstrap_ratio_ci, check_dip_table, clopper_pearson, dip_index, fieller_ratio_ci,
                              scaled_profile, single_run_dip, tidy_table, verdict, window_means)
 from postprocess.dip_power import (analytic_power, bin_centres, calibration_table,
                                    dip_rejections, measure_scatter, model_window_sd, se_D,
@@ -223,3 +223,14 @@ def test_failure_columns_give_the_clog_rate_over_every_seed_tried(tmp_path):
     cols = failure_columns(used[:3], [records[0], rejoined])
     assert cols["n_seeds_tried"] == 5 and cols["n_failed"] == 1
     assert cols["clog_rate"] == 0.2 and cols["listed_failed_settled"] == "30"
+
+
+def test_a_dip_table_is_read_as_its_one_row_with_the_columns_its_reader_needs():
+    """Every reader of a dip table (the answer, the shape study) checks it in one place: one
+    row, the columns it names; anything else is one line naming the table and what it lacks."""
+    row = check_dip_table(pd.DataFrame([{"D": 0.1, "n_seeds_tried": 5}]), ("D", "n_seeds_tried"), "t")
+    assert row["D"] == 0.1 and row["n_seeds_tried"] == 5
+    with pytest.raises(ValueError, match=r"^t: dip table lacks n_seeds_tried, n_failed \(postprocess.dip"):
+        check_dip_table(pd.DataFrame([{"D": 0.1}]), ("D", "n_seeds_tried", "n_failed"), "t")
+    with pytest.raises(ValueError, match="^t: dip table has 2 rows, one expected"):
+        check_dip_table(pd.DataFrame([{"D": 0.1}, {"D": 0.2}]), ("D",), "t")

@@ -84,7 +84,7 @@ def test_each_pile_carries_its_seed_record_and_a_table_without_one_is_refused(tm
     assert main(["--point", f"5000|0.3|{f}|{r}|{bad}|{rd}", "--out",
                  str(tmp_path / "w.csv")]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and "seed-record columns" in err
+    assert err.count("\n") == 0 and "funnel seed record" in err and "dip table lacks n_seeds_tried" in err
     assert not (tmp_path / "w.csv").exists()
     with pytest.raises(ValueError, match="FUNNEL_DIP"):
         parse_point(f"1000|0.3|{f}|{r}|{fd}")
