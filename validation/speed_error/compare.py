@@ -86,8 +86,24 @@ class Ensemble:
         self.metrics["max_overlap_fraction_d"] = [max_overlap_fraction(r) for r in self.runs]
         self.metrics["lost_fraction"] = [float(m) / r["scene"]["particles"]["count"]
                                          for m, r in zip(self.metrics["n_lost"], self.runs)]
-        self.profile = mean_profile([base_profile(r, bin_width_m) for r in self.runs],
-                                    bin_width_m)
+        self.base_profiles = [base_profile(r, bin_width_m) for r in self.runs]
+        self.profile = mean_profile(self.base_profiles, bin_width_m)
+
+    def subset(self, idx):
+        """The ensemble of some of these runs, by index (a permutation null regroups a pooled
+        ensemble without reading a run again)."""
+        idx = [int(i) for i in idx]
+        out = object.__new__(Ensemble)
+        out.dirs = [self.dirs[i] for i in idx]
+        out.runs = [self.runs[i] for i in idx]
+        out.w = self.w
+        out.metrics = self.metrics.iloc[idx].reset_index(drop=True)
+        out.base_profiles = [self.base_profiles[i] for i in idx]
+        out.profile = mean_profile(out.base_profiles, self.w)
+        seeds = {r["info"].get("seed") for r in out.runs}
+        table = self.dip_table
+        out._dip_table = table[table["seed"].isin(seeds)].reset_index(drop=True)
+        return out
 
     def __len__(self):
         return len(self.runs)

@@ -18,6 +18,8 @@ family-wise: each test's p value (Student's t at the smaller ensemble's size - 1
 freedom, p_value) goes through Holm's step-down over all the setting's tests at 5 %; "within noise" =
 no test rejected.  Rows: pile, setting, ok/runs, particle-step ratio, exceedances (error %
 (noise %)), the smallest Holm-adjusted p, the verdict; and one row per setting over every pile.
+The count of exceedances over every pile is set beside 0.05 x the tests, which assumes
+independent quantities; count_null.py gives it a permutation null that keeps their correlation.
 """
 import argparse
 import math
