@@ -24,6 +24,7 @@ import pandas as pd
 
 from validation.speed_error.compare import Ensemble, clog_rate_error, errors
 from validation.speed_error.study import load_study, run_records
+from validation.speed_error.verdict import write_table
 
 LEVEL = 0.05
 
@@ -198,9 +199,7 @@ def main(argv=None):
     except (ValueError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    table.to_csv(args.out, index=False)
-    print(table.to_string(index=False))
+    write_table(table, args.out)
     return 0
 
 

@@ -152,6 +152,13 @@ def setting_rows(tables, settings, engine="ours"):
     return rows, overall
 
 
+def write_table(table, out):
+    """The table as CSV at out (its folder made) and printed."""
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    table.to_csv(out, index=False)
+    print(table.to_string(index=False))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--calibrate", action="store_true",
@@ -163,10 +170,7 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
     if args.calibrate:
-        cal = calibration()
-        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-        cal.to_csv(args.out, index=False)
-        print(cal.to_string(index=False))
+        write_table(calibration(), args.out)
         return 0
     if not args.table:
         print("error: --table PILE=CSV is needed (or --calibrate)", file=sys.stderr)
@@ -186,10 +190,7 @@ def main(argv=None):
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    out = pd.DataFrame(rows + overall)
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    out.to_csv(args.out, index=False)
-    print(out.to_string(index=False))
+    write_table(pd.DataFrame(rows + overall), args.out)
     return 0
 
 
