@@ -268,7 +268,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    measured, n_pile = [], []
+    measured = []
     for item in args.profiles:
         label, path = item.split("=", 1)
         t = read_table(path)

@@ -6,7 +6,6 @@ tiny piles (seconds each) by hand, through the launcher and through Snakemake; u
 missing engine fails them.
 """
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path

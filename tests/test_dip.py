@@ -9,7 +9,7 @@ from scipy import stats
 
 from postprocess.dip import (bootstrap_ratio_ci, check_dip_table, clopper_pearson, dip_index, fieller_ratio_ci,
                              scaled_profile, single_run_dip, tidy_table, verdict, window_means)
-from postprocess.dip_power import (analytic_power, bin_centres, calibration_table,
+from postprocess.dip_power import (analytic_power, bin_centres,
                                    dip_rejections, measure_scatter, model_window_sd, se_D,
                                    seeds_needed, shape, synthetic_ensemble, true_D)
 from postprocess.synthetic import synthetic_pile_run
