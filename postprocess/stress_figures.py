@@ -38,10 +38,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from postprocess import cg
-from postprocess.dip import dip_index, pile_frame, tidy_table, welch_half_width
+from postprocess.dip import dip_index, mean_ci, pile_frame, tidy_table, welch_half_width
 from rundir.contract import RunDirError, read_run
 
 HEIGHTS_L = (0.05, 0.15, 0.25)
@@ -114,12 +113,9 @@ def per_seed_numbers(f):
                                                                 + mean_column(right))))
 
 
-def mean_ci(values, confidence=CONFIDENCE):
-    a = np.asarray(values, float)
-    m = a.mean()
-    if len(a) < 2:
-        return m, np.nan, np.nan
-    h = stats.t.ppf(0.5 + confidence / 2, len(a) - 1) * a.std(ddof=1) / np.sqrt(len(a))
+def mean_interval(values, confidence=CONFIDENCE):
+    """(mean, low, high) of the per-seed values with their t interval (postprocess.dip.mean_ci)."""
+    m, h = mean_ci(values, confidence)
     return m, m - h, m + h
 
 
@@ -179,7 +175,7 @@ def summary_row(g):
            "L_mean_m": float(g["frames"]["L_m"].mean()), "angle_of_repose_deg": phi,
            "fpa_tilt_deg": 45.0 - phi / 2, "stress_ratio": float(np.mean(s2[core] / s1[core]))}
     for name in PER_SEED:
-        row[name], row[f"{name}_ci_low"], row[f"{name}_ci_high"] = mean_ci(g["seeds"][name])
+        row[name], row[f"{name}_ci_low"], row[f"{name}_ci_high"] = mean_interval(g["seeds"][name])
     row.update(D=g["dip"]["D"], D_ci_low=g["dip"]["ci_low"], D_ci_high=g["dip"]["ci_high"])
     return row
 
