@@ -23,8 +23,8 @@
 # On the map's four multi-sized points at about a thousand grains, 20 seeds per setting
 # (validation/speed_error/dip/, docs/results/speed_error.md, "One setting for the dip piles"),
 # neither it nor the presets' onset scheme at 0.4 with 3 sweeps is rejected family-wise (Holm
-# p 0.244 and 0.065), but the onset scheme has 6 of 36 quantities above their floors (chance
-# about 1.8): the mu_r = 0.3 funnel pile taller (+4.8 % against 2.7 %) and steeper (+7.2 %
+# p 0.244 and 0.065), but the onset scheme has 6 of 36 quantities above their floors (more than
+# chance: permutation p 0.010, the implicit setting's 3 p 0.234; docs/results/speed_error.md): the mu_r = 0.3 funnel pile taller (+4.8 % against 2.7 %) and steeper (+7.2 %
 # against 5.0 %), the mu_r = 0.3 rain pile's D moved by 0.25 (floor 0.16); this one 3 of 36,
 # none a dip index.
 #
