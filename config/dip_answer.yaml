@@ -10,11 +10,12 @@
 #
 # Cost on 2 vCPUs (both cores, CPU seconds from each pile log's "[worker] the pile's process"):
 # N = 5000 at mu_r = 0.3, 40 piles: 11392 s of CPU (median per pile: funnel 413 s, rain 152 s),
-# 1 h 47 min of wall.  The map: 400 piles, 6431 s of CPU (docs/results/data/dip_map.yaml), its
-# four conditions 80 more.  Estimated, not yet measured: N = 5000 at mu_r = 0 about 12000 s
-# (its earlier five seeds: funnel 281 s, rain 313 s per pile); N = 10^4, about four times an
-# N = 5000 pile each (twice the grains, about twice the simulated time): about 27000 s for 12
-# seeds of each.  In all about 16 h of CPU: about 11 h of wall on these two cores.  On a SLURM
+# 1 h 47 min of wall.  N = 5000 at mu_r = 0, 40 piles: 11284 s of CPU (median per pile: funnel
+# 263 s, rain 304 s), about 2 h of wall.  The map: 400 piles, 6431 s of CPU
+# (docs/results/data/dip_map.yaml), its four conditions 80 more.  Estimated, not yet measured:
+# N = 10^4, about four times an N = 5000 pile each (twice the grains, about twice the simulated
+# time): about 27000 s for 12 seeds of each.  In all about 16 h of CPU: about 11 h of wall on
+# these two cores.  On a SLURM
 # cluster (workflow/profiles/slurm, one core a pile, 100 jobs at once) the piles spread over
 # 100 cores: about 10 min of CPU each on average, so the wall is set by the longest piles (an
 # N = 10^4 funnel pile, an estimated half hour) and the queue, about an hour.

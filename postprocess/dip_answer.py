@@ -155,8 +155,8 @@ def d_vs_n_figure(df, out_stem):
     axes[1].set_xlabel("pile size N (grains of the funnel pile; its rain control is as wide)")
     axes[0].set_title("Stress dip against pile size: dip index D with 95 % CI (Fieller),\n"
                       "funnel minus rain with its bootstrap 95 % CI", fontsize=10)
-    axes[0].legend(fontsize=7)
-    axes[1].legend(fontsize=7)
+    axes[0].legend(fontsize=7, loc="upper center")  # the whiskers sit at the two ends
+    axes[1].legend(fontsize=7, loc="upper center")
     fig.tight_layout()
     return save_figure(fig, out_stem)
 

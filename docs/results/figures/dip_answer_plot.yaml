@@ -5,6 +5,6 @@ config: config/dip_answer.yaml
 source: results/ours/dip_answer/d_vs_n.png
 measured:
   date: '2026-12-24'
-  git_revision: bf4ddb9
+  git_revision: cd497b1
   machine: 2 vCPUs, AMD EPYC
 origin: copied
