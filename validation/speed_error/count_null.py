@@ -23,16 +23,13 @@ import numpy as np
 import pandas as pd
 
 from validation.speed_error.compare import Ensemble, clog_rate_error, errors
-from validation.speed_error.study import load_study, run_records
-from validation.speed_error.verdict import write_table
-
-LEVEL = 0.05
+from validation.speed_error.study import load_study, run_records, tried_runs
+from validation.speed_error.verdict import LEVEL, above_floor, write_table
 
 
 def count_above(errs):
     """Quantities whose error is above its noise floor (both finite), as the verdict counts."""
-    return sum(1 for err, noise, _ in errs.values()
-               if np.isfinite(err) and np.isfinite(noise) and err > noise)
+    return sum(1 for err, noise, _ in errs.values() if above_floor(float(err), float(noise)))
 
 
 def permutation_p(observed, null_counts):
@@ -49,8 +46,7 @@ class PooledPile:
         study = load_study(study_path)
         recs = run_records(study, runs_root, engines=("ours",))
         ref = study["reference"]
-        recs = recs[recs["setting"].isin([ref, setting])
-                    & ~recs["reason"].astype(str).str.startswith("refused")]
+        recs = tried_runs(recs[recs["setting"].isin([ref, setting])])
         if not (recs["setting"] == setting).any():
             raise ValueError(f"{runs_root}: no run of setting '{setting}'")
         self.reasons = [None if pd.isna(r) else r for r in recs["reason"]]

@@ -211,6 +211,11 @@ def setting_row(study, name, engine, recs):
     return row, list(ok["dir"])
 
 
+def tried_runs(recs):
+    """The run records of runs tried: a refused run never started."""
+    return recs[~recs["reason"].astype(str).str.startswith("refused")]
+
+
 def analyse(study, runs_root, engines=ENGINES):
     """(table, reference ensemble): one row per setting x engine x quantity."""
     recs = run_records(study, runs_root, engines)
@@ -247,7 +252,7 @@ def analyse(study, runs_root, engines=ENGINES):
             errs = {q: (np.nan, np.nan, np.nan) for q in QUANTITIES}
             means = None
         # over every run tried (refused runs excluded: they never started)
-        tried = grp[~grp["reason"].astype(str).str.startswith("refused")]
+        tried = tried_runs(grp)
         errs["clog_rate"] = clog_rate_error(list(tried["reason"]), ref_reasons)
         for q in QUANTITIES:
             err, noise, signed = errs[q]

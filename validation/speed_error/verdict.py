@@ -36,6 +36,11 @@ LEVEL = 0.05
 Z95 = 1.959963984540054
 
 
+def above_floor(error, noise):
+    """An error above its noise floor, both finite (what the verdict counts)."""
+    return math.isfinite(error) and math.isfinite(noise) and error > noise
+
+
 def p_value(error, noise, dof=math.inf):
     """Two-sided p of a difference whose 95 % half width is noise: t = error / noise x the
     95 % quantile of Student's t with dof degrees of freedom (Welch's dof is not in the table:
@@ -123,8 +128,7 @@ def setting_rows(tables, settings, engine="ours"):
         for pile, r0 in per_pile:
             mine = [(t, a) for t, a in zip(tests, adj) if t[0] == pile]
             above = [f"{LABELS.get(t[1], t[1])} {100 * t[2]:.2g} ({100 * t[3]:.2g})"
-                     for t, _ in mine if math.isfinite(t[2]) and math.isfinite(t[3])
-                     and t[2] > t[3]]
+                     for t, _ in mine if above_floor(t[2], t[3])]
             rejected = [LABELS.get(t[1], t[1]) for t, a in mine if math.isfinite(a) and a < LEVEL]
             p_min = min((a for _, a in mine if math.isfinite(a)), default=math.nan)
             fails = "" if pd.isna(r0["failures"]) else f" ({r0['failures']})"
@@ -137,8 +141,7 @@ def setting_rows(tables, settings, engine="ours"):
                          else "within noise"})
         rejected_all = [f"{t[0]}: {LABELS.get(t[1], t[1])}" for t, a in zip(tests, adj)
                         if math.isfinite(a) and a < LEVEL]
-        n_above = sum(1 for t in tests if math.isfinite(t[2]) and math.isfinite(t[3])
-                      and t[2] > t[3])
+        n_above = sum(1 for t in tests if above_floor(t[2], t[3]))
         n_tests = sum(1 for t in tests if math.isfinite(t[4]))
         overall.append({"pile": "every pile", "setting": setting,
                         "settled": f"{n_tests} tests",
