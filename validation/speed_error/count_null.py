@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from postprocess.dip import welch_half_width
 from validation.speed_error.compare import Ensemble, clog_rate_error, errors
 from validation.speed_error.study import load_study, run_records, tried_runs
 from validation.speed_error.verdict import LEVEL, above_floor, write_table
@@ -110,7 +111,6 @@ def correlated_runs(rng, n, quantities, rho, shift):
 
 def synthetic_count(x, is_ref):
     """Quantities whose |difference of means| is above its Welch 95 % half width."""
-    from postprocess.dip import welch_half_width
     a, b = x[is_ref], x[~is_ref]
     diff = np.abs(a.mean(0) - b.mean(0))
     hw = np.array([welch_half_width(sa, len(a), sb, len(b))
