@@ -79,27 +79,28 @@ class Ensemble:
     """The ok runs of one setting and engine: per-run metrics, profiles, costs."""
 
     def __init__(self, run_dirs, bin_width_m):
-        self.dirs = list(run_dirs)
-        self.runs = [read_run(d) for d in run_dirs]
-        self.w = bin_width_m
-        self.metrics = pd.DataFrame([pile_metrics(r, bin_width_m) for r in self.runs])
-        self.metrics["max_overlap_fraction_d"] = [max_overlap_fraction(r) for r in self.runs]
-        self.metrics["lost_fraction"] = [float(m) / r["scene"]["particles"]["count"]
-                                         for m, r in zip(self.metrics["n_lost"], self.runs)]
-        self.base_profiles = [base_profile(r, bin_width_m) for r in self.runs]
-        self.profile = mean_profile(self.base_profiles, bin_width_m)
+        runs = [read_run(d) for d in run_dirs]
+        metrics = pd.DataFrame([pile_metrics(r, bin_width_m) for r in runs])
+        metrics["max_overlap_fraction_d"] = [max_overlap_fraction(r) for r in runs]
+        metrics["lost_fraction"] = [float(m) / r["scene"]["particles"]["count"]
+                                    for m, r in zip(metrics["n_lost"], runs)]
+        self._hold(list(run_dirs), runs, bin_width_m, metrics,
+                   [base_profile(r, bin_width_m) for r in runs])
+
+    def _hold(self, dirs, runs, bin_width_m, metrics, base_profiles):
+        """Every field of an ensemble, set in this one place (the constructor and subset)."""
+        self.dirs, self.runs, self.w = dirs, runs, bin_width_m
+        self.metrics, self.base_profiles = metrics, base_profiles
+        self.profile = mean_profile(base_profiles, bin_width_m)
 
     def subset(self, idx):
         """The ensemble of some of these runs, by index (a permutation null regroups a pooled
         ensemble without reading a run again)."""
         idx = [int(i) for i in idx]
-        out = object.__new__(Ensemble)
-        out.dirs = [self.dirs[i] for i in idx]
-        out.runs = [self.runs[i] for i in idx]
-        out.w = self.w
-        out.metrics = self.metrics.iloc[idx].reset_index(drop=True)
-        out.base_profiles = [self.base_profiles[i] for i in idx]
-        out.profile = mean_profile(out.base_profiles, self.w)
+        out = Ensemble.__new__(Ensemble)
+        out._hold([self.dirs[i] for i in idx], [self.runs[i] for i in idx], self.w,
+                  self.metrics.iloc[idx].reset_index(drop=True),
+                  [self.base_profiles[i] for i in idx])
         seeds = {r["info"].get("seed") for r in out.runs}
         table = self.dip_table
         out._dip_table = table[table["seed"].isin(seeds)].reset_index(drop=True)

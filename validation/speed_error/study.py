@@ -229,7 +229,8 @@ def analyse(study, runs_root, engines=ENGINES):
         raise ValueError(f"the reference needs at least 2 settled runs of ours, found "
                          f"{len(ref_recs)} under {runs_root}/{ref_name}/ours")
     ref = Ensemble(list(ref_recs["dir"]), w)
-    ref_reasons = list(recs[(recs["setting"] == ref_name) & (recs["engine"] == "ours")]["reason"])
+    ref_reasons = list(tried_runs(recs[(recs["setting"] == ref_name)
+                                       & (recs["engine"] == "ours")])["reason"])
     ref_wall = float(ref_recs["wall_time_s"].mean())
     ref_steps = float(ref_recs["steps"].mean()) * ref.runs[0]["scene"]["particles"]["count"]
     rows = []
