@@ -22,10 +22,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from postprocess.dip import welch_half_width
 from validation.speed_error.compare import Ensemble, clog_rate_error, errors
 from validation.speed_error.study import load_study, run_records, tried_runs
-from validation.speed_error.verdict import LEVEL, above_floor, write_table
+from validation.speed_error.verdict import LEVEL, above_floor, mean_difference_half_width, write_table
 
 
 def count_above(errs):
@@ -111,11 +110,8 @@ def correlated_runs(rng, n, quantities, rho, shift):
 
 def synthetic_count(x, is_ref):
     """Quantities whose |difference of means| is above its Welch 95 % half width."""
-    a, b = x[is_ref], x[~is_ref]
-    diff = np.abs(a.mean(0) - b.mean(0))
-    hw = np.array([welch_half_width(sa, len(a), sb, len(b))
-                   for sa, sb in zip(a.std(0, ddof=1), b.std(0, ddof=1))])
-    return int(np.sum(diff > hw))
+    err, hw = mean_difference_half_width(x[is_ref].T, x[~is_ref].T)
+    return int(np.sum(err > hw))
 
 
 # (piles shifted, quantities shifted in each, shift in sd): nothing, then changes of the size

@@ -68,15 +68,21 @@ def holm_adjusted(ps):
     return out
 
 
+def mean_difference_half_width(a, b):
+    """|difference of means| and its Welch 95 % half width of each row of a (k, n_a) against the
+    same row of b (k, n_b)."""
+    err = np.abs(a.mean(1) - b.mean(1))
+    hw = np.array([welch_half_width(x.std(ddof=1), a.shape[1], y.std(ddof=1), b.shape[1])
+                   for x, y in zip(a, b)])
+    return err, hw
+
+
 def null_draws(rng, n_a, n_b, shift_sd=0.0, draws=4000):
     """|difference of means| and its Welch 95 % half width for draws pairs of ensembles of
     n_a and n_b values from unit normals, the second shifted by shift_sd."""
     a = rng.normal(0.0, 1.0, (draws, n_a))
     b = rng.normal(shift_sd, 1.0, (draws, n_b))
-    err = np.abs(a.mean(1) - b.mean(1))
-    hw = np.array([welch_half_width(x.std(ddof=1), n_a, y.std(ddof=1), n_b)
-                   for x, y in zip(a, b)])
-    return err, hw
+    return mean_difference_half_width(a, b)
 
 
 def calibration(n=10, tests=36, families=600, seed=5):
