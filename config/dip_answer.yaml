@@ -47,11 +47,6 @@ variants:
   # wider than the base, as in the map
   xl_funnel_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 10000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.3, geometry.base_length_m: 0.8, end.max_time_s: 30.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
   xl_rain_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 22000, geometry.base_length_m: 0.39, construction.rain_width_m: 0.424, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-dip_conditions:
-  xl_mur0p3:
-    title: "N = 10^4, multi, mu_r = 0.3: rain control against the rising funnel"
-    variants: [xl_rain_multi_mur0p3, xl_funnel_multi_mur0p3]
-    labels: ["rain, N 10^4", "funnel, N 10^4"]
 # the verdict table and D against N: [N, mu_r, funnel variant, rain variant]
 dip_answer:
   points:

@@ -73,8 +73,8 @@ variants:
   map_rain_multi_mur0p3: {scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 
   # beside the map (dip_conditions): the funnel point with the largest D, with one condition
-  # changed.  Base friction: the scene has one wall law, so particle_wall.friction 0 makes the
-  # base and the funnel's walls frictionless.
+  # changed.  Base friction (no condition: it holds no pile, below): the scene has one wall law,
+  # so particle_wall.friction 0 makes the base and the funnel's walls frictionless.
   # grain friction 0.5: seeds 6 and 14 clogged; 17 settled seeds ran (3 short of the map's 20)
   cond_funnel_multi_mur0p3_mu0p5: {seeds: [1, 2, 3, 4, 5, 7, 8, 9, 10, 11, 12, 13, 15, 16, 17, 18, 19], failed_seeds: [6, 14], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_particle.friction: 0.5}}
   # sphere inertia (the key points' LIGGGHTS-compatible grains, config/dip_key_points.yaml): 20
@@ -85,8 +85,12 @@ variants:
   cond_rain_multi_mur0p3_sphere: {seeds: [13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, geometry.base_length_m: 0.111, construction.rain_width_m: 0.145, particles.count: 2200, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, particles.inertia: sphere}}
   # wall friction 0: at the default 8 s, 13 of 17 seeds tried "did not settle" (2026-12-20: on a
   # frictionless base the pile keeps spreading; only seeds 4, 11, 17, 18 came to rest), so this
-  # point has end.max_time_s 30 s (not run at it yet)
-  cond_funnel_multi_mur0p3_wallmu0: {scene: config/scenes/paper_multi.yaml, set: {end.max_time_s: 30.0, numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
+  # point has end.max_time_s 30 s.  At 30 s, of seeds 1-20 (2026-12-24) 8 lost every grain off
+  # the base's ends (1, 5, 8, 9, 10, 14, 19, 20) and 4 did not settle (3, 6, 7, 15): those 12 are
+  # failed_seeds, recorded and counted, not replaced.  The 8 that settled kept a few grains each
+  # (results/tables/ours/cond_funnel_multi_mur0p3_wallmu0/dip.csv): a frictionless base holds no
+  # pile, so this point is no condition of the map (no D to compare), only its record
+  cond_funnel_multi_mur0p3_wallmu0: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20], failed_seeds: [1, 3, 5, 6, 7, 8, 9, 10, 14, 15, 19, 20], scene: config/scenes/paper_multi.yaml, set: {end.max_time_s: 30.0, numerics.dt_s: 0.9e-6, geometry.funnel_outlet_width_m: 0.020, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3, contact.particle_wall.friction: 0.0}}
   # larger piles: N = 5000, the map's multi grains at mu_r = 0 and 0.3.  The
   # funnel: its height doubled to 0.15 m (0.075 m holds at most 1715 of these grains:
   # scene.load), the base 0.6 m (the footprint grows as sqrt(N): ~360 mm at mu_r 0), the outlet
@@ -106,31 +110,19 @@ dip_conditions:
   sphere_funnel_rain:
     title: "sphere inertia, multi, mu_r = 0.3, fresh seeds 13-32: rain control against the rising funnel"
     variants: [cond_rain_multi_mur0p3_sphere, cond_funnel_multi_mur0p3_sphere]
-    labels: ["rain, sphere", "funnel, sphere"]
+    labels: ["rain, sphere inertia", "funnel, sphere inertia"]
   inertia_funnel:
     title: "rotational inertia: funnel, multi, mu_r = 0.3, disc (the map) against sphere"
     variants: [map_funnel_multi_mur0p3, cond_funnel_multi_mur0p3_sphere]
-    labels: ["funnel, disc", "funnel, sphere"]
+    labels: ["funnel, disc inertia (the map)", "funnel, sphere inertia"]
   inertia_rain:
     title: "rotational inertia: rain, multi, mu_r = 0.3, disc (the map) against sphere"
     variants: [map_rain_multi_mur0p3, cond_rain_multi_mur0p3_sphere]
-    labels: ["rain, disc", "rain, sphere"]
-  large_mur0:
-    title: "N = 5000, multi, mu_r = 0: rain control against the rising funnel"
-    variants: [large_rain_multi_mur0, large_funnel_multi_mur0]
-    labels: ["rain, N 5000", "funnel, N 5000"]
-  large_mur0p3:
-    title: "N = 5000, multi, mu_r = 0.3: rain control against the rising funnel"
-    variants: [large_rain_multi_mur0p3, large_funnel_multi_mur0p3]
-    labels: ["rain, N 5000", "funnel, N 5000"]
+    labels: ["rain, disc inertia (the map)", "rain, sphere inertia"]
   grain_friction:
     title: "grain friction: funnel, multi, mu_r = 0.3, particle-particle mu 1.0 (the map) against 0.5"
     variants: [map_funnel_multi_mur0p3, cond_funnel_multi_mur0p3_mu0p5]
-    labels: ["mu_pp = 1.0", "mu_pp = 0.5"]
-  base_friction:
-    title: "base friction: funnel, multi, mu_r = 0.3, particle-wall mu 1.0 (the map) against 0 (base and funnel walls)"
-    variants: [map_funnel_multi_mur0p3, cond_funnel_multi_mur0p3_wallmu0]
-    labels: ["mu_pw = 1.0", "mu_pw = 0"]
+    labels: ["funnel, grain friction 1.0 (the map)", "funnel, grain friction 0.5"]
 
 figures:
   dip_map: {kind: dip_map,

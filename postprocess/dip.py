@@ -294,6 +294,15 @@ def verdict(result, resolvable_dip=0.05):
 
 # ---------------------------------------------------------------- command line
 
+def markdown_of(shown, title=None):
+    """A table as it is read (every cell already text) as Markdown, under an optional title."""
+    lines = [f"**{title}**", ""] if title else []
+    lines += ["| " + " | ".join(shown.columns) + " |", "|" + "---|" * len(shown.columns)]
+    lines += ["| " + " | ".join("" if pd.isna(c) else str(c) for c in row) + " |"
+              for row in shown.itertuples(index=False)]
+    return "\n".join(lines) + "\n"
+
+
 def failure_columns(run_dirs, failed_dirs):
     """Every seed a point tried, its ensemble's run directories and the records of the seeds
     listed as failed (`failed_seeds`), each one's fate read from its run.json

@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from postprocess.dip import (check_dip_table, check_tidy, difference_verdict,  # noqa: E402
-                            dip_difference, dip_index, verdict)
+                            dip_difference, dip_index, markdown_of, verdict)
 from postprocess.figures import save_figure  # noqa: E402
 from postprocess.seeds import SEED_RECORD_COLUMNS  # noqa: E402
 from rundir.cli import one_line, read_table  # noqa: E402
@@ -110,10 +110,7 @@ def display_table(df):
 
 
 def answer_markdown(df):
-    shown = display_table(df)
-    lines = ["| " + " | ".join(shown.columns) + " |", "|" + "---|" * len(shown.columns)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in shown.itertuples(index=False)]
-    return "\n".join(lines) + "\n"
+    return markdown_of(display_table(df))
 
 
 def series_offset(i):

@@ -5,6 +5,7 @@
         [--title TEXT] [--paired] [--seeds ours=A/seeds.csv --seeds liggghts=B/seeds.csv]
     python -m postprocess.dip_compare --pair 'LABEL|MU_R|A/dip_profile.csv|B/dip_profile.csv' \
         [...] --out contrasts.csv [--out-md contrasts.md] [--title TEXT]
+    either form: [--out-table T.csv], the table as read (intervals written out)
 
 --pair (the dip map's contrasts, e.g. funnel - rain at each mu_r): one row per pair, D(A) - D(B)
 with its bootstrap CI and whether they differ.
@@ -23,7 +24,8 @@ import sys
 import pandas as pd
 
 from postprocess.deck_flag import DECK_COLUMN, NOTE, any_edited
-from postprocess.dip import check_tidy, difference_verdict, dip_difference, dip_index, verdict
+from postprocess.dip import (check_tidy, difference_verdict, dip_difference, dip_index,
+                            markdown_of, verdict)
 from postprocess.seeds import CLOG_RATE_COLUMNS, clog_columns
 from rundir.cli import one_line, read_table
 
@@ -84,14 +86,18 @@ def contrast_table(pairs):
     return pd.DataFrame(rows)
 
 
+def contrast_display(df):
+    """The contrasts as they are read: D(a) - D(b) with its interval written out."""
+    return pd.DataFrame([{
+        "contrast": r.contrast, "mu_r": f"{r.mu_r:g}", "D(a)": f"{r.D_a:+.3f}",
+        "D(b)": f"{r.D_b:+.3f}",
+        "D(a) - D(b) [95 % CI]": f"{r.D_difference:+.3f} [{r.ci_low:+.3f}, {r.ci_high:+.3f}]",
+        "verdict": "differ" if r.differ else "no difference resolved"} for r in df.itertuples()])
+
+
 def contrast_markdown(df, title=None):
-    lines = [f"**{title}**", ""] if title else []
-    lines += ["| contrast | mu_r | D(a) | D(b) | D(a) - D(b) [95 % CI] | |", "|---|---|---|---|---|---|"]
-    for r in df.itertuples():
-        lines.append(f"| {r.contrast} | {r.mu_r:g} | {r.D_a:+.3f} | {r.D_b:+.3f} | "
-                     f"{r.D_difference:+.3f} [{r.ci_low:+.3f}, {r.ci_high:+.3f}] | "
-                     f"{'differ' if r.differ else 'no difference resolved'} |")
-    return "\n".join(lines + deck_note_lines(df)) + "\n"
+    return markdown_of(contrast_display(df), title) + "".join(
+        line + "\n" for line in deck_note_lines(df))
 
 
 def markdown(df, title=None):
@@ -110,6 +116,28 @@ def markdown(df, title=None):
                      and pd.notna(r.clog_rate) else " | |")
         lines.append(line)
     return "\n".join(lines + deck_note_lines(df)) + "\n"
+
+
+def difference_display(df):
+    """Each ensemble against the first as it is read (one row per difference): both D with
+    their intervals, the seeds of each, D(b) - D(a) with its interval, agree or differ."""
+    ens = {r.label: r for r in df.itertuples() if r.kind == "ensemble"}
+    ref = next(iter(ens.values()))
+    rows = []
+    for r in df.itertuples():
+        if r.kind != "difference":
+            continue
+        b = ens[r.label[:-len(f" - {ref.label}")]]
+        rows.append({"a": ref.label, "b": b.label,
+                     "D(a) [95 % CI]": interval_cell(ref), "D(b) [95 % CI]": interval_cell(b),
+                     "seeds (a / b)": f"{int(ref.n_seeds)} / {int(b.n_seeds)}",
+                     "D(b) - D(a) [95 % CI]": interval_cell(r),
+                     "verdict": "agree" if r.agree else "differ"})
+    return pd.DataFrame(rows)
+
+
+def interval_cell(r):
+    return f"{r.D:+.3f} [{r.ci_low:+.3f}, {r.ci_high:+.3f}]"
 
 
 def deck_note_lines(df):
@@ -138,6 +166,9 @@ def main(argv=None):
                     help="a contrast D(A) - D(B) (instead of --profile)")
     ap.add_argument("--out", required=True, help="CSV: one row per ensemble and per difference")
     ap.add_argument("--out-md", default=None, help="the same as a Markdown table")
+    ap.add_argument("--out-table", default=None,
+                    help="the table as read, as CSV: one row per contrast, or per ensemble "
+                         "against the first (the docs' tables)")
     ap.add_argument("--title", default=None, help="a heading above the Markdown table")
     ap.add_argument("--paired", action="store_true",
                     help="only the seeds every --profile holds (seeds settled on every engine)")
@@ -157,6 +188,7 @@ def main(argv=None):
                 pairs.append((label, float(mu), read_table(a), read_table(b)))
             df = contrast_table(pairs)
             md = contrast_markdown(df, args.title)
+            shown = contrast_display(df)
         else:
             pairs = [parse_profile(p) for p in args.profile]
             labels = [lab for lab, _ in pairs]
@@ -169,10 +201,13 @@ def main(argv=None):
             df = compare_dips({lab: read_table(path) for lab, path in pairs}, args.paired,
                               fates)
             md = markdown(df, args.title)
+            shown = difference_display(df)
     except (OSError, ValueError) as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return 2
     df.to_csv(args.out, index=False)
+    if args.out_table:
+        shown.to_csv(args.out_table, index=False)
     if args.out_md:
         with open(args.out_md, "w") as fh:
             fh.write(md)

@@ -1,7 +1,8 @@
 """Figures and the verdict table of the dip map, from the tables of postprocess.dip.
 
     python -m postprocess.dip_figures map --point 'LABEL|MU_R|dip.csv' [...] \
-        [--left-out 'LABEL|MU_R|REASON' ...] --out-stem S --verdicts-out V.md
+        [--left-out 'LABEL|MU_R|REASON' ...] --out-stem S --verdicts-out V.md \
+        [--verdicts-table V.csv]
     python -m postprocess.dip_figures profiles --profile 'LABEL=dip_profile.csv' [...] --out-stem S
     python -m postprocess.dip_figures chains --point 'LABEL|dip_profile.csv|RUNS_DIR' [...] --out-stem S
     python -m postprocess.dip_figures map-table TABLE.csv --out-stem S
@@ -34,7 +35,7 @@ import pandas as pd  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from postprocess.deck_flag import any_edited, deck_edited  # noqa: E402
-from postprocess.dip import APEX_WINDOW_L, FLANK_WINDOW_L, window_means  # noqa: E402
+from postprocess.dip import APEX_WINDOW_L, FLANK_WINDOW_L, markdown_of, window_means  # noqa: E402
 from postprocess.dip_compare import parse_profile  # noqa: E402
 from postprocess.figures import draw_force_chains, largest_contact_force_N, save_figure  # noqa: E402
 from rundir.cli import one_line, read_table  # noqa: E402
@@ -97,25 +98,41 @@ def fmt(v, digits=3):
     return f"{v:+.{digits}f}"
 
 
-def verdict_markdown(table, left_out=()):
-    lines = ["| series | mu_r | seeds | D [95 % CI] | verdict | single runs with a paper-like dip | "
-             "height [mm] | angle [deg] | in pile | seeds failed of tried |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+def verdict_display(table, left_out=()):
+    """The map's verdict table as it is read: one row per point, intervals and seed records
+    written out, the points left out and why; D, ci_low and ci_high kept as numbers (the
+    map-table figure reads them)."""
+    rows = []
     for r in table.sort_values(["series", "mu_r"]).itertuples():
         # dip.csv written before the clog-rate columns: every seed tried finished
         failed = (f"{int(r.n_failed)} of {int(r.n_seeds_tried)}"
                   + (f" ({r.failed_reasons})" if int(r.n_failed) else "")
                   if pd.notna(getattr(r, "n_failed", np.nan)) else "n/a")
-        lines.append(
-            f"| {r.series} | {r.mu_r:g} | {int(r.n_seeds)} | {fmt(r.D)} [{fmt(r.ci_low)}, "
-            f"{fmt(r.ci_high)}] | {r.verdict} | {int(r.single_run_dips)} of {int(r.n_seeds)} "
-            f"({100 * r.single_run_dip_ci_low:.0f}-{100 * r.single_run_dip_ci_high:.0f} %) | "
-            f"{1e3 * r.height_m_mean:.1f} +- {1e3 * r.height_m_ci95:.1f} | "
-            f"{r.angle_of_repose_deg_mean:.1f} +- {r.angle_of_repose_deg_ci95:.1f} | "
-            f"{r.n_pile_mean:.0f} | {failed} |")
+        rows.append({
+            "series": r.series, "mu_r": f"{r.mu_r:g}", "seeds": int(r.n_seeds),
+            "D [95 % CI]": f"{fmt(r.D)} [{fmt(r.ci_low)}, {fmt(r.ci_high)}]",
+            "verdict": r.verdict,
+            "single runs with a paper-like dip":
+                f"{int(r.single_run_dips)} of {int(r.n_seeds)} ({100 * r.single_run_dip_ci_low:.0f}"
+                f"-{100 * r.single_run_dip_ci_high:.0f} %)",
+            "height [mm]": f"{1e3 * r.height_m_mean:.1f} +- {1e3 * r.height_m_ci95:.1f}",
+            "angle [deg]": f"{r.angle_of_repose_deg_mean:.1f} +- {r.angle_of_repose_deg_ci95:.1f}",
+            "in pile": f"{r.n_pile_mean:.0f}", "seeds failed of tried": failed,
+            "D": r.D, "ci_low": r.ci_low, "ci_high": r.ci_high})
     for label, mu, reason in left_out:
-        lines.append(f"| {label} | {mu:g} | 0 | not run | {reason} | | | | | |")
-    return "\n".join(lines) + "\n"
+        rows.append({"series": label, "mu_r": f"{mu:g}", "seeds": 0, "D [95 % CI]": "not run",
+                     "verdict": reason})
+    return pd.DataFrame(rows, columns=VERDICT_COLUMNS + ["D", "ci_low", "ci_high"])
+
+
+# the verdict table's columns as read (verdict_display; the raw D and its CI follow them)
+VERDICT_COLUMNS = ["series", "mu_r", "seeds", "D [95 % CI]", "verdict",
+                   "single runs with a paper-like dip", "height [mm]", "angle [deg]", "in pile",
+                   "seeds failed of tried"]
+
+
+def verdict_markdown(table, left_out=()):
+    return markdown_of(verdict_display(table, left_out)[VERDICT_COLUMNS])
 
 
 def mean_scaled_profile(table, confidence=0.95):
@@ -207,6 +224,7 @@ def main(argv=None):
     sm.add_argument("--left-out", action="append", default=[], metavar="LABEL|MU_R|REASON")
     sm.add_argument("--out-stem", required=True)
     sm.add_argument("--verdicts-out", required=True)
+    sm.add_argument("--verdicts-table", help="the verdict table as read, as CSV (the docs' table)")
     sp = sub.add_parser("profiles")
     sp.add_argument("--profile", action="append", required=True, metavar="LABEL=CSV")
     sp.add_argument("--out-stem", required=True)
@@ -225,9 +243,12 @@ def main(argv=None):
             left = [parse_point(p) for p in a.left_out]
             dip_map_figure(table, a.out_stem, left)
             table.to_csv(f"{a.out_stem}.csv", index=False)
-            md = verdict_markdown(table, left)
+            shown = verdict_display(table, left)
+            md = markdown_of(shown[VERDICT_COLUMNS])
             with open(a.verdicts_out, "w") as fh:
                 fh.write(md)
+            if a.verdicts_table:
+                shown.to_csv(a.verdicts_table, index=False)
             print(md)
         elif a.cmd == "map-table":
             dip_map_figure(points_of_verdict_table(pd.read_csv(a.table)), a.out_stem)

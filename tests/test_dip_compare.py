@@ -126,5 +126,32 @@ def test_contrasts_give_each_pairs_difference_and_whether_it_is_resolved(tmp_pat
     assert df["differ"].tolist() == [False, True]
     assert df["D_difference"].iloc[1] > 0.25
     assert "no difference resolved" in md.read_text() and "| differ |" in md.read_text()
+    # the table as read: the difference with its interval in one cell
+    shown = tmp_path / "shown.csv"
+    assert compare_main(["--pair", f"funnel - rain|0|{paths['f0']}|{paths['r0']}",
+                         "--out", str(out), "--out-table", str(shown)]) == 0
+    row = pd.read_csv(shown, dtype=str).iloc[0]
+    assert row[["contrast", "mu_r", "D(a)", "D(b)", "verdict"]].tolist() == [
+        "funnel - rain", "0", "+0.050", "+0.050", "no difference resolved"]
+    assert row["D(a) - D(b) [95 % CI]"].startswith(("+0.000 [", "-0.000 ["))
     assert compare_main(["--pair", "a|0|x.csv", "--out", str(out)]) == 2
     assert compare_main(["--out", str(out)]) == 2
+
+
+def test_each_ensemble_against_the_first_as_read(tmp_path):
+    """--profile's --out-table: one row per ensemble against the first, both D with their
+    intervals, the seeds of each, the difference and agree / differ."""
+    paths = []
+    for name, t in (("a", table_of({s: notched(0.0) for s in range(1, 6)})),
+                    ("b", table_of({s: notched(0.2, 1 + 0.1 * s) for s in range(1, 4)}))):
+        paths.append(tmp_path / f"{name}.csv")
+        t.to_csv(paths[-1], index=False)
+    shown = tmp_path / "shown.csv"
+    assert compare_main(["--profile", f"flat=map{paths[0]}".replace("map", ""),
+                         "--profile", f"notched, mu = 0.5={paths[1]}",
+                         "--out", str(tmp_path / "c.csv"), "--out-table", str(shown)]) == 0
+    t = pd.read_csv(shown, dtype=str)
+    assert len(t) == 1
+    assert t.iloc[0].tolist() == ["flat", "notched, mu = 0.5", "+0.000 [+0.000, +0.000]",
+                                  "+0.200 [+0.200, +0.200]", "5 / 3",
+                                  "+0.200 [+0.200, +0.200]", "differ"]

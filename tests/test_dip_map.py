@@ -51,6 +51,19 @@ def test_map_figure_and_verdicts_from_dip_tables(tmp_path):
     assert "| funnel | 0 | 20 | +0.100 [+0.040, +0.160] | dip | 3 of 20 (3-38 %) |" in text
     assert "| rain | 0.3 | 0 | not run | needs rolling_friction |" in text
     assert len(pd.read_csv(tmp_path / "map.csv")) == 3
+    # the same table as CSV for the docs: the cells as read, D and its CI as numbers after them
+    shown = tmp_path / "v.csv"
+    assert figures_main(["map", *points, "--left-out", "rain|0.3|needs rolling_friction",
+                         "--out-stem", str(stem), "--verdicts-out", str(md),
+                         "--verdicts-table", str(shown)]) == 0
+    t = pd.read_csv(shown, dtype=str, keep_default_na=False)
+    assert list(t.columns[-3:]) == ["D", "ci_low", "ci_high"]
+    assert t.iloc[0][["series", "mu_r", "D [95 % CI]", "verdict", "D"]].tolist() == [
+        "funnel", "0", "+0.100 [+0.040, +0.160]", "dip", "0.1"]
+    assert t.iloc[-1][["series", "D [95 % CI]", "verdict", "D"]].tolist() == [
+        "rain", "not run", "needs rolling_friction", ""]
+    # the markdown is that table's cells
+    assert text.splitlines()[0] == "| " + " | ".join(t.columns[:-3]) + " |"
 
 
 def test_key_points_run_both_engines_with_sphere_inertia_and_compare_their_dips(project_copy):
@@ -97,8 +110,24 @@ def test_dip_conditions_compare_the_map_point_with_one_condition_changed(project
     assert r.returncode == 0, out[-3000:]
     assert "contact.particle_particle.friction=0.5" in out
     line = next(ln for ln in out.splitlines() if "postprocess.dip_compare" in ln)
-    assert ("--profile 'mu_pp = 1.0=results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv' "
-            "--profile 'mu_pp = 0.5=results/tables/ours/cond_funnel_multi_mur0p3_mu0p5/dip_profile.csv'") in line
+    assert ("--profile 'funnel, grain friction 1.0 (the map)=results/tables/ours/map_funnel_multi_mur0p3/dip_profile.csv' "
+            "--profile 'funnel, grain friction 0.5=results/tables/ours/cond_funnel_multi_mur0p3_mu0p5/dip_profile.csv'") in line
+    assert "--out-table results/ours/dip_conditions/grain_friction.table.csv" in line
+
+
+def test_every_condition_in_one_table_for_the_docs(project_copy):
+    """results/ours/dip_conditions.csv stacks each condition's table as read, one row per
+    condition named by it; the frictionless base, which holds no pile, is no condition."""
+    r = snakemake(project_copy, "-n", "-p", "--cores", "1", "--configfile", "config/dip_map.yaml",
+                  "--", "results/ours/dip_conditions.csv")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    line = next(ln for ln in out.splitlines() if "stack_tables.py" in ln)
+    names = re.findall(r"--table '?(\w+)=results/ours/dip_conditions/(\w+)\.table\.csv", line)
+    assert [a for a, b in names] == ["sphere_funnel_rain", "inertia_funnel", "inertia_rain",
+                                     "grain_friction"]
+    assert all(a == b for a, b in names) and "--column condition" in line
+    assert "wallmu0" not in line
 
 
 def test_the_map_contrasts_funnel_and_rain_at_each_mu_r_both_ran(project_copy):

@@ -90,6 +90,8 @@ def dip_targets():
             targets.append(f"results/{ENGINE}/dip_map_contrasts.csv")
     # the map's point against itself with one condition changed (dip_conditions)
     targets += [f"results/{ENGINE}/dip_conditions/{name}.csv" for name in config.get("dip_conditions", {})]
+    if config.get("dip_conditions"):
+        targets.append(f"results/{ENGINE}/dip_conditions.csv")
     if "dip_answer" in config:
         targets.append(f"results/{ENGINE}/dip_answer/verdicts.csv")
     if "shape_study" in config:
@@ -130,6 +132,7 @@ rule figure_dip_map:
         pdf="results/figures/{engine}/{fig}.pdf",
         table="results/figures/{engine}/{fig}.csv",
         verdicts="results/figures/{engine}/{fig}_verdicts.md",
+        verdicts_table="results/figures/{engine}/{fig}_verdicts.csv",
     params:
         points=lambda w: " ".join(
             "--point " + shlex.quote(f"{lab}|{mu}|results/tables/{w.engine}/{v}/dip.csv")
@@ -143,7 +146,8 @@ rule figure_dip_map:
         "logs/figures/{engine}/{fig}.log",
     shell:
         "python -m postprocess.dip_figures map {params.points} {params.left} "
-        "--out-stem {params.stem} --verdicts-out {output.verdicts} > {log} 2>&1"
+        "--out-stem {params.stem} --verdicts-out {output.verdicts} "
+        "--verdicts-table {output.verdicts_table} > {log} 2>&1"
 
 
 rule figure_dip_profiles:
@@ -203,6 +207,7 @@ rule dip_map_contrasts:
     output:
         csv="results/{engine}/dip_map_contrasts.csv",
         md="results/{engine}/dip_map_contrasts.md",
+        table="results/{engine}/dip_map_contrasts_table.csv",
     params:
         pairs=lambda w: " ".join(
             "--pair " + shlex.quote(f"{lab}|{mu}|results/tables/{w.engine}/{a}/dip_profile.csv|"
@@ -212,7 +217,7 @@ rule dip_map_contrasts:
         "logs/dip/contrasts/{engine}.log",
     shell:
         "python -m postprocess.dip_compare {params.pairs} --title 'D(a) - D(b) at each mu_r' "
-        "--out {output.csv} --out-md {output.md} > {log} 2>&1"
+        "--out {output.csv} --out-md {output.md} --out-table {output.table} > {log} 2>&1"
 
 
 def answer_points():
@@ -357,6 +362,7 @@ rule dip_condition:
     output:
         csv="results/{engine}/dip_conditions/{name}.csv",
         md="results/{engine}/dip_conditions/{name}.md",
+        table="results/{engine}/dip_conditions/{name}.table.csv",
     params:
         profiles=lambda w, input: " ".join(
             "--profile " + shlex.quote(f"{lab}={p}")
@@ -364,6 +370,27 @@ rule dip_condition:
         title=lambda w: shlex.quote(condition(w.name)["title"]),
     log:
         "logs/dip/conditions/{engine}/{name}.log",
+    wildcard_constraints:
+        name=r"\w+",                 # not "NAME.table": that is this rule's table of NAME
     shell:
         "python -m postprocess.dip_compare {params.profiles} --title {params.title} "
-        "--out {output.csv} --out-md {output.md} > {log} 2>&1"
+        "--out {output.csv} --out-md {output.md} --out-table {output.table} > {log} 2>&1"
+
+
+rule dip_conditions_table:
+    """Every condition's comparison in one table, a row per condition (the docs' table)."""
+    input:
+        tables=lambda w: [f"results/{w.engine}/dip_conditions/{name}.table.csv"
+                          for name in config["dip_conditions"]],
+        code=POSTPROCESS_CODE,
+    output:
+        "results/{engine}/dip_conditions.csv",
+    params:
+        tables=lambda w, input: " ".join(
+            "--table " + shlex.quote(f"{name}={t}")
+            for name, t in zip(config["dip_conditions"], input.tables)),
+    log:
+        "logs/dip/conditions/{engine}.log",
+    shell:
+        "python workflow/scripts/stack_tables.py {params.tables} --column condition "
+        "--out {output} > {log} 2>&1"
