@@ -11,7 +11,7 @@
 # Cost on 2 vCPUs (both cores, CPU seconds from each pile log's "[worker] the pile's process"):
 # N = 5000 at mu_r = 0.3, 40 piles: 11392 s of CPU (median per pile: funnel 413 s, rain 152 s),
 # 1 h 47 min of wall.  N = 5000 at mu_r = 0, 40 piles: 11284 s of CPU (median per pile: funnel
-# 263 s, rain 304 s), about 2 h of wall.  The map: 400 piles, 6431 s of CPU
+# 263 s, rain 304 s), about 2 h of wall.  The map: 400 piles, 7282 s of CPU
 # (docs/results/data/dip_map.yaml), its four conditions 80 more.  Estimated, not yet measured:
 # N = 10^4, about four times an N = 5000 pile each (twice the grains, about twice the simulated
 # time): about 27000 s for 12 seeds of each.  In all about 16 h of CPU: about 11 h of wall on
