@@ -4,9 +4,13 @@
 #
 #   ./run snakemake --cores 2 --keep-going --configfile config/dip_map.yaml config/dip_answer.yaml -- \
 #       results/ours/dip_answer/verdicts.csv results/figures/ours/dip_map.png \
-#       results/ours/dip_map_contrasts.csv
+#       results/ours/dip_map_contrasts.csv results/ours/dip_conditions.csv \
+#       results/tables/ours/cond_funnel_multi_mur0p3_wallmu0/dip.csv
+#   python workflow/scripts/results_pages.py refresh --config config/dip_answer.yaml && ./run docs
 # -> results/ours/dip_answer/verdicts.{csv,md} (D of funnel and rain, funnel - rain, at each N
-# and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure and contrasts.
+# and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure, contrasts and
+# conditions and the frictionless base's record; the refresh copies every docs table and figure
+# whose record names this config from those results.
 #
 # Cost on 2 vCPUs (both cores, CPU seconds from each pile log's "[worker] the pile's process"):
 # N = 5000 at mu_r = 0.3, 40 piles: 11392 s of CPU (median per pile: funnel 413 s, rain 152 s),

@@ -218,3 +218,31 @@ def test_config_readme_lists_every_study_config():
     for cfg in sorted((ROOT / "config").glob("*.yaml")):
         if cfg.name != "config.schema.yaml":
             assert f"`{cfg.name}`" in text, f"config/README.md does not list {cfg.name}"
+
+
+def test_refresh_by_config_takes_every_record_naming_it_and_copies_nothing_when_one_is_missing(tmp_path):
+    import yaml
+    docs = tiny_docs(tmp_path)
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / "x.csv").write_text("name,value,ci\nc,3,\n")
+    rec_path = docs / "data" / "t.yaml"
+    rec = yaml.safe_load(rec_path.read_text())
+    rec["config"] = "config/a.yaml, config/study.yaml"
+    rec_path.write_text(yaml.safe_dump(rec, sort_keys=False))
+    # a second table of the same config whose source is not made yet
+    (docs / "data" / "u.csv").write_text("name,value\nold,1\n")
+    (docs / "data" / "u.yaml").write_text(yaml.safe_dump(dict(rec, source="results/y.csv"),
+                                                         sort_keys=False))
+    assert RP.names_of_config("config/study.yaml", docs=docs) == ["t", "u"]
+    assert RP.names_of_config("config/a.yaml", docs=docs) == ["t", "u"]
+    with pytest.raises(RP.PageError, match="no record names that config"):
+        RP.names_of_config("config/study", docs=docs)
+    before = (docs / "data" / "t.csv").read_text()
+    with pytest.raises(RP.PageError, match=r"refresh u: results/y.csv is missing"):
+        RP.refresh(["t", "u"], docs=docs, root=tmp_path)
+    assert (docs / "data" / "t.csv").read_text() == before          # nothing half refreshed
+    assert yaml.safe_load(rec_path.read_text())["origin"] == rec["origin"]
+    (tmp_path / "results" / "y.csv").write_text("name,value\nnew,2\n")
+    assert RP.refresh(RP.names_of_config("config/study.yaml", docs=docs), docs=docs,
+                      root=tmp_path, today="2026-02-03") == ["t", "u"]
+    assert (docs / "data" / "u.csv").read_text() == "name,value\nnew,2\n"

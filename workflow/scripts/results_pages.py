@@ -4,6 +4,9 @@
     python workflow/scripts/results_pages.py --check         # exit 1 if a page is out of date
     python workflow/scripts/results_pages.py refresh NAME... # copy each table (or figure) from
                                                              # the results file its record names
+    python workflow/scripts/results_pages.py refresh --config config/dip_answer.yaml
+                                                             # every one whose record names that
+                                                             # study config (after its snakemake run)
 
 A page is docs/results/templates/PAGE.md with three kinds of placeholder:
 
@@ -294,20 +297,40 @@ def machine():
     return f"{os.cpu_count()} vCPUs, {model}"
 
 
+def record_of(name, docs):
+    """(folder, extension, record path) of a table or figure by name."""
+    found = [(folder, ext) for folder, ext in ((docs / "data", ".csv"), (docs / "figures", ".png"))
+             if (folder / f"{name}.yaml").is_file()]
+    if not found:
+        raise PageError(f"refresh {name}: no record docs/results/{{data,figures}}/{name}.yaml")
+    if len(found) > 1:
+        raise PageError(f"refresh {name}: a table and a figure of that name: give each a "
+                        "name of its own")
+    (folder, ext), = found
+    return folder, ext, folder / f"{name}.yaml"
+
+
+def names_of_config(config, docs=DOCS):
+    """The tables and figures whose record names this study config (its `config:` field, one
+    path or several joined by ", "), in name order."""
+    names = []
+    for folder in (docs / "data", docs / "figures"):
+        for rec_path in sorted(folder.glob("*.yaml")):
+            rec = read_record(rec_path)
+            if config in [c.strip() for c in str(rec.get("config") or "").split(",")]:
+                names.append(rec_path.stem)
+    if not names:
+        raise PageError(f"refresh --config {config}: no record names that config")
+    return names
+
+
 def refresh(names, docs=DOCS, root=ROOT, today=None):
     """Copy each named table or figure from the results file its record names, and stamp its
-    record with today's date, the git revision and the machine."""
-    done = []
+    record with today's date, the git revision and the machine.  Every source is checked
+    before any is copied: a missing one leaves every table as it was."""
+    todo = []
     for name in names:
-        found = [(folder, ext) for folder, ext in ((docs / "data", ".csv"), (docs / "figures", ".png"))
-                 if (folder / f"{name}.yaml").is_file()]
-        if not found:
-            raise PageError(f"refresh {name}: no record docs/results/{{data,figures}}/{name}.yaml")
-        if len(found) > 1:
-            raise PageError(f"refresh {name}: a table and a figure of that name: give each a "
-                            "name of its own")
-        (folder, ext), = found
-        rec_path = folder / f"{name}.yaml"
+        folder, ext, rec_path = record_of(name, docs)
         rec = read_record(rec_path)
         src = root / rec["source"]
         if not src.is_file():
@@ -318,27 +341,33 @@ def refresh(names, docs=DOCS, root=ROOT, today=None):
             unknown = [c for c in rec.get("columns") or [] if c not in header]
             if unknown:
                 raise PageError(f"refresh {name}: {rec['source']} has no column {', '.join(unknown)}")
+        todo.append((name, folder, ext, rec_path, rec, src))
+    stamp = {"date": today or datetime.date.today().isoformat(), "git_revision": git_revision(),
+             "machine": machine()} if todo else None
+    for name, folder, ext, rec_path, rec, src in todo:
         shutil.copyfile(src, folder / f"{name}{ext}")
         rec["origin"] = "copied"
-        rec["measured"] = {"date": today or datetime.date.today().isoformat(),
-                           "git_revision": git_revision(), "machine": machine()}
+        rec["measured"] = dict(stamp)
         buf = io.StringIO()
         yaml.safe_dump(rec, buf, sort_keys=False, width=100, allow_unicode=True)
         rec_path.write_text(buf.getvalue())
-        done.append(name)
-    return done
+    return [t[0] for t in todo]
 
 
 def main(argv=None, docs=DOCS, readme=ROOT / "README.md"):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="exit 1 if a page is out of date")
     ap.add_argument("what", nargs="*", help="refresh NAME...: copy tables or figures from results/")
+    ap.add_argument("--config", default=None,
+                    help="with refresh: every table and figure whose record names this study "
+                         "config (e.g. config/dip_answer.yaml)")
     args = ap.parse_args(argv)
     try:
-        if args.what:
-            if args.what[0] != "refresh" or len(args.what) < 2:
-                raise PageError("usage: results_pages.py [--check] | refresh NAME...")
-            names = refresh(args.what[1:])
+        if args.what or args.config:
+            if not args.what or args.what[0] != "refresh" or (len(args.what) < 2) == (not args.config):
+                raise PageError("usage: results_pages.py [--check] | refresh NAME... | "
+                                "refresh --config CONFIG")
+            names = refresh(args.what[1:] or names_of_config(args.config, docs), docs=docs)
             print(f"refreshed {', '.join(names)}; now run ./run docs")
             return 0
         pages = build(docs, readme)
