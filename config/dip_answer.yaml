@@ -16,13 +16,14 @@
 # N = 5000 at mu_r = 0.3, 40 piles: 11392 s of CPU (median per pile: funnel 413 s, rain 152 s),
 # 1 h 47 min of wall.  N = 5000 at mu_r = 0, 40 piles: 11284 s of CPU (median per pile: funnel
 # 263 s, rain 304 s), about 2 h of wall.  The map: 400 piles, 7282 s of CPU
-# (docs/results/data/dip_map.yaml), its four conditions 80 more.  Estimated, not yet measured:
-# N = 10^4, about four times an N = 5000 pile each (twice the grains, about twice the simulated
-# time): about 27000 s for 12 seeds of each.  In all about 16 h of CPU: about 11 h of wall on
-# these two cores.  On a SLURM
+# (docs/results/data/dip_map.yaml), its conditions 1278 s and the frictionless base 407 s.
+# N = 10^4 at mu_r = 0.3, seeds 1-4 of each (two piles side by side): funnel 1533-1738 s of CPU
+# per pile (9.8-10.7 s simulated, 1.8-2.0 million steps, about 1.2 GB of run directory each),
+# rain 340-443 s (0.3 GB); 12 seeds of each about 24000 s.  In all about 16 h of CPU: about 11 h
+# of wall on these two cores.  On a SLURM
 # cluster (workflow/profiles/slurm, one core a pile, 100 jobs at once) the piles spread over
 # 100 cores: about 10 min of CPU each on average, so the wall is set by the longest piles (an
-# N = 10^4 funnel pile, an estimated half hour) and the queue, about an hour.
+# N = 10^4 funnel pile, about half an hour) and the queue, about an hour.
 #
 # Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting).
 # On the map's four multi-sized points at about a thousand grains, 20 seeds per setting
