@@ -49,9 +49,10 @@ variants:
   # N = 10^4: the N = 5000 funnel with its height doubled again (0.3 m: the same fill), a 0.8 m
   # base (the footprint grows as sqrt(N): about 395 mm from the 279 mm at 5000), 30 s at most;
   # the rain: 22000 released, its base 4 mm less than that footprint (0.39 m), the rain 34 mm
-  # wider than the base, as in the map
-  xl_funnel_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, particles.count: 10000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.3, geometry.base_length_m: 0.8, end.max_time_s: 30.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
-  xl_rain_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 22000, geometry.base_length_m: 0.39, construction.rain_width_m: 0.424, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  # wider than the base, as in the map.  No snapshots (output only: the trajectory reads none of
+  # them): 500 of them made each funnel pile's run directory about 1.2 GB
+  xl_funnel_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.snapshots: false, numerics.dt_s: 0.9e-6, particles.count: 10000, geometry.funnel_outlet_width_m: 0.030, geometry.funnel_height_m: 0.3, geometry.base_length_m: 0.8, end.max_time_s: 30.0, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
+  xl_rain_multi_mur0p3: {seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], scene: config/scenes/paper_multi.yaml, set: {numerics.snapshots: false, numerics.dt_s: 0.9e-6, construction.method: rain, particles.count: 22000, geometry.base_length_m: 0.39, construction.rain_width_m: 0.424, contact.particle_particle.rolling_friction: 0.3, contact.particle_wall.rolling_friction: 0.3}}
 # the verdict table and D against N: [N, mu_r, funnel variant, rain variant]
 dip_answer:
   points:
