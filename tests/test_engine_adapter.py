@@ -109,6 +109,19 @@ def test_same_scene_and_seed_is_bit_identical(tmp_path):
     ia, ib = read_run_info(a), read_run_info(b)
     assert ia["steps"] == ib["steps"]
 
+def test_snapshots_are_output_only(tmp_path):
+    """A pile with snapshots ends byte for byte as the same pile without them (the largest
+    piles of the dip answer run without: config/dip_answer.yaml)."""
+    over = {"particles.count": 30, "geometry.base_length_m": 0.06}
+    a = adapter.run(load_scene(SMOKE, {**over, "numerics.snapshots": True}), tmp_path / "a",
+                    quiet=True)
+    b = adapter.run(load_scene(SMOKE, {**over, "numerics.snapshots": False}), tmp_path / "b",
+                    quiet=True)
+    assert (a / "snapshots" / "index.csv").exists() and not (b / "snapshots").exists()
+    for name in ("particles.csv", "base_contacts.csv", "pair_contacts.csv", "timeseries.csv"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
 
 def test_failed_run_is_recorded(tmp_path):
     """No time to settle: the launcher records status failed, reason 'did not settle'."""
