@@ -16,8 +16,16 @@ power), the seeds behind each, and D(funnel) - D(rain) with its percentile boots
 (postprocess.dip.dip_difference; "differ" when it excludes 0: Vanel's test, a dip the rain
 lacks).  The figure: D against N (log axis) for each mu_r, funnel and rain with their intervals,
 and funnel - rain below.  One-line error on a bad point, before any output is written.
+
+    --recorded VERDICTS_TABLE.csv    (repeatable)
+
+adds the points of a verdict table written before (--out-table: the cells as read) whose piles
+are not at hand: their D, intervals, verdicts and seed records as that table gives them (to its
+three decimals; the failed seeds' reasons are not in it), beside the points computed here, in
+the table and in the figure.  A point given twice, computed or recorded, is an error.
 """
 import argparse
+import re
 import sys
 
 import matplotlib
@@ -92,6 +100,11 @@ def seeds_cell(r, kind):
     return f"{settled} of {int(tried)} settled, clog rate {rate:.2f} [{lo:.2f}, {hi:.2f}]"
 
 
+DISPLAY_COLUMNS = ("N", "mu_r", "funnel D [95 % CI]", "funnel verdict", "funnel seeds",
+                   "rain D [95 % CI]", "rain verdict", "rain seeds", "funnel - rain [95 % CI]",
+                   "funnel - rain verdict")
+
+
 def display_table(df):
     """The verdict table as it is read: one row per point, intervals and seed records written
     out (the markdown's cells, and the CSV the docs' pages are built from)."""
@@ -107,6 +120,64 @@ def display_table(df):
                                        f"{r.diff_ci_high:+.3f}]",
             "funnel - rain verdict": r.funnel_minus_rain_verdict})
     return pd.DataFrame(rows)
+
+
+NUMBER = r"([+-]?\d+(?:\.\d+)?)"
+INTERVAL_CELL = re.compile(rf"^{NUMBER} \[{NUMBER}, {NUMBER}\]$")
+SEEDS_CELL = re.compile(rf"^(\d+) of (\d+) settled, clog rate {NUMBER} \[{NUMBER}, {NUMBER}\]$")
+
+
+def interval_of(cell, where):
+    """'+0.089 [+0.021, +0.154]' -> (0.089, 0.021, 0.154)."""
+    m = INTERVAL_CELL.match(str(cell).strip())
+    if not m:
+        raise ValueError(f"{where}: '{cell}' is not 'VALUE [LOW, HIGH]'")
+    return tuple(float(g) for g in m.groups())
+
+
+def seed_record_of(cell, where):
+    """'20 of 20 settled, clog rate 0.00 [0.00, 0.17]' -> (settled, tried, rate, low, high)."""
+    m = SEEDS_CELL.match(str(cell).strip())
+    if not m:
+        raise ValueError(f"{where}: '{cell}' is not 'S of T settled, clog rate R [LOW, HIGH]'")
+    settled, tried, rate, lo, hi = m.groups()
+    return int(settled), int(tried), float(rate), float(lo), float(hi)
+
+
+def recorded_points(shown, source="recorded table"):
+    """A verdict table as read (display_table's cells) -> the answer table's rows, as recorded."""
+    missing = [c for c in DISPLAY_COLUMNS if c not in shown.columns]
+    if missing:
+        raise ValueError(f"{source}: not a verdict table (no column {missing[0]!r})")
+    rows = []
+    for i, r in shown.iterrows():
+        where = f"{source} row {i + 1}"
+        row = {"N": int(r["N"]), "mu_r": float(r["mu_r"])}
+        for kind in ("funnel", "rain"):
+            d, lo, hi = interval_of(r[f"{kind} D [95 % CI]"], where)
+            settled, tried, rate, rlo, rhi = seed_record_of(r[f"{kind} seeds"], where)
+            row.update({f"D_{kind}": d, f"{kind}_ci_low": lo, f"{kind}_ci_high": hi,
+                        f"{kind}_seeds": settled, f"{kind}_verdict": r[f"{kind} verdict"],
+                        f"{kind}_n_seeds_tried": tried, f"{kind}_n_failed": tried - settled,
+                        f"{kind}_failed_reasons": float("nan"), f"{kind}_clog_rate": rate,
+                        f"{kind}_clog_rate_ci_low": rlo, f"{kind}_clog_rate_ci_high": rhi})
+        diff, lo, hi = interval_of(r["funnel - rain [95 % CI]"], where)
+        row.update({"funnel_minus_rain": diff, "diff_ci_low": lo, "diff_ci_high": hi,
+                    "funnel_minus_rain_verdict": r["funnel - rain verdict"]})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def with_recorded(computed, recorded):
+    """The computed points and the recorded ones in one table (sorted by mu_r, N); a point
+    given twice is an error."""
+    parts = [t for t in (computed, *recorded) if t is not None and len(t)]
+    df = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+    twice = df[df.duplicated(["N", "mu_r"], keep=False)]
+    if len(twice):
+        n, mu = twice.iloc[0][["N", "mu_r"]]
+        raise ValueError(f"the point N = {int(n)}, mu_r = {mu:g} is given twice")
+    return df.sort_values(["mu_r", "N"]).reset_index(drop=True)
 
 
 def answer_markdown(df):
@@ -168,18 +239,24 @@ def dip_row(path, kind):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--point", action="append", required=True,
+    ap.add_argument("--point", action="append", default=[],
                     help="N|MU_R|FUNNEL_PROFILE|RAIN_PROFILE[|FUNNEL_DIP|RAIN_DIP] (repeat)")
+    ap.add_argument("--recorded", action="append", default=[],
+                    help="a verdict table written before (--out-table) whose points join these "
+                         "as recorded (repeat)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--out-md")
     ap.add_argument("--out-table", help="the table as read (the markdown's cells), as CSV")
     ap.add_argument("--figure-stem")
     args = ap.parse_args(argv)
+    if not args.point and not args.recorded:
+        ap.error("no points: give --point (or --recorded)")
     try:
         specs = [parse_point(p) for p in args.point]
         points = [(n, mu, read_table(f), read_table(r), dip_row(fd, "funnel"), dip_row(rd, "rain"))
                   for n, mu, f, r, fd, rd in specs]
-        df = answer_table(points)
+        recorded = [recorded_points(read_table(t), t) for t in args.recorded]
+        df = with_recorded(answer_table(points) if points else None, recorded)
     except (ValueError, OSError) as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return 2

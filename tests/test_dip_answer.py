@@ -88,3 +88,34 @@ def test_each_pile_carries_its_seed_record_and_a_table_without_one_is_refused(tm
     assert not (tmp_path / "w.csv").exists()
     with pytest.raises(ValueError, match="FUNNEL_DIP"):
         parse_point(f"1000|0.3|{f}|{r}|{fd}")
+
+
+def test_a_recorded_table_reads_back_to_its_own_cells_and_joins_computed_points(tmp_path):
+    """--recorded: a verdict table as read gives back rows whose cells are that table's, to
+    the last digit; its points join the computed ones, and a point given twice is an error."""
+    from postprocess.dip_answer import display_table, recorded_points, with_recorded
+    from conftest import ROOT
+    text = (ROOT / "docs/results/data/dip_answer.csv").read_text()
+    shown = pd.read_csv(ROOT / "docs/results/data/dip_answer.csv")
+    assert display_table(recorded_points(shown)).to_csv(index=False) == text
+    shown = shown[shown["N"] < 10000].reset_index(drop=True)     # the points before N = 10^4
+    f, r = tmp_path / "f.csv", tmp_path / "r.csv"
+    ensemble([0.2, 0.3, 0.25, 0.35]).to_csv(f, index=False)
+    ensemble([0.0, 0.02, -0.02, 0.01]).to_csv(r, index=False)
+    rec = tmp_path / "before.csv"
+    shown.to_csv(rec, index=False)
+    out, table = tmp_path / "v.csv", tmp_path / "v_table.csv"
+    assert main(["--recorded", str(rec), "--point", f"10000|0.3|{f}|{r}", "--out", str(out),
+                 "--out-table", str(table), "--figure-stem", str(tmp_path / "d")]) == 0
+    both = pd.read_csv(table)
+    assert list(zip(both["N"], both["mu_r"])) == [(1000, 0), (5000, 0), (1000, 0.3),
+                                                  (5000, 0.3), (10000, 0.3)]
+    assert both.iloc[:4].to_csv(index=False) == shown.to_csv(index=False)
+    assert both.iloc[4]["funnel - rain verdict"] == "differ"
+    with pytest.raises(ValueError, match="N = 5000, mu_r = 0.3 is given twice"):
+        with_recorded(answer_table([(5000, 0.3, ensemble([0.1, 0.2]), ensemble([0.0, 0.1]))]),
+                      [recorded_points(shown)])
+    broken = shown.copy()
+    broken.loc[1, "rain D [95 % CI]"] = "-0.127 (-0.172, -0.082)"
+    with pytest.raises(ValueError, match=r"row 2: '-0.127 \(-0.172, -0.082\)' is not"):
+        recorded_points(broken, "t.csv")
