@@ -116,13 +116,12 @@ def pack(run_dir, runs_root="runs", archive_root="archive"):
     if not (run_dir / "run.json").is_file():
         raise ArchiveError(f"{run_dir}: no run.json (not a run directory)")
     out = archive_path(run_dir, runs_root, archive_root)
-    names = recorded_files(run_dir)
     if out.exists():
         if archive_record(out) == record_of(run_dir):
             return out, "already kept"
         raise ArchiveError(f"{out}: holds another run than {run_dir} (its record differs); "
                            f"an archive is never replaced")
-    write_new_file(out, pack_bytes(run_dir, names))
+    write_new_file(out, pack_bytes(run_dir, recorded_files(run_dir)))
     return out, "kept"
 
 
