@@ -179,7 +179,7 @@ def describe_archive(archive):
         status = f"failed ({info.get('reason')})"
     return (f"{archive}: {status}, seed {info.get('seed')}, {info.get('n_particles')} grains, "
             f"{info.get('simulated_time_s', 0):.3g} s simulated in "
-            f"{info.get('wall_time_s', 0):.0f} s, made at {info.get('git_revision')}, "
+            f"{info.get('wall_time_s', 0):.0f} s, made at {str(info.get('git_revision'))[:7]}, "
             f"{Path(archive).stat().st_size / 1e6:.3g} MB")
 
 
