@@ -22,7 +22,8 @@ and funnel - rain below.  One-line error on a bad point, before any output is wr
 adds the points of a verdict table written before (--out-table: the cells as read) whose piles
 are not at hand: their D, intervals, verdicts and seed records as that table gives them (to its
 three decimals; the failed seeds' reasons are not in it), beside the points computed here, in
-the table and in the figure.  A point given twice, computed or recorded, is an error.
+the table and in the figure.  A computed point takes the place of its recorded row (the command
+runs again over its own table); a point recorded twice is an error.
 """
 import argparse
 import re
@@ -124,6 +125,7 @@ def display_table(df):
 
 NUMBER = r"([+-]?\d+(?:\.\d+)?)"
 INTERVAL_CELL = re.compile(rf"^{NUMBER} \[{NUMBER}, {NUMBER}\]$")
+SEEDS_ALONE = re.compile(r"^(\d+) seeds$")
 SEEDS_CELL = re.compile(rf"^(\d+) of (\d+) settled, clog rate {NUMBER} \[{NUMBER}, {NUMBER}\]$")
 
 
@@ -136,7 +138,11 @@ def interval_of(cell, where):
 
 
 def seed_record_of(cell, where):
-    """'20 of 20 settled, clog rate 0.00 [0.00, 0.17]' -> (settled, tried, rate, low, high)."""
+    """'20 of 20 settled, clog rate 0.00 [0.00, 0.17]' -> (settled, tried, rate, low, high);
+    '20 seeds' (no seed record) -> (20, NaN, NaN, NaN, NaN)."""
+    alone = SEEDS_ALONE.match(str(cell).strip())
+    if alone:
+        return (int(alone.group(1)),) + (float("nan"),) * 4
     m = SEEDS_CELL.match(str(cell).strip())
     if not m:
         raise ValueError(f"{where}: '{cell}' is not 'S of T settled, clog rate R [LOW, HIGH]'")
@@ -169,15 +175,24 @@ def recorded_points(shown, source="recorded table"):
 
 
 def with_recorded(computed, recorded):
-    """The computed points and the recorded ones in one table (sorted by mu_r, N); a point
-    given twice is an error."""
-    parts = [t for t in (computed, *recorded) if t is not None and len(t)]
-    df = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
-    twice = df[df.duplicated(["N", "mu_r"], keep=False)]
+    """The computed points and the recorded ones in one table (sorted by mu_r, N): a computed
+    point takes the place of its recorded row (so the command runs again over its own output),
+    and a point recorded twice is an error.  -> (table, the points replaced)."""
+    rec = [t for t in recorded if t is not None and len(t)]
+    rec = pd.concat(rec, ignore_index=True) if rec else pd.DataFrame(columns=["N", "mu_r"])
+    twice = rec[rec.duplicated(["N", "mu_r"], keep=False)]
     if len(twice):
         n, mu = twice.iloc[0][["N", "mu_r"]]
-        raise ValueError(f"the point N = {int(n)}, mu_r = {mu:g} is given twice")
-    return df.sort_values(["mu_r", "N"]).reset_index(drop=True)
+        raise ValueError(f"the point N = {int(n)}, mu_r = {mu:g} is recorded twice")
+    replaced = []
+    if computed is not None and len(computed):
+        keys = set(zip(computed["N"], computed["mu_r"]))
+        hit = [k in keys for k in zip(rec["N"], rec["mu_r"])]
+        replaced = sorted(zip(rec["N"][hit], rec["mu_r"][hit]))
+        rec = rec[[not h for h in hit]]
+    parts = [t for t in (computed, rec) if t is not None and len(t)]
+    df = pd.concat(parts, ignore_index=True)
+    return df.sort_values(["mu_r", "N"]).reset_index(drop=True), replaced
 
 
 def answer_markdown(df):
@@ -256,10 +271,13 @@ def main(argv=None):
         points = [(n, mu, read_table(f), read_table(r), dip_row(fd, "funnel"), dip_row(rd, "rain"))
                   for n, mu, f, r, fd, rd in specs]
         recorded = [recorded_points(read_table(t), t) for t in args.recorded]
-        df = with_recorded(answer_table(points) if points else None, recorded)
+        df, replaced = with_recorded(answer_table(points) if points else None, recorded)
     except (ValueError, OSError) as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return 2
+    for n, mu in replaced:
+        print(f"note: the point N = {n}, mu_r = {mu:g} computed here takes the place of its "
+              f"recorded row", file=sys.stderr)
     df.to_csv(args.out, index=False)
     if args.out_md:
         with open(args.out_md, "w") as fh:

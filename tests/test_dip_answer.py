@@ -92,7 +92,8 @@ def test_each_pile_carries_its_seed_record_and_a_table_without_one_is_refused(tm
 
 def test_a_recorded_table_reads_back_to_its_own_cells_and_joins_computed_points(tmp_path):
     """--recorded: a verdict table as read gives back rows whose cells are that table's, to
-    the last digit; its points join the computed ones, and a point given twice is an error."""
+    the last digit; its points join the computed ones, a computed one takes a recorded one's
+    place, and a point recorded twice is an error."""
     from postprocess.dip_answer import display_table, recorded_points, with_recorded
     from conftest import ROOT
     text = (ROOT / "docs/results/data/dip_answer.csv").read_text()
@@ -112,9 +113,17 @@ def test_a_recorded_table_reads_back_to_its_own_cells_and_joins_computed_points(
                                                   (5000, 0.3), (10000, 0.3)]
     assert both.iloc[:4].to_csv(index=False) == shown.to_csv(index=False)
     assert both.iloc[4]["funnel - rain verdict"] == "differ"
-    with pytest.raises(ValueError, match="N = 5000, mu_r = 0.3 is given twice"):
-        with_recorded(answer_table([(5000, 0.3, ensemble([0.1, 0.2]), ensemble([0.0, 0.1]))]),
-                      [recorded_points(shown)])
+    # run again over its own table: the computed point takes its recorded row's place
+    assert main(["--recorded", str(table), "--point", f"10000|0.3|{f}|{r}", "--out", str(out),
+                 "--out-table", str(tmp_path / "again.csv")]) == 0
+    assert (tmp_path / "again.csv").read_text() == table.read_text()
+    df, replaced = with_recorded(
+        answer_table([(5000, 0.3, ensemble([0.1, 0.2, 0.3]), ensemble([0.0, 0.1, 0.05]))]),
+        [recorded_points(shown)])
+    assert replaced == [(5000, 0.3)] and len(df) == 4
+    assert df.set_index(["N", "mu_r"]).loc[(5000, 0.3), "funnel_seeds"] == 3
+    with pytest.raises(ValueError, match="N = 1000, mu_r = 0 is recorded twice"):
+        with_recorded(None, [recorded_points(shown), recorded_points(shown)])
     broken = shown.copy()
     broken.loc[1, "rain D [95 % CI]"] = "-0.127 (-0.172, -0.082)"
     with pytest.raises(ValueError, match=r"row 2: '-0.127 \(-0.172, -0.082\)' is not"):
