@@ -16,8 +16,10 @@ for _name in [ENGINE, *config.get("compare_engines", [])]:
 
 # workflow plumbing that changes how a pile is started, never what it computes: editing these
 # reruns nothing (the fingerprints, and the pile worker with its client: a pile through the
-# worker writes the bytes it writes as its own process, tests/test_worker.py)
-NOT_PILE_CODE = {"rundir/fingerprint.py", "rundir/worker.py", "rundir/submit.py"}
+# worker writes the bytes it writes as its own process, tests/test_worker.py), and the archive
+# of finished runs (it packs and unpacks them, byte for byte: tests/test_archive.py)
+NOT_PILE_CODE = {"rundir/fingerprint.py", "rundir/worker.py", "rundir/submit.py",
+                 "rundir/archive.py"}
 
 
 def python_files(*folders):
