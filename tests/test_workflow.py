@@ -72,6 +72,11 @@ def test_tiny_study_runs_end_to_end(project_copy):
     r = snakemake(root, "-n", "--cores", "1", "--configfile", "config/tiny_study.yaml")
     assert r.returncode == 0, r.stderr[-3000:]
     assert "Nothing to be done" in r.stdout + r.stderr, (r.stdout + r.stderr)[-3000:]
+    # nor does an edit of the archive of finished runs (it computes nothing of a pile)
+    with open(root / "rundir/archive.py", "a") as f:
+        f.write("# an edit\n")
+    r = snakemake(root, "-n", "--cores", "1", "--configfile", "config/tiny_study.yaml")
+    assert "Nothing to be done" in r.stdout + r.stderr, (r.stdout + r.stderr)[-3000:]
 
 
 def test_a_config_override_alone_keeps_the_default_study(project_copy):
