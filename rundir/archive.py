@@ -103,11 +103,15 @@ def write_new_file(path, data):
         raise
 
 
+def archive_info(archive):
+    """run.json inside an archive."""
+    with tarfile.open(archive, "r:xz") as tar:
+        return json.load(tar.extractfile("run.json"))
+
+
 def archive_record(archive):
     """run.json's record_sha256 inside an archive."""
-    with tarfile.open(archive, "r:xz") as tar:
-        f = tar.extractfile("run.json")
-        return json.load(f).get("record_sha256")
+    return archive_info(archive).get("record_sha256")
 
 
 def pack(run_dir, runs_root="runs", archive_root="archive"):
@@ -163,12 +167,6 @@ def unpack(archive, runs_root="runs", archive_root="archive"):
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return target, "unpacked"
-
-
-def archive_info(archive):
-    """run.json inside an archive."""
-    with tarfile.open(archive, "r:xz") as tar:
-        return json.load(tar.extractfile("run.json"))
 
 
 def describe_archive(archive):
