@@ -30,7 +30,7 @@ import time
 from pathlib import Path
 
 from rundir.cli import run_main
-from rundir.contract import RunDirError, verify_run
+from rundir.contract import RunDirError, load_run_json, verify_run
 
 SUFFIX = ".tar.xz"
 
@@ -63,14 +63,13 @@ def run_path(archive, archive_root, runs_root):
 
 
 def record_of(run_dir):
-    """run.json's record_sha256 of a run folder (None when it has none)."""
-    with open(Path(run_dir) / "run.json") as f:
-        return json.load(f).get("record_sha256")
+    """run.json's record_sha256 of a run folder (None when it has none), its record checked."""
+    return load_run_json(run_dir).get("record_sha256")
 
 
 def recorded_files(run_dir):
     """run.json and every file its record names, checked against it (sizes and sha256)."""
-    info = json.loads((Path(run_dir) / "run.json").read_text())
+    info = load_run_json(run_dir)
     if info.get("files") is None or not info.get("record_sha256"):
         raise ArchiveError(f"{run_dir}: run.json has no record of its files; only a recorded "
                            f"run can be kept (its archive is checked against the record)")

@@ -12,7 +12,7 @@ import pytest
 
 from postprocess.synthetic import synthetic_pile_run
 from rundir import archive as A
-from rundir.contract import RunDirError, read_run, verify_run
+from rundir.contract import RunDirError, RunFileError, read_run, verify_run
 
 
 def tree_bytes(folder):
@@ -97,11 +97,23 @@ def test_a_member_outside_the_run_is_refused(kept, tmp_path):
 
 def test_a_run_without_the_record_of_its_files_is_not_kept(kept, tmp_path):
     run, _ = kept
+    # a run.json of an older contract: no list of files and no record digest
     info = json.loads((run / "run.json").read_text())
     info.pop("files")
+    info.pop("record_sha256")
     (run / "run.json").write_text(json.dumps(info))
     with pytest.raises(A.ArchiveError, match="no record of its files"):
         A.pack(run, tmp_path / "runs", tmp_path / "elsewhere")
+
+
+def test_a_run_whose_record_was_altered_is_not_kept(kept, tmp_path):
+    run, _ = kept
+    info = json.loads((run / "run.json").read_text())
+    info["seed"] = info["seed"] + 1
+    (run / "run.json").write_text(json.dumps(info))
+    with pytest.raises(RunFileError, match="altered: its fields do not match its record_sha256"):
+        A.pack(run, tmp_path / "runs", tmp_path / "elsewhere")
+    assert not (tmp_path / "elsewhere").exists()
 
 
 def test_a_run_outside_the_runs_folder_is_an_error(kept, tmp_path):
