@@ -28,6 +28,7 @@ runs again over its own table); a point recorded twice is an error.
 import argparse
 import re
 import sys
+from pathlib import Path
 
 import matplotlib
 
@@ -278,6 +279,9 @@ def main(argv=None):
     for n, mu in replaced:
         print(f"note: the point N = {n}, mu_r = {mu:g} computed here takes the place of its "
               f"recorded row", file=sys.stderr)
+    for out in (args.out, args.out_md, args.out_table):
+        if out:
+            Path(out).parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(args.out, index=False)
     if args.out_md:
         with open(args.out_md, "w") as fh:

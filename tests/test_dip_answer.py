@@ -33,14 +33,15 @@ def test_the_command_writes_table_markdown_and_figure_and_refuses_a_bad_point(tm
     f, r = tmp_path / "f.csv", tmp_path / "r.csv"
     ensemble([0.2, 0.3, 0.25, 0.35]).to_csv(f, index=False)
     ensemble([0.0, 0.02, -0.02, 0.01]).to_csv(r, index=False)
-    out = tmp_path / "v.csv"
+    new = tmp_path / "dip_answer"                            # its folders made as it writes
+    out = new / "v.csv"
     assert main(["--point", f"1000|0.3|{f}|{r}", "--point", f"5000|0.3|{f}|{r}",
                  "--point", f"1000|0|{r}|{r}", "--out", str(out),
-                 "--out-md", str(tmp_path / "v.md"), "--figure-stem",
-                 str(tmp_path / "d_vs_n")]) == 0
-    assert len(pd.read_csv(out)) == 3
-    assert (tmp_path / "d_vs_n.png").stat().st_size > 0
-    assert "| 5000 | 0.3 |" in (tmp_path / "v.md").read_text()
+                 "--out-md", str(new / "md" / "v.md"), "--out-table", str(new / "t" / "v.csv"),
+                 "--figure-stem", str(new / "d_vs_n")]) == 0
+    assert len(pd.read_csv(out)) == 3 and len(pd.read_csv(new / "t" / "v.csv")) == 3
+    assert (new / "d_vs_n.png").stat().st_size > 0
+    assert "| 5000 | 0.3 |" in (new / "md" / "v.md").read_text()
     assert main(["--point", f"many|0.3|{f}|{r}", "--out", str(tmp_path / "w.csv")]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "N must be an integer" in err
