@@ -20,13 +20,15 @@
 # 1 h 47 min of wall.  N = 5000 at mu_r = 0, 40 piles: 11284 s of CPU (median per pile: funnel
 # 263 s, rain 304 s), about 2 h of wall.  The map: 400 piles, 7282 s of CPU
 # (docs/results/data/dip_map.yaml), its conditions 1278 s and the frictionless base 407 s.
-# N = 10^4 at mu_r = 0.3 without snapshots (two piles side by side): funnel 1619-1711 s of CPU
-# per pile (seeds 2, 4, 6, 7, 9, 10: 9.8-10.6 s simulated, about 29 min of wall each), rain
-# 415-522 s (seeds 1, 4, 8, 9, 10, 12), 3.6 MB of run directory and 1.4 MB of archive each; 12
-# seeds of each about 26000 s.  In all about 16 h of CPU: about 11 h of wall on these two cores.  On a SLURM
+# N = 10^4 at mu_r = 0.3 without snapshots (two piles side by side), seeds 1-12 of each:
+# funnel 1535-1711 s of CPU per pile (median 1625 s; 9.8-10.6 s simulated, 26-35 min of wall
+# each), rain 402-542 s (median 458 s), 25235 s for the 24; 3.6 MB of run directory and 1.4 MB
+# of archive each.  In all 56878 s, about 16 h of CPU (each part measured; never run in one go):
+# about 9 h of wall on these two cores (two piles side by side go about 1.7x one).  On a SLURM
 # cluster (workflow/profiles/slurm, one core a pile, 100 jobs at once) the piles spread over
-# 100 cores: about 10 min of CPU each on average, so the wall is set by the longest piles (an
-# N = 10^4 funnel pile, about half an hour) and the queue, about an hour.
+# 100 cores: about 100 s of CPU a pile on average (581 piles with the map's conditions), so
+# the wall is set by the longest piles (an N = 10^4 funnel pile, about half an hour) and the
+# queue, about an hour.
 #
 # Numerics: the plain implicit dashpot at 0.1 of each variant's own bound (the map's setting).
 # On the map's four multi-sized points at about a thousand grains, 20 seeds per setting

@@ -4,7 +4,7 @@ command: the command of data/dip_answer.yaml (its --figure-stem)
 config: config/dip_answer.yaml
 source: results/ours/dip_answer/d_vs_n.png
 measured:
-  date: '2026-12-24'
-  git_revision: cd497b1
+  date: '2026-12-25'
+  git_revision: 3d65b60
   machine: 2 vCPUs, AMD EPYC
 origin: copied
