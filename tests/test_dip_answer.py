@@ -1,9 +1,13 @@
 """The dip answer's table and figure (postprocess.dip_answer): hand-computed ensembles."""
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 
+from postprocess import dip
 from postprocess.dip_answer import answer_table, main, parse_point
+from rundir import archive as A
 from tests.test_dip_compare import notched, table_of
 
 
@@ -129,3 +133,28 @@ def test_a_recorded_table_reads_back_to_its_own_cells_and_joins_computed_points(
     broken.loc[1, "rain D [95 % CI]"] = "-0.127 (-0.172, -0.082)"
     with pytest.raises(ValueError, match=r"row 2: '-0.127 \(-0.172, -0.082\)' is not"):
         recorded_points(broken, "t.csv")
+
+
+def test_the_answer_at_ten_thousand_grains_is_remade_from_its_kept_piles(tmp_path):
+    """The N = 10^4 row of the docs' verdict table, made again from the 24 piles in archive/
+    (unpacked, their dip tables, the answer over the recorded rows): the same table, byte for
+    byte.  A change to the postprocessing that moves the answer fails here until the pages are
+    refreshed."""
+    root = Path(__file__).resolve().parent.parent
+    runs, tables = tmp_path / "runs", tmp_path / "tables"
+    dips = {}
+    for kind in ("funnel", "rain"):
+        variant = f"xl_{kind}_multi_mur0p3"
+        kept = sorted((root / "archive" / "ours" / variant).glob("seed*.tar.xz"))
+        assert len(kept) == 12, f"{variant}: {len(kept)} piles kept, 12 declared"
+        dirs = [A.unpack(k, runs, root / "archive")[0] for k in kept]
+        dips[kind] = (tables / f"{kind}_dip.csv", tables / f"{kind}_profile.csv")
+        tables.mkdir(exist_ok=True)
+        assert dip.main([str(d) for d in dirs] + ["--label", variant, "--profile-out",
+                        str(dips[kind][1]), "--out", str(dips[kind][0])]) == 0
+    table = root / "docs" / "results" / "data" / "dip_answer.csv"
+    (fd, fp), (rd, rp) = dips["funnel"], dips["rain"]
+    out = tmp_path / "answer"
+    assert main(["--recorded", str(table), "--point", f"10000|0.3|{fp}|{rp}|{fd}|{rd}",
+                 "--out", str(out / "v.csv"), "--out-table", str(out / "t.csv")]) == 0
+    assert (out / "t.csv").read_bytes() == table.read_bytes()
