@@ -7,9 +7,9 @@
 #       results/ours/dip_map_contrasts.csv results/ours/dip_conditions.csv \
 #       results/tables/ours/cond_funnel_multi_mur0p3_wallmu0/dip.csv
 #   python workflow/scripts/results_pages.py refresh --config config/dip_answer.yaml && ./run docs
-# On a fresh clone, first `python -m rundir.archive unpack --tree archive`: the N = 10^4 piles
-# finished so far (archive/ours/xl_*, archive/README.md) go back into runs/, and the command runs
-# only the piles still missing.
+# On a fresh clone, first `python -m rundir.archive unpack --tree archive`: the 24 N = 10^4
+# piles (archive/ours/xl_*, archive/README.md) go back into runs/, and the command runs only the
+# piles not kept (the N = 10^4 dip tables then take seconds).
 # -> results/ours/dip_answer/verdicts.{csv,md} (D of funnel and rain, funnel - rain, at each N
 # and mu_r) and d_vs_n.{png,pdf} (D against N), beside the map's own figure, contrasts and
 # conditions and the frictionless base's record; the refresh copies every docs table and figure
