@@ -142,6 +142,7 @@ def test_the_answer_at_ten_thousand_grains_is_remade_from_its_kept_piles(tmp_pat
     refreshed."""
     root = Path(__file__).resolve().parent.parent
     runs, tables = tmp_path / "runs", tmp_path / "tables"
+    tables.mkdir()
     dips = {}
     for kind in ("funnel", "rain"):
         variant = f"xl_{kind}_multi_mur0p3"
@@ -149,7 +150,6 @@ def test_the_answer_at_ten_thousand_grains_is_remade_from_its_kept_piles(tmp_pat
         assert len(kept) == 12, f"{variant}: {len(kept)} piles kept, 12 declared"
         dirs = [A.unpack(k, runs, root / "archive")[0] for k in kept]
         dips[kind] = (tables / f"{kind}_dip.csv", tables / f"{kind}_profile.csv")
-        tables.mkdir(exist_ok=True)
         assert dip.main([str(d) for d in dirs] + ["--label", variant, "--profile-out",
                         str(dips[kind][1]), "--out", str(dips[kind][0])]) == 0
     table = root / "docs" / "results" / "data" / "dip_answer.csv"
